@@ -1,0 +1,35 @@
+# The two commands of the README:
+#   make app   - create .venv, install musclelab with the app extras, start the Voila app
+#   make test  - create .venv, install musclelab with the app and test extras, run every test
+PYTHON ?= python3
+VENV   ?= .venv
+PY      = $(VENV)/bin/python
+PORT   ?= 8866
+
+.PHONY: app test lint bench clean
+
+$(VENV)/.stamp-app: pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install --quiet --upgrade pip
+	$(PY) -m pip install --quiet -e ".[app]"
+	touch $@
+
+$(VENV)/.stamp-test: pyproject.toml $(VENV)/.stamp-app
+	$(PY) -m pip install --quiet -e ".[app,test]"
+	touch $@
+
+app: $(VENV)/.stamp-app
+	@echo "musclelab: starting the app at http://localhost:$(PORT)  (Ctrl-C stops it)"
+	$(VENV)/bin/voila notebooks/app.ipynb --port=$(PORT) --no-browser --Voila.ip=0.0.0.0
+
+lint: $(VENV)/.stamp-test
+	$(PY) -m ruff check musclelab tests benchmarks
+
+test: lint
+	$(PY) -m pytest
+
+bench: $(VENV)/.stamp-test
+	$(PY) benchmarks/bench_solver.py
+
+clean:
+	rm -rf $(VENV) build *.egg-info

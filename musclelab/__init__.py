@@ -1,0 +1,44 @@
+"""musclelab: an evolution law for the contractile element of a Hill-type muscle, solved exactly.
+
+See ``model.md`` (the model), ``api.md`` (this API) and the README.
+
+>>> import musclelab as ml
+>>> res = ml.simulate(ml.Isometric(0.423, 0.048, activation=1.0), ml.soleus())
+>>> round(float(res.tendon_force[-1]))
+1434
+"""
+
+from .equilibria import Equilibrium, equilibria, passive_equilibrium
+from .evolution_law import EvolutionLaw
+from .experiments import Generic, Isometric, Isotonic
+from .parameters import (
+    PRESETS,
+    MuscleParameters,
+    gastrocnemius_medialis,
+    parameter_info,
+    preset,
+    soleus,
+    soleus_delp1990,
+    tibialis_anterior,
+)
+from .profiles import (
+    constant_activation,
+    exponential_length,
+    ramp_activation,
+    sampled_activation,
+    sampled_length,
+    step_activation,
+)
+from .result import COLUMNS, Event, Result
+from .simulation import simulate
+from .validation import ModelDomainError
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "COLUMNS", "PRESETS", "Equilibrium", "Event", "EvolutionLaw", "Generic", "Isometric",
+    "Isotonic", "ModelDomainError", "MuscleParameters", "Result", "constant_activation",
+    "equilibria", "exponential_length", "gastrocnemius_medialis", "parameter_info",
+    "passive_equilibrium", "preset", "ramp_activation", "sampled_activation", "sampled_length",
+    "simulate", "soleus", "soleus_delp1990", "step_activation", "tibialis_anterior",
+]

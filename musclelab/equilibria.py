@@ -1,0 +1,151 @@
+"""Steady states: the points A, B, C of model.md §7, and the passive equilibrium of §6.
+
+An equilibrium is a zero of ``g(LM) = tau - tau0 = FT - FPE(LM) - phi F0M fL(LM)``: where the
+muscle curve at zero speed meets the load line (the tendon curve ``FT(L - LM)`` or the load).
+It is stable where ``g`` decreases through zero.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .curves import curves_for
+from .parameters import MuscleParameters
+from .validation import check_positive
+
+#: Muscle lengths scanned for zeros of g, as multiples of LM_max (beyond ~1.6 LM_max the
+#: parallel element of every preset exceeds any load by orders of magnitude).
+SCAN_RANGE = (0.02, 2.0)
+SCAN_POINTS = 1200
+LABELS = "ABCDEFGHIJ"
+
+
+@dataclass(frozen=True)
+class Equilibrium:
+    """One steady state (SI units).
+
+    ``physical`` is False outside ``[LM_min, LM_max]``. ``interval`` is ``(low, high)`` when
+    the equilibrium is a whole interval of zero-force states (a passive, slack system); then
+    ``muscle_length`` is its lower end and ``stable`` is True (neutral: the state stays put).
+    """
+
+    muscle_length: float
+    force: float
+    stable: bool
+    physical: bool
+    label: str
+    interval: tuple[float, float] | None = None
+
+    @property
+    def kind(self) -> str:
+        """"stable", "unstable" or "neutral" (an interval)."""
+        if self.interval is not None:
+            return "neutral"
+        return "stable" if self.stable else "unstable"
+
+
+def equilibria(experiment, parameters: MuscleParameters, *, time: float | None = None):
+    """All intersections of the zero-speed muscle curve with the load line, sorted by length.
+
+    ``time`` chooses the activation (and, for ``Generic``, the total length) used; the default
+    is the long-run value of each profile (the constant itself for a constant activation).
+    """
+    from .experiments import Generic, Isometric, Isotonic, activation_profile
+
+    c = curves_for(parameters)
+    profile = activation_profile(experiment)
+    phi = profile.final if time is None else profile.scalar(time)
+    if phi is None:
+        raise ValueError("this activation profile has no long-run value; pass time= (in s)")
+    if isinstance(experiment, Isometric):
+        L = experiment.total_length
+        load = lambda LM: c.tendon(L - LM)  # noqa: E731
+        hi_limit = L
+    elif isinstance(experiment, Isotonic):
+        load = lambda LM: np.full(np.shape(LM), experiment.load)  # noqa: E731
+        hi_limit = np.inf
+    elif isinstance(experiment, Generic):
+        prof = experiment.total_length
+        L = prof.final if time is None else prof.scalar(time)
+        if L is None:
+            raise ValueError("this total-length profile has no long-run value; pass time= (s)")
+        load = lambda LM: c.tendon(L - LM)  # noqa: E731
+        hi_limit = L
+    else:
+        raise ValueError(f"experiment must be ml.Isometric, ml.Isotonic or ml.Generic, "
+                         f"got {type(experiment).__name__}")
+    kinks = [] if hi_limit == np.inf else [hi_limit - parameters.tendon_slack_length]
+    return _intersections(load, phi, parameters, hi_limit, kinks)
+
+
+def _intersections(load, phi, p, hi_limit, kinks):
+    from scipy.optimize import brentq
+
+    c = curves_for(p)
+    F0M = p.max_isometric_force
+
+    def g(LM):
+        return load(LM) - c.parallel(LM) - phi * F0M * c.force_length(LM)
+
+    lo = SCAN_RANGE[0] * p.max_muscle_length
+    hi = min(SCAN_RANGE[1] * p.max_muscle_length, hi_limit * (1 - 1e-9))
+    x = np.linspace(lo, hi, SCAN_POINTS)
+    # the kinks of g are grid points, so a zero exactly at a kink is found as a grid zero
+    x = np.unique(np.concatenate([x, [p.resting_muscle_length], kinks]))
+    x = x[(x >= lo) & (x <= hi)]
+    gx = g(x)
+    tiny = 1e-9 * F0M  # |g| below this counts as zero (N)
+    zero = np.abs(gx) <= tiny
+    found = []
+    i = 0
+    n = x.size
+    while i < n:
+        if zero[i]:
+            j = i
+            while j + 1 < n and zero[j + 1]:
+                j += 1
+            left = gx[i - 1] if i > 0 else 0.0
+            right = gx[j + 1] if j + 1 < n else 0.0
+            if j > i and x[j] - x[i] > 1e-6:  # a whole interval of equilibria
+                found.append((x[i], True, (float(x[i]), float(x[j]))))
+            else:
+                found.append((x[i], left >= 0 >= right, None))
+            i = j + 1
+            continue
+        if i + 1 < n and not zero[i + 1] and gx[i] * gx[i + 1] < 0:
+            r = brentq(lambda s: float(g(np.array([s]))[0]), x[i], x[i + 1], xtol=1e-13)
+            found.append((r, gx[i] > 0, None))
+        i += 1
+    result = []
+    for k, (LM, stable, interval) in enumerate(found):
+        LM = float(LM)
+        force = float(load(np.array([LM]))[0])
+        physical = p.min_muscle_length <= LM <= p.max_muscle_length
+        result.append(Equilibrium(LM, force, bool(stable), bool(physical),
+                                  LABELS[k] if k < len(LABELS) else f"E{k + 1}", interval))
+    return result
+
+
+def passive_equilibrium(total_length: float, parameters: MuscleParameters) -> float:
+    """Muscle length where ``FT(L - LM) = FPE(LM)`` (model.md §6).
+
+    Where both forces are zero on an interval (``L < L0M + LsT``), the lower end of that
+    interval, ``LM = L - LsT`` (tendon just taut), as the thesis does.
+    """
+    from scipy.optimize import brentq
+
+    p = parameters
+    L = check_positive("total_length", total_length, "m")
+    LsT, L0M = p.tendon_slack_length, p.resting_muscle_length
+    if L <= LsT:
+        raise ValueError(
+            f"total_length = {L:.6g} m is out of range: allowed value > {LsT:.6g} m "
+            "(the tendon slack length; a shorter system has no passive equilibrium)"
+        )
+    if L - LsT <= L0M:
+        return L - LsT
+    c = curves_for(p)
+    return brentq(lambda LM: c.tendon.scalar(L - LM) - c.parallel.scalar(LM), L0M, L - LsT,
+                  xtol=1e-14)

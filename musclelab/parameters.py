@@ -1,0 +1,239 @@
+"""Muscle–tendon parameter sets (model.md §3).
+
+:class:`MuscleParameters` is a frozen dataclass in SI units whose fields carry, as metadata, the
+paper's symbol, the unit, a one-line meaning, the range the model accepts and a slider range for
+the dashboard. Presets are functions that return a fresh, validated set and cite their source.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass, field
+
+from .validation import check_range
+
+
+def _param(symbol, unit, meaning, allowed, slider, *, low_inclusive=False):
+    return field(
+        metadata={
+            "symbol": symbol,
+            "unit": unit,
+            "meaning": meaning,
+            "allowed": allowed,  # (low, high): the model accepts low < value <= high
+            "low_inclusive": low_inclusive,
+            "slider": slider,  # (min, max, step) for a dashboard control, in SI units
+        }
+    )
+
+
+@dataclass(frozen=True)
+class MuscleParameters:
+    """Parameters of the muscle–tendon unit, SI units, names as in model.md §3.
+
+    Every field is checked on construction (also through :func:`dataclasses.replace`): finite,
+    inside its allowed range, and ``min_muscle_length < optimal_muscle_length <
+    max_muscle_length``. A bad value raises :class:`ValueError` naming the field, the value and
+    the allowed range. Nothing is adjusted silently.
+
+    >>> import musclelab as ml
+    >>> p = ml.soleus()
+    >>> round(p.max_contraction_speed, 6), round(p.hill_a, 3), round(p.hill_b, 6)
+    (0.4, 707.5, 0.1)
+    """
+
+    max_isometric_force: float = _param(
+        "F0M", "N", "maximum isometric force at optimal length", (0.0, 1e5), (100.0, 6000.0, 10.0)
+    )
+    min_muscle_length: float = _param(
+        "LM_min", "m", "below it the contractile element makes (almost) no force",
+        (0.0, 1.0), (0.005, 0.1, 0.0005),
+    )
+    optimal_muscle_length: float = _param(
+        "LM_opt", "m", "peak of the active force-length curve", (0.0, 1.0), (0.01, 0.15, 0.0005)
+    )
+    max_muscle_length: float = _param(
+        "LM_max", "m", "above it the contractile element makes (almost) no force",
+        (0.0, 1.0), (0.015, 0.25, 0.0005),
+    )
+    resting_muscle_length: float = _param(
+        "L0M", "m", "the parallel element is slack below it", (0.0, 1.0), (0.012, 0.2, 0.0005)
+    )
+    tendon_slack_length: float = _param(
+        "LsT", "m", "the tendon is slack below it", (0.0, 2.0), (0.05, 0.6, 0.001)
+    )
+    tendon_strain_at_max_force: float = _param(
+        "eps0", "1", "tendon strain at which FT = F0M", (0.0, 1.0), (0.01, 0.15, 0.001)
+    )
+    tendon_shape: float = _param(
+        "J", "1", "shape factor of the tendon curve", (0.0, 50.0), (0.5, 10.0, 0.1)
+    )
+    pe_c1: float = _param(
+        "c1", "N m", "parallel-element strain-energy factor", (0.0, 1e5), (1.0, 100.0, 0.5)
+    )
+    pe_c2: float = _param(
+        "c2", "1", "parallel-element strain-energy exponent", (0.0, 50.0), (0.1, 5.0, 0.1)
+    )
+    fibre_twitch: float = _param(
+        "vmax/LM_opt", "1/s", "maximum contraction speed in optimal lengths per second",
+        (0.0, 100.0), (1.0, 25.0, 0.5),
+    )
+    name: str = field(default="custom", compare=False, metadata={"meaning": "label of the set"})
+
+    def __post_init__(self):
+        for f in dataclasses.fields(self):
+            if "allowed" not in f.metadata:
+                continue
+            low, high = f.metadata["allowed"]
+            value = check_range(
+                f.name, getattr(self, f.name), low, high, unit=f.metadata["unit"],
+                low_inclusive=f.metadata["low_inclusive"],
+            )
+            object.__setattr__(self, f.name, value)
+        if not self.min_muscle_length < self.optimal_muscle_length < self.max_muscle_length:
+            raise ValueError(
+                "muscle lengths must satisfy min_muscle_length < optimal_muscle_length < "
+                f"max_muscle_length; got {self.min_muscle_length:.6g} m, "
+                f"{self.optimal_muscle_length:.6g} m, {self.max_muscle_length:.6g} m"
+            )
+
+    # --- derived quantities (model.md §3) -------------------------------------------------
+    @property
+    def max_contraction_speed(self) -> float:
+        """``vmax = fibre_twitch * LM_opt`` in m/s."""
+        return self.fibre_twitch * self.optimal_muscle_length
+
+    @property
+    def hill_a(self) -> float:
+        """Hill's force constant ``a = 0.25 F0M`` in N."""
+        return 0.25 * self.max_isometric_force
+
+    @property
+    def hill_b(self) -> float:
+        """Hill's speed constant ``b = 0.25 vmax`` in m/s."""
+        return 0.25 * self.max_contraction_speed
+
+    @property
+    def tendon_length_at_max_force(self) -> float:
+        """``L0T = LsT (1 + eps0)`` in m: the tendon length at which FT = F0M."""
+        return self.tendon_slack_length * (1.0 + self.tendon_strain_at_max_force)
+
+    @property
+    def damping_constant(self) -> float:
+        """``k_hat = F0M / vmax`` in N s/m (model.md §3)."""
+        return self.max_isometric_force / self.max_contraction_speed
+
+    def describe(self) -> str:
+        """A short table of the set, one field per line, with symbols and units."""
+        rows = [f"{self.name}:"]
+        for f in dataclasses.fields(self):
+            if "symbol" in f.metadata:
+                rows.append(
+                    f"  {f.name:28s} {f.metadata['symbol']:12s} "
+                    f"{getattr(self, f.name):10.6g} {f.metadata['unit']}"
+                )
+        return "\n".join(rows)
+
+
+def parameter_info(name: str) -> dict:
+    """Metadata of one field of :class:`MuscleParameters` (symbol, unit, meaning, ranges)."""
+    for f in dataclasses.fields(MuscleParameters):
+        if f.name == name:
+            return dict(f.metadata)
+    raise ValueError(f"unknown muscle parameter {name!r}; known: {', '.join(PARAMETER_NAMES)}")
+
+
+PARAMETER_NAMES = tuple(
+    f.name for f in dataclasses.fields(MuscleParameters) if "symbol" in f.metadata
+)
+
+
+def soleus() -> MuscleParameters:
+    """Generic soleus of the thesis (Rodríguez Roca 2019, §3.3; model.md §3)."""
+    return MuscleParameters(
+        max_isometric_force=2830.0,
+        min_muscle_length=0.02,
+        optimal_muscle_length=0.04,
+        max_muscle_length=0.06,
+        resting_muscle_length=0.048,
+        tendon_slack_length=0.375,
+        tendon_strain_at_max_force=0.053,
+        tendon_shape=3.0,
+        pe_c1=15.0,
+        pe_c2=1.5,
+        fibre_twitch=10.0,
+        name="soleus",
+    )
+
+
+def _scaled_from_soleus(name, max_isometric_force, optimal_muscle_length, tendon_slack_length):
+    """A set with published F0M, LM_opt, LsT and the shape values scaled as for the soleus.
+
+    Shape lengths follow the soleus ratios (L0M = 1.2 LM_opt, LM_min = 0.5 LM_opt,
+    LM_max = 1.5 LM_opt); ``pe_c1`` is scaled with ``F0M * L0M`` so that the parallel element
+    gives the same fraction of F0M at the same stretch ``LM / L0M``; tendon strain, tendon shape,
+    ``pe_c2`` and the fibre twitch are the soleus values.
+    """
+    ref = soleus()
+    lopt = optimal_muscle_length
+    resting = 1.2 * lopt
+    c1 = ref.pe_c1 * (max_isometric_force * resting) / (
+        ref.max_isometric_force * ref.resting_muscle_length
+    )
+    return dataclasses.replace(
+        ref,
+        max_isometric_force=max_isometric_force,
+        min_muscle_length=0.5 * lopt,
+        optimal_muscle_length=lopt,
+        max_muscle_length=1.5 * lopt,
+        resting_muscle_length=resting,
+        tendon_slack_length=tendon_slack_length,
+        pe_c1=c1,
+        name=name,
+    )
+
+
+def gastrocnemius_medialis() -> MuscleParameters:
+    """Medial gastrocnemius: F0M = 1113 N, LM_opt = 0.045 m, LsT = 0.408 m.
+
+    Core values from Delp et al. (1990), "An interactive graphics-based model of the lower
+    extremity to study orthopaedic surgical procedures", IEEE Trans. Biomed. Eng. 37(8), Table I;
+    the other values scaled as for the soleus (see ``_scaled_from_soleus``).
+    """
+    return _scaled_from_soleus("gastrocnemius medialis", 1113.0, 0.045, 0.408)
+
+
+def tibialis_anterior() -> MuscleParameters:
+    """Tibialis anterior: F0M = 905 N, LM_opt = 0.098 m, LsT = 0.223 m.
+
+    Core values from Delp et al. (1990), IEEE Trans. Biomed. Eng. 37(8), Table I; the other
+    values scaled as for the soleus (see ``_scaled_from_soleus``).
+    """
+    return _scaled_from_soleus("tibialis anterior", 905.0, 0.098, 0.223)
+
+
+def soleus_delp1990() -> MuscleParameters:
+    """Soleus with Delp et al. (1990) core values: F0M = 2830 N, LM_opt = 0.030 m, LsT = 0.268 m.
+
+    Same source as :func:`tibialis_anterior`; the shape values scaled as for the thesis soleus.
+    """
+    return _scaled_from_soleus("soleus (Delp 1990)", 2830.0, 0.030, 0.268)
+
+
+#: Preset name -> function returning a fresh parameter set.
+PRESETS = {
+    "soleus": soleus,
+    "gastrocnemius medialis": gastrocnemius_medialis,
+    "tibialis anterior": tibialis_anterior,
+    "soleus (Delp 1990)": soleus_delp1990,
+}
+
+
+def preset(name: str) -> MuscleParameters:
+    """Parameter set by preset name (see :data:`PRESETS`)."""
+    try:
+        return PRESETS[name]()
+    except KeyError:
+        raise ValueError(
+            f"unknown preset {name!r}; choose one of: {', '.join(PRESETS)}"
+        ) from None
+

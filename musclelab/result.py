@@ -1,0 +1,105 @@
+"""Results of a simulation: a frozen dataclass of numpy arrays plus events (api.md)."""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass, field
+
+import numpy as np
+
+#: Output arrays of a :class:`Result`, in column order, with their units.
+COLUMNS = {
+    "t": "s",
+    "muscle_length": "m",
+    "tendon_length": "m",
+    "total_length": "m",
+    "tendon_force": "N",
+    "parallel_force": "N",
+    "contractile_force": "N",
+    "damper_force": "N",
+    "available_force": "N",
+    "contraction_speed": "m/s",
+    "tendon_speed": "m/s",
+    "activation": "1",
+    "virtual_activation": "1",
+}
+
+
+@dataclass(frozen=True)
+class Event:
+    """Something a student cares about happened at ``time`` [s].
+
+    ``name`` is one of ``tendon_taut``, ``tendon_slack``, ``parallel_taut``,
+    ``parallel_slack``, ``speed_limit_reached``, ``speed_limit_left``, ``steady_state``,
+    ``domain_reached``; ``description`` says it in words.
+    """
+
+    name: str
+    time: float
+    description: str
+
+
+@dataclass(frozen=True)
+class Result:
+    """Sampled trajectory of one simulation (SI units; every array has the same length).
+
+    ``ok`` is False when the run had to stop early (``message`` says why in plain words); the
+    arrays then hold the samples up to that point. ``events`` lists what happened and when.
+    """
+
+    t: np.ndarray
+    muscle_length: np.ndarray
+    tendon_length: np.ndarray
+    total_length: np.ndarray
+    tendon_force: np.ndarray
+    parallel_force: np.ndarray
+    contractile_force: np.ndarray
+    damper_force: np.ndarray
+    available_force: np.ndarray
+    contraction_speed: np.ndarray
+    tendon_speed: np.ndarray
+    activation: np.ndarray
+    virtual_activation: np.ndarray
+    ok: bool = True
+    message: str = ""
+    events: tuple[Event, ...] = ()
+    experiment: object = field(default=None, repr=False)
+    parameters: object = field(default=None, repr=False)
+    stats: dict = field(default_factory=dict, repr=False)
+
+    def __post_init__(self):
+        for name in COLUMNS:
+            arr = np.asarray(getattr(self, name), dtype=float)
+            arr.setflags(write=False)
+            object.__setattr__(self, name, arr)
+
+    @property
+    def status(self) -> int:
+        """0 if the run reached the requested duration, 1 if it stopped early."""
+        return 0 if self.ok else 1
+
+    def event_times(self, name: str) -> list[float]:
+        """Times [s] of all events called ``name``."""
+        return [e.time for e in self.events if e.name == name]
+
+    def as_dict(self) -> dict[str, np.ndarray]:
+        """The output arrays by name, in :data:`COLUMNS` order."""
+        return {name: getattr(self, name) for name in COLUMNS}
+
+    def to_csv(self, path) -> None:
+        """Write every output array as a CSV column (header ``name [unit]``)."""
+        header = ",".join(f"{n} [{u}]" for n, u in COLUMNS.items())
+        table = np.column_stack([getattr(self, n) for n in COLUMNS])
+        np.savetxt(path, table, delimiter=",", header=header, comments="", fmt="%.10g")
+
+    def to_anybody(self, path, quantity: str = "activation") -> None:
+        """Write ``t`` and one quantity as AnyBody's two-column text (no header)."""
+        if quantity not in COLUMNS or quantity == "t":
+            raise ValueError(
+                f"quantity must be one of {', '.join(n for n in COLUMNS if n != 't')}; "
+                f"got {quantity!r}"
+            )
+        np.savetxt(path, np.column_stack([self.t, getattr(self, quantity)]), fmt="%.10g")
+
+    def replace(self, **changes) -> Result:
+        return dataclasses.replace(self, **changes)

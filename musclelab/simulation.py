@@ -1,0 +1,213 @@
+"""``simulate``: one experiment, one parameter set, sampled trajectory (api.md)."""
+
+from __future__ import annotations
+
+from numbers import Integral
+
+import numpy as np
+
+from .equilibria import passive_equilibrium
+from .evolution_law import EvolutionLaw
+from .experiments import Generic, Isometric, Isotonic, activation_profile
+from .integrator import integrate
+from .loading import GenericLoading, IsometricLoading, IsotonicLoading
+from .parameters import MuscleParameters
+from .result import Event, Result
+from .validation import ModelDomainError, check_range
+
+#: Integrator tolerances: every muscle length within 2e-6 m of an rtol=1e-11 solve
+#: (tests/test_accuracy.py), with room to spare; tightening them costs speed only.
+RTOL, ATOL = 1e-7, 1e-10
+#: |dLM/dt| below this fraction of vmax counts as "steady state reached".
+STEADY_SPEED_FRACTION = 1e-3
+#: A local minimum of v + vmax below TOUCH_FRACTION vmax on the samples is refined; it counts as
+#: reaching the speed limit if it is within TOUCH_TOLERANCE vmax of it (the dense output's
+#: accuracy is far better than 1e-7 vmax = 0.04 mm/s).
+TOUCH_FRACTION, TOUCH_TOLERANCE = 1e-2, 1e-7
+MAX_DURATION = 1e4  # s; a bound against typos (a day of muscle time is not a teaching case)
+MAX_SAMPLES = 10_000_000
+
+
+def simulate(experiment, parameters: MuscleParameters, duration: float = 1.0,
+             samples: int = 1001, *, model=EvolutionLaw) -> Result:
+    """Simulate ``experiment`` for ``duration`` seconds, sampled at ``samples`` equal steps.
+
+    Returns a :class:`~musclelab.result.Result`. A start in the singular region of the
+    evolution law (``tau + a <= 0``, model.md §5) raises
+    :class:`~musclelab.validation.ModelDomainError`; a run that reaches it mid-way returns
+    ``ok=False``, the samples up to that point and the reason in ``message``.
+    """
+    if not isinstance(parameters, MuscleParameters):
+        raise ValueError(f"parameters must be a MuscleParameters (e.g. ml.soleus()), "
+                         f"got {type(parameters).__name__}")
+    duration = check_range("duration", duration, 0.0, MAX_DURATION, unit="s",
+                           low_inclusive=False)
+    if isinstance(samples, bool) or not isinstance(samples, Integral):
+        raise ValueError(f"samples must be an integer >= 2, got {samples!r}")
+    if not 2 <= samples <= MAX_SAMPLES:
+        raise ValueError(f"samples = {samples} is out of range: allowed 2 <= samples <= "
+                         f"{MAX_SAMPLES}")
+    law = model(parameters)
+    loading, LM0 = setup(experiment, parameters)
+    activation = activation_profile(experiment)
+    check_start(law, loading, LM0)
+
+    traj = integrate(
+        law.rhs(loading, activation), 0.0, LM0, duration, rtol=RTOL, atol=ATOL,
+        kinks=loading.kinks + law.kinks,
+        breakpoints=tuple(activation.breakpoints) + tuple(loading.breakpoints),
+    )
+    t = np.linspace(0.0, duration, samples)
+    if not traj.ok:
+        t = t[t <= traj.t_end]
+    out = law.outputs(t, traj(t), loading, activation)
+    events = _kink_events(traj, loading.kink_names + law.kink_names)
+    events += _speed_events(t, out["contraction_speed"], law, traj, loading, activation)
+    message = _summary(out, events, traj)
+    if not traj.ok:
+        events.append(Event("domain_reached", traj.t_end, message))
+    events.sort(key=lambda e: e.time)
+    return Result(**out, t=t, ok=traj.ok, message=message, events=tuple(events),
+                  experiment=experiment, parameters=parameters,
+                  stats={"steps": int(traj.t0.size), "rhs_evaluations": traj.n_rhs})
+
+
+def setup(experiment, p: MuscleParameters):
+    """The loading of ``experiment`` and its initial muscle length, checked against ``p``."""
+    from .curves import curves_for
+
+    tendon = curves_for(p).tendon
+    if isinstance(experiment, Isometric):
+        return IsometricLoading(experiment.total_length, tendon), experiment.initial_muscle_length
+    if isinstance(experiment, Isotonic):
+        return IsotonicLoading(experiment.load, tendon), experiment.initial_muscle_length
+    if isinstance(experiment, Generic):
+        loading = GenericLoading(experiment.total_length, tendon)
+        L0 = loading.total_length_scalar(0.0)
+        if experiment.initial_muscle_length is None:
+            LM0 = passive_equilibrium(L0, p)
+        else:
+            LM0 = check_range("initial_muscle_length", experiment.initial_muscle_length, 0.0,
+                              L0, unit="m", low_inclusive=False, high_inclusive=False)
+        return loading, LM0
+    raise ValueError(f"experiment must be ml.Isometric, ml.Isotonic or ml.Generic, "
+                     f"got {type(experiment).__name__}")
+
+
+def check_start(law, loading, LM0: float) -> None:
+    """Raise :class:`ModelDomainError` if the start lies in the singular region."""
+    if law.domain_margin(loading, 0.0, LM0) > 0.0:
+        return
+    raise ModelDomainError(domain_message(law, loading, LM0, 0.0, at_start=True))
+
+
+def domain_message(law, loading, LM: float, t: float, at_start: bool) -> str:
+    """Plain-words explanation of the singular region, with the limit and what to change."""
+    p = law.parameters
+    FPE = law.curves.parallel.scalar(LM)
+    FT = loading.tendon_force_scalar(t, LM)
+    limit = law.singular_length(loading, t)
+    where = "The start" if at_start else f"At t = {t:.3f} s the state"
+    text = (
+        f"{where} is in the singular region of the model: at a muscle length of "
+        f"{LM * 1e3:.1f} mm the parallel element pulls with {FPE:.0f} N while the tendon carries "
+        f"only {FT:.0f} N, so the active force tau = FT - FPE is at or below -a = "
+        f"{-p.hill_a:.0f} N and the evolution law gives no physical speed."
+    )
+    if limit is not None:
+        text += f" Keep the muscle length below {limit * 1e3:.1f} mm"
+        text += (" (lower the initial muscle length" if at_start else " (")
+        text += ", or give the tendon more load or a longer total length)."
+    return text
+
+
+_KINK_EVENTS = {
+    ("tendon", 1): ("tendon_taut", "the tendon becomes taut and starts to carry force"),
+    ("tendon", -1): ("tendon_slack", "the tendon goes slack (no force)"),
+    ("parallel", 1): ("parallel_taut", "the muscle passes its resting length: the parallel "
+                                       "element starts to pull"),
+    ("parallel", -1): ("parallel_slack", "the muscle falls below its resting length: the "
+                                         "parallel element goes slack"),
+}
+
+
+def _kink_events(traj, kink_names) -> list:
+    events = []
+    for c in traj.crossings:
+        name, words = _KINK_EVENTS[(kink_names[c.kink], c.sign)]
+        events.append(Event(name, c.time, f"at t = {c.time:.3f} s {words}"))
+    return events
+
+
+def _speed_events(t, v, law, traj, loading, activation) -> list:
+    """Speed limit (v = -vmax) crossings and the start of the steady state, refined in time."""
+    from scipy.optimize import brentq, minimize_scalar
+
+    events = []
+    vmax = law.vmax
+    f = law.rhs(loading, activation)
+
+    def speed_at(tt):
+        return f(tt, traj.scalar(tt))
+
+    margin = v + vmax
+    for i in np.flatnonzero(np.sign(margin[:-1]) * np.sign(margin[1:]) < 0):
+        try:
+            tc = brentq(lambda tt: speed_at(tt) + vmax, t[i], t[i + 1], xtol=1e-12)
+        except ValueError:  # not a clean sign change at the resolution of the dense output
+            tc = t[i]
+        if margin[i + 1] < 0:
+            events.append(_speed_limit_event(tc))
+        else:
+            events.append(Event("speed_limit_left", tc, f"at t = {tc:.3f} s the muscle "
+                                "shortens slower than -vmax again"))
+    # The speed can also just touch -vmax without crossing it: with tendon and parallel
+    # element slack, v = -vmax fL phi reaches -vmax at LM = LM_opt, phi = 1 (model.md §5).
+    inner = np.flatnonzero((margin[1:-1] > 0) & (margin[1:-1] <= margin[:-2])
+                           & (margin[1:-1] <= margin[2:])) + 1
+    for i in inner:
+        if margin[i] > TOUCH_FRACTION * vmax:
+            continue
+        m = minimize_scalar(lambda tt: speed_at(tt) + vmax, bounds=(t[i - 1], t[i + 1]),
+                            method="bounded", options={"xatol": 1e-10})
+        if m.fun <= TOUCH_TOLERANCE * vmax:
+            events.append(_speed_limit_event(float(m.x)))
+    threshold = STEADY_SPEED_FRACTION * vmax
+    fast = np.flatnonzero(np.abs(v) >= threshold)
+    if t.size and (fast.size == 0 or fast[-1] < t.size - 1) and traj.ok:
+        if fast.size == 0:
+            ts = float(t[0])
+        else:
+            i = int(fast[-1])
+            try:
+                ts = brentq(lambda tt: abs(speed_at(tt)) - threshold, t[i], t[i + 1],
+                            xtol=1e-12)
+            except ValueError:
+                ts = float(t[i + 1])
+        events.append(Event("steady_state", ts, f"from t = {ts:.3f} s the muscle speed stays "
+                            f"below {threshold * 1e3:.2g} mm/s: steady state"))
+    return events
+
+
+def _speed_limit_event(tc: float) -> Event:
+    return Event("speed_limit_reached", tc, f"at t = {tc:.3f} s the muscle shortens at the "
+                 "speed limit -vmax: the contractile element cannot provide any force")
+
+
+def _summary(out, events, traj) -> str:
+    """One plain-words sentence about how the run ended."""
+    if not traj.ok:
+        if traj.reason == "max_steps":
+            return ("The simulation needed too many steps and was stopped at "
+                    f"t = {traj.t_end:.3f} s.")
+        return (f"Stopped at t = {traj.t_end:.3f} s: the state reached the singular region of "
+                "the model (tau + a <= 0): the parallel element pulls harder than the tendon "
+                "plus Hill's constant a, and the evolution law gives no physical speed.")
+    LM, FT, v = out["muscle_length"][-1], out["tendon_force"][-1], out["contraction_speed"][-1]
+    steady = any(e.name == "steady_state" for e in events)
+    if steady:
+        return (f"Steady state: muscle length {LM * 1e3:.1f} mm, tendon force {FT:.0f} N.")
+    return (f"Still moving at the end: muscle length {LM * 1e3:.1f} mm, tendon force {FT:.0f} N, "
+            f"speed {v * 1e3:.2f} mm/s.")
+
+

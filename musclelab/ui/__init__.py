@@ -1,0 +1,1 @@
+"""Dashboards (ipywidgets + bqplot). The only part of musclelab that imports widget libraries."""

@@ -1,0 +1,114 @@
+"""Input checks shared by every entry point.
+
+Each check raises :class:`ValueError` whose message names the quantity, the value given and the
+allowed range, so the command line and the dashboard can show it to a user as it is.
+"""
+
+from __future__ import annotations
+
+import math
+from numbers import Real
+
+import numpy as np
+
+
+class ModelDomainError(ValueError):
+    """The state is in the singular region of the evolution law (``tau + a <= 0``, model.md §5)."""
+
+
+def _fmt(value) -> str:
+    if isinstance(value, float):
+        return f"{value:.6g}"
+    return repr(value)
+
+
+def check_real(name: str, value, unit: str = "") -> float:
+    """Return ``value`` as a float; reject booleans, non-numbers and non-finite values."""
+    if isinstance(value, bool) or not isinstance(value, (Real, np.floating, np.integer)):
+        raise ValueError(f"{name} must be a number{_unit(unit)}, got {value!r}")
+    value = float(value)
+    if not math.isfinite(value):
+        raise ValueError(f"{name} must be a finite number{_unit(unit)}, got {_fmt(value)}")
+    return value
+
+
+def check_range(
+    name: str,
+    value,
+    low: float | None = None,
+    high: float | None = None,
+    *,
+    unit: str = "",
+    low_inclusive: bool = True,
+    high_inclusive: bool = True,
+) -> float:
+    """Return ``value`` as a float after checking ``low <= value <= high`` (bounds optional)."""
+    value = check_real(name, value, unit)
+    too_low = low is not None and (value < low if low_inclusive else value <= low)
+    too_high = high is not None and (value > high if high_inclusive else value >= high)
+    if too_low or too_high:
+        raise ValueError(
+            f"{name} = {_fmt(value)}{_sp(unit)} is out of range: allowed "
+            f"{describe_range(low, high, unit, low_inclusive, high_inclusive)}"
+        )
+    return value
+
+
+def check_positive(name: str, value, unit: str = "") -> float:
+    """Return ``value`` as a float after checking it is finite and strictly positive."""
+    return check_range(name, value, 0.0, None, unit=unit, low_inclusive=False)
+
+
+def describe_range(low, high, unit="", low_inclusive=True, high_inclusive=True) -> str:
+    """Plain-words description of an interval, e.g. ``0 < x <= 1 N``."""
+    u = _sp(unit)
+    if low is not None and high is not None:
+        lo = "<=" if low_inclusive else "<"
+        hi = "<=" if high_inclusive else "<"
+        return f"{_fmt(float(low))} {lo} value {hi} {_fmt(float(high))}{u}"
+    if low is not None:
+        return f"value {'>=' if low_inclusive else '>'} {_fmt(float(low))}{u}"
+    if high is not None:
+        return f"value {'<=' if high_inclusive else '<'} {_fmt(float(high))}{u}"
+    return "any finite value"
+
+
+def check_samples(name_t: str, t, name_y: str, y) -> tuple[np.ndarray, np.ndarray]:
+    """Validate samples ``(t, y)``: 1-D, same length >= 2, finite, strictly increasing t."""
+    t = _as_1d_float(name_t, t)
+    y = _as_1d_float(name_y, y)
+    if t.size < 2:
+        raise ValueError(f"{name_t} needs at least 2 samples, got {t.size}")
+    if y.size != t.size:
+        raise ValueError(
+            f"{name_y} has {y.size} samples but {name_t} has {t.size}; they must match"
+        )
+    steps = np.diff(t)
+    if np.any(steps <= 0):
+        i = int(np.argmax(steps <= 0))
+        raise ValueError(
+            f"{name_t} must be strictly increasing (sorted, no repeated times); "
+            f"sample {i + 1} is {_fmt(float(t[i + 1]))} s after {_fmt(float(t[i]))} s"
+        )
+    return t, y
+
+
+def _as_1d_float(name, values) -> np.ndarray:
+    try:
+        arr = np.asarray(values, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a sequence of numbers, got {values!r}") from None
+    if arr.ndim != 1:
+        raise ValueError(f"{name} must be one-dimensional, got shape {arr.shape}")
+    if not np.all(np.isfinite(arr)):
+        i = int(np.argmax(~np.isfinite(arr)))
+        raise ValueError(f"{name} must be finite; sample {i} is {arr[i]}")
+    return arr
+
+
+def _unit(unit: str) -> str:
+    return f" (in {unit})" if unit else ""
+
+
+def _sp(unit: str) -> str:
+    return f" {unit}" if unit else ""
