@@ -13,6 +13,7 @@ integration segment ends.
 
 from __future__ import annotations
 
+import bisect
 import math
 from dataclasses import dataclass
 
@@ -82,11 +83,29 @@ class Trajectory:
         return self.y0[i] + h * x * (q[:, 0] + x * (q[:, 1] + x * (q[:, 2] + x * q[:, 3])))
 
     def scalar(self, t: float) -> float:
-        return float(self(np.asarray([t]))[0])
+        """State at one time, in pure Python (for root finding on the dense output)."""
+        i = min(max(bisect.bisect_right(self._t0_list, t) - 1, 0), len(self._t0_list) - 1)
+        h = float(self.h[i])
+        x = (t - self._t0_list[i]) / h
+        q0, q1, q2, q3 = self._q_list[i]
+        return self._y0_list[i] + h * x * (q0 + x * (q1 + x * (q2 + x * q3)))
+
+    def __post_init__(self):
+        self._t0_list = self.t0.tolist()
+        self._y0_list = self.y0.tolist()
+        self._q_list = self.q.tolist()
+
+
+def _dense_coefficients(k):
+    """``q_j = sum_i k_i P[i][j]``, unrolled (stage 2 has zero weights)."""
+    k1, _, k3, k4, k5, k6, k7 = k
+    P1, P3, P4, P5, P6, P7 = (DENSE_P[i] for i in (0, 2, 3, 4, 5, 6))
+    return [k1 * P1[j] + k3 * P3[j] + k4 * P4[j] + k5 * P5[j] + k6 * P6[j] + k7 * P7[j]
+            for j in range(4)]
 
 
 def _dense(y0, h, k, x):
-    q = [sum(k[i] * DENSE_P[i][j] for i in (0, 2, 3, 4, 5, 6)) for j in range(4)]
+    q = _dense_coefficients(k)
     return y0 + h * x * (q[0] + x * (q[1] + x * (q[2] + x * q[3])))
 
 
@@ -136,10 +155,13 @@ def integrate(f, t_start, y_start, t_stop, *, rtol=1e-7, atol=1e-10, kinks=(),
     for seg_end in seg_ends:
         # Inside a segment, evaluate f at times nudged left of the segment end, so that a step
         # in the input at ``seg_end`` (e.g. activation switched on) acts only after it.
-        t_left = seg_end - 1e-12 * max(1.0, abs(seg_end)) if seg_end != t_stop else seg_end
+        if seg_end == t_stop:
+            fs = f
+        else:
+            t_left = seg_end - 1e-12 * max(1.0, abs(seg_end))
 
-        def fs(tt, yy, _tl=t_left):
-            return f(tt if tt < _tl else _tl, yy)
+            def fs(tt, yy, _tl=t_left):
+                return f(tt if tt < _tl else _tl, yy)
 
         try:
             k1 = fs(t, y)
@@ -209,7 +231,7 @@ def integrate(f, t_start, y_start, t_stop, *, rtol=1e-7, atol=1e-10, kinks=(),
                 crossings.append(Crossing(i, t + h_used, signs[i]))
             else:
                 h_used = h
-            q = [sum(k[i] * DENSE_P[i][j] for i in (0, 2, 3, 4, 5, 6)) for j in range(4)]
+            q = _dense_coefficients(k)
             ts.append(t)
             hs.append(h_used)
             ys.append(y)

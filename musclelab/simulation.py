@@ -17,7 +17,7 @@ from .validation import ModelDomainError, check_range
 
 #: Integrator tolerances: every muscle length within 2e-6 m of an rtol=1e-11 solve
 #: (tests/test_accuracy.py), with room to spare; tightening them costs speed only.
-RTOL, ATOL = 1e-7, 1e-10
+RTOL, ATOL = 3e-7, 1e-10
 #: |dLM/dt| below this fraction of vmax counts as "steady state reached".
 STEADY_SPEED_FRACTION = 1e-3
 #: A local minimum of v + vmax below TOUCH_FRACTION vmax on the samples is refined; it counts as
@@ -177,13 +177,10 @@ def _speed_events(t, v, law, traj, loading, activation) -> list:
     if t.size and (fast.size == 0 or fast[-1] < t.size - 1) and traj.ok:
         if fast.size == 0:
             ts = float(t[0])
-        else:
+        else:  # linear interpolation between the samples is ample for this event
             i = int(fast[-1])
-            try:
-                ts = brentq(lambda tt: abs(speed_at(tt)) - threshold, t[i], t[i + 1],
-                            xtol=1e-12)
-            except ValueError:
-                ts = float(t[i + 1])
+            s0, s1 = abs(v[i]), abs(v[i + 1])
+            ts = float(t[i] + (t[i + 1] - t[i]) * (s0 - threshold) / (s0 - s1))
         events.append(Event("steady_state", ts, f"from t = {ts:.3f} s the muscle speed stays "
                             f"below {threshold * 1e3:.2g} mm/s: steady state"))
     return events
