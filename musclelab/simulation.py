@@ -63,7 +63,7 @@ def simulate(experiment, parameters: MuscleParameters, duration: float = 1.0,
     out = law.outputs(t, traj(t), loading, activation)
     events = _kink_events(traj, loading.kink_names + law.kink_names)
     events += _speed_events(t, out["contraction_speed"], law, traj, loading, activation)
-    message = _summary(out, events, traj)
+    message = _summary(out, events, traj, law, loading)
     if not traj.ok:
         events.append(Event("domain_reached", traj.t_end, message))
     events.sort(key=lambda e: e.time)
@@ -191,12 +191,18 @@ def _speed_limit_event(tc: float) -> Event:
                  "speed limit -vmax: the contractile element cannot provide any force")
 
 
-def _summary(out, events, traj) -> str:
+def _summary(out, events, traj, law, loading) -> str:
     """One plain-words sentence about how the run ended."""
     if not traj.ok:
         if traj.reason == "max_steps":
             return ("The simulation needed too many steps and was stopped at "
                     f"t = {traj.t_end:.3f} s.")
+        t_probe = traj.t_end + 1e-9  # just past the last valid state
+        try:
+            if law.domain_margin(loading, t_probe, traj.y_end) <= 0.0:
+                return "Stopped. " + domain_message(law, loading, traj.y_end, t_probe, False)
+        except (ValueError, OverflowError):
+            pass
         return (f"Stopped at t = {traj.t_end:.3f} s: the state reached the singular region of "
                 "the model (tau + a <= 0): the parallel element pulls harder than the tendon "
                 "plus Hill's constant a, and the evolution law gives no physical speed.")

@@ -1,0 +1,84 @@
+"""Activation and total-length profiles (model.md §6)."""
+
+import math
+
+import numpy as np
+import pytest
+
+import musclelab as ml
+
+
+def test_step_and_ramp():
+    step = ml.step_activation(0.2, level=0.8, initial=0.1)
+    np.testing.assert_array_equal(step(np.array([0.0, 0.199, 0.2, 0.5])), [0.1, 0.1, 0.8, 0.8])
+    ramp = ml.ramp_activation(0.1, 0.3, level=1.0)
+    np.testing.assert_allclose(ramp(np.array([0.0, 0.1, 0.2, 0.3, 1.0])), [0, 0, 0.5, 1, 1])
+    assert ramp.scalar(0.2) == pytest.approx(0.5)
+    assert ramp.breakpoints == (0.1, 0.3) and step.breakpoints == (0.2,)
+    assert ramp.final == 1.0
+
+
+def test_sampled_activation_pchip_no_overshoot_and_clipped():
+    t = [0.0, 0.1, 0.2, 0.3, 0.4]
+    phi = [0.0, 1.0, 1.0, 0.2, 0.2]
+    prof = ml.sampled_activation(t, phi)
+    tt = np.linspace(0, 0.4, 401)
+    y = prof(tt)
+    assert y.min() >= 0.0 and y.max() <= 1.0  # PCHIP: no overshoot past the data
+    assert np.all(y[(tt >= 0.1) & (tt <= 0.2)] == pytest.approx(1.0))
+    over = ml.sampled_activation([0, 1, 2], [-0.5, 0.5, 1.5])  # clipped to [0, 1]
+    np.testing.assert_allclose(over(np.array([0.0, 2.0])), [0.0, 1.0])
+    assert over.scalar(2.0) == 1.0 and over.final == 1.0
+    assert prof.scalar(10.0) == pytest.approx(0.2)  # held after the last sample
+
+
+@pytest.mark.parametrize("t,phi,match", [
+    ([0.0], [1.0], "at least 2 samples"),
+    ([0.0, 0.2, 0.1], [0, 1, 1], "strictly increasing"),
+    ([0.0, 0.1, 0.1], [0, 1, 1], "strictly increasing"),
+    ([0.0, 0.1], [0, 1, 1], "must match"),
+    ([0.0, math.nan], [0, 1], "finite"),
+    ([0.0, 0.1], [0, math.inf], "finite"),
+    ("abc", [0, 1], "sequence of numbers"),
+])
+def test_sampled_activation_rejects_bad_samples(t, phi, match):
+    with pytest.raises(ValueError, match=match):
+        ml.sampled_activation(t, phi)
+
+
+def test_exponential_length_and_derivative():
+    L = ml.exponential_length(0.415, 0.405, rate=8.0)
+    t = np.linspace(0, 1, 11)
+    np.testing.assert_allclose(L(t), 0.01 * np.exp(-8 * t) + 0.405)
+    np.testing.assert_allclose(L.derivative(t), -0.08 * np.exp(-8 * t))
+    assert L.scalar(0.0) == 0.415 and L.final == 0.405
+
+
+def test_sampled_length_and_callable_length():
+    L = ml.sampled_length([0, 0.5, 1.0], [0.41, 0.42, 0.41])
+    assert L.scalar(0.5) == pytest.approx(0.42)
+    assert L(np.array([0.25]))[0] <= 0.42  # PCHIP: no overshoot
+    with pytest.raises(ValueError, match="must be > 0"):
+        ml.sampled_length([0, 1], [0.4, -0.1])
+    with pytest.raises(ValueError, match="callable"):
+        ml.Generic(total_length=0.42)  # a number is not a length profile
+    with pytest.raises(ValueError, match="total length L"):
+        ml.simulate(ml.Generic(lambda t: math.nan, 1.0, initial_muscle_length=0.04), ml.soleus())
+
+
+@pytest.mark.parametrize("bad", [1.5, -0.1, math.nan, "1", None])
+def test_activation_level_validated(bad):
+    with pytest.raises(ValueError, match="activation"):
+        ml.Isometric(0.423, 0.048, activation=bad)
+
+
+@pytest.mark.parametrize("maker,args,match", [
+    (ml.step_activation, (-1.0,), "start time"),
+    (ml.ramp_activation, (0.3, 0.1), "end time"),
+    (ml.ramp_activation, (0.1, 0.3, 2.0), "level"),
+    (ml.exponential_length, (0.415, 0.405, 0.0), "rate"),
+    (ml.exponential_length, (-0.4, 0.405), "initial total length"),
+])
+def test_profile_constructors_validate(maker, args, match):
+    with pytest.raises(ValueError, match=match):
+        maker(*args)
