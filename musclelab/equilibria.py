@@ -52,8 +52,16 @@ def equilibria(experiment, parameters: MuscleParameters, *, time: float | None =
     ``time`` chooses the activation (and, for ``Generic``, the total length) used; the default
     is the long-run value of each profile (the constant itself for a constant activation).
     """
-    from .experiments import Generic, Isometric, Isotonic, activation_profile
+    from .experiments import (
+        Isometric,
+        Isotonic,
+        activation_profile,
+        check_experiment,
+        check_parameters,
+    )
 
+    check_experiment(experiment)
+    check_parameters(parameters)
     c = curves_for(parameters)
     profile = activation_profile(experiment)
     phi = profile.final if time is None else profile.scalar(time)
@@ -66,16 +74,13 @@ def equilibria(experiment, parameters: MuscleParameters, *, time: float | None =
     elif isinstance(experiment, Isotonic):
         load = lambda LM: np.full(np.shape(LM), experiment.load)  # noqa: E731
         hi_limit = np.inf
-    elif isinstance(experiment, Generic):
+    else:  # Generic
         prof = experiment.total_length
         L = prof.final if time is None else prof.scalar(time)
         if L is None:
             raise ValueError("this total-length profile has no long-run value; pass time= (s)")
         load = lambda LM: c.tendon(L - LM)  # noqa: E731
         hi_limit = L
-    else:
-        raise ValueError(f"experiment must be ml.Isometric, ml.Isotonic or ml.Generic, "
-                         f"got {type(experiment).__name__}")
     kinks = [] if hi_limit == np.inf else [hi_limit - parameters.tendon_slack_length]
     return _intersections(load, phi, parameters, hi_limit, kinks)
 

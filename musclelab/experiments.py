@@ -77,6 +77,22 @@ def _check_activation(value):
     as_activation(value)  # raises ValueError for a bad activation
 
 
+def check_experiment(experiment) -> None:
+    """Raise ValueError unless ``experiment`` is one of the three experiments."""
+    if not isinstance(experiment, (Isometric, Isotonic, Generic)):
+        raise ValueError(f"experiment must be ml.Isometric, ml.Isotonic or ml.Generic, "
+                         f"got {type(experiment).__name__}")
+
+
+def check_parameters(parameters) -> None:
+    """Raise ValueError unless ``parameters`` is a MuscleParameters."""
+    from .parameters import MuscleParameters
+
+    if not isinstance(parameters, MuscleParameters):
+        raise ValueError(f"parameters must be a MuscleParameters (e.g. ml.soleus()), "
+                         f"got {type(parameters).__name__}")
+
+
 def activation_profile(experiment) -> Profile:
     """The experiment's activation as a :class:`~musclelab.profiles.Profile`."""
     return as_activation(experiment.activation)

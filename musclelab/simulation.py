@@ -8,7 +8,14 @@ import numpy as np
 
 from .equilibria import passive_equilibrium
 from .evolution_law import EvolutionLaw
-from .experiments import Generic, Isometric, Isotonic, activation_profile
+from .experiments import (
+    Generic,
+    Isometric,
+    Isotonic,
+    activation_profile,
+    check_experiment,
+    check_parameters,
+)
 from .integrator import integrate
 from .loading import GenericLoading, IsometricLoading, IsotonicLoading
 from .parameters import MuscleParameters
@@ -37,9 +44,8 @@ def simulate(experiment, parameters: MuscleParameters, duration: float = 1.0,
     :class:`~musclelab.validation.ModelDomainError`; a run that reaches it mid-way returns
     ``ok=False``, the samples up to that point and the reason in ``message``.
     """
-    if not isinstance(parameters, MuscleParameters):
-        raise ValueError(f"parameters must be a MuscleParameters (e.g. ml.soleus()), "
-                         f"got {type(parameters).__name__}")
+    check_parameters(parameters)
+    check_experiment(experiment)
     duration = check_range("duration", duration, 0.0, MAX_DURATION, unit="s",
                            low_inclusive=False)
     if isinstance(samples, bool) or not isinstance(samples, Integral):
@@ -90,8 +96,7 @@ def setup(experiment, p: MuscleParameters):
             LM0 = check_range("initial_muscle_length", experiment.initial_muscle_length, 0.0,
                               L0, unit="m", low_inclusive=False, high_inclusive=False)
         return loading, LM0
-    raise ValueError(f"experiment must be ml.Isometric, ml.Isotonic or ml.Generic, "
-                     f"got {type(experiment).__name__}")
+    check_experiment(experiment)
 
 
 def check_start(law, loading, LM0: float) -> None:
