@@ -11,11 +11,14 @@ integrator are separate, so other formulations (model.md §9) can sit beside it.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from .curves import curves_for
 from .integrator import StateOutOfDomain
 from .parameters import MuscleParameters
+from .profiles import ConstantActivation
 
 
 class EvolutionLaw:
@@ -45,20 +48,35 @@ class EvolutionLaw:
     def rhs(self, loading, activation):
         """Scalar right-hand side ``f(t, LM)`` for the integrator.
 
-        Raises :class:`~musclelab.integrator.StateOutOfDomain` where ``tau + a <= 0``.
+        The parallel element and the force-length curve are written out inline (the formulas
+        of :class:`~musclelab.curves.ParallelElement` and :class:`~musclelab.curves.ForceLength`;
+        ``tests/test_evolution_law.py`` checks they agree): this is the innermost loop, run
+        six times per step. Raises :class:`~musclelab.integrator.StateOutOfDomain` where
+        ``tau + a <= 0``.
         """
         tendon_force = loading.tendon_force_scalar
-        fpe = self.curves.parallel.scalar
-        fl = self.curves.force_length.scalar
-        phi = activation.scalar
+        pe, fl = self.curves.parallel, self.curves.force_length
+        L0M, inv_L0M, k_pe, c2 = pe.resting_length, 1.0 / pe.resting_length, pe._k, pe.c2
+        mu, inv_two_var = fl.mu, fl._inv_two_var
         a, b, F0M = self.a, self.b, self.F0M
+        exp = math.exp
+        constant = isinstance(activation, ConstantActivation)
+        steady = activation.level * F0M if constant else 0.0
+        phi = activation.scalar
 
         def f(t, LM):
-            tau = tendon_force(t, LM) - fpe(LM)
+            if LM > L0M:
+                lam = LM * inv_L0M
+                s = lam * lam - 1.0
+                tau = tendon_force(t, LM) - k_pe * lam * s * exp(c2 * s * s)
+            else:
+                tau = tendon_force(t, LM)
             den = tau + a
             if not den > 0.0:
                 raise StateOutOfDomain
-            return b * (tau - phi(t) * F0M * fl(LM)) / den
+            d = LM - mu
+            peak = steady if constant else phi(t) * F0M
+            return b * (tau - peak * exp(-d * d * inv_two_var)) / den
 
         return f
 

@@ -41,6 +41,8 @@ DENSE_P = (
     (0.0, 40617522 / 29380423, -110615467 / 29380423, 69997945 / 29380423),
 )
 
+_DENSE_P_ARRAY = np.array(DENSE_P)
+
 SAFETY, MIN_FACTOR, MAX_FACTOR = 0.9, 0.2, 10.0
 MAX_STEPS = 200_000  # a bound so no input can make a run hang
 
@@ -146,7 +148,7 @@ def integrate(f, t_start, y_start, t_stop, *, rtol=1e-7, atol=1e-10, kinks=(),
     inside the domain the integration stops there with ``ok=False``.
     """
     seg_ends = sorted({b for b in breakpoints if t_start < b < t_stop} | {t_stop})
-    ts, hs, ys, qs, crossings = [], [], [], [], []
+    ts, hs, ys, ks, crossings = [], [], [], [], []
     signs = [None] * len(kinks)
     t, y = t_start, y_start
     n_rhs = 0
@@ -231,11 +233,10 @@ def integrate(f, t_start, y_start, t_stop, *, rtol=1e-7, atol=1e-10, kinks=(),
                 crossings.append(Crossing(i, t + h_used, signs[i]))
             else:
                 h_used = h
-            q = _dense_coefficients(k)
             ts.append(t)
             hs.append(h_used)
             ys.append(y)
-            qs.append(q)
+            ks.append(k)
             t = t + h_used if (seg_end - (t + h_used)) > 0 else seg_end
             y = y_new
             k1 = k[6]
@@ -244,9 +245,9 @@ def integrate(f, t_start, y_start, t_stop, *, rtol=1e-7, atol=1e-10, kinks=(),
         if reason:
             break
     if not ts:  # stopped before any step: a single zero-length "step" at the start
-        ts, hs, ys, qs = [t_start], [1.0], [y_start], [[0.0] * 4]
+        ts, hs, ys, ks = [t_start], [1.0], [y_start], [(0.0,) * 7]
     return Trajectory(
-        t0=np.array(ts), h=np.array(hs), y0=np.array(ys), q=np.array(qs),
+        t0=np.array(ts), h=np.array(hs), y0=np.array(ys), q=np.array(ks) @ _DENSE_P_ARRAY,
         t_end=t, y_end=y, ok=not reason, reason=reason, crossings=crossings, n_rhs=n_rhs,
     )
 

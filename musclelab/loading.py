@@ -26,9 +26,9 @@ class IsometricLoading:
         self.kinks = (lambda t, LM: total_length - LM - slack,)
         self.kink_names = ("tendon",)
         self.breakpoints = ()
-
-    def tendon_force_scalar(self, t: float, LM: float) -> float:
-        return self.tendon.scalar(self.L - LM)
+        ft = tendon.scalar
+        # a closure, not a method: the integrator calls it six times a step
+        self.tendon_force_scalar = lambda t, LM: ft(total_length - LM)
 
     def total_length(self, t, LM):
         return np.full(np.shape(LM), self.L)

@@ -24,7 +24,7 @@ from .validation import ModelDomainError, check_range
 
 #: Integrator tolerances: every muscle length within 2e-6 m of an rtol=1e-11 solve
 #: (tests/test_accuracy.py), with room to spare; tightening them costs speed only.
-RTOL, ATOL = 3e-7, 1e-10
+RTOL, ATOL = 1e-6, 1e-10
 #: |dLM/dt| below this fraction of vmax counts as "steady state reached".
 STEADY_SPEED_FRACTION = 1e-3
 #: A local minimum of v + vmax below TOUCH_FRACTION vmax on the samples is refined; it counts as
@@ -146,7 +146,7 @@ def _kink_events(traj, kink_names) -> list:
 
 def _speed_events(t, v, law, traj, loading, activation) -> list:
     """Speed limit (v = -vmax) crossings and the start of the steady state, refined in time."""
-    from scipy.optimize import brentq, minimize_scalar
+    from scipy.optimize import brentq
 
     events = []
     vmax = law.vmax
@@ -173,10 +173,9 @@ def _speed_events(t, v, law, traj, loading, activation) -> list:
     for i in inner:
         if margin[i] > TOUCH_FRACTION * vmax:
             continue
-        m = minimize_scalar(lambda tt: speed_at(tt) + vmax, bounds=(t[i - 1], t[i + 1]),
-                            method="bounded", options={"xatol": 1e-10})
-        if m.fun <= TOUCH_TOLERANCE * vmax:
-            events.append(_speed_limit_event(float(m.x)))
+        t_min, m_min = _golden_minimum(lambda tt: speed_at(tt) + vmax, t[i - 1], t[i + 1])
+        if m_min <= TOUCH_TOLERANCE * vmax:
+            events.append(_speed_limit_event(t_min))
     threshold = STEADY_SPEED_FRACTION * vmax
     fast = np.flatnonzero(np.abs(v) >= threshold)
     if t.size and (fast.size == 0 or fast[-1] < t.size - 1) and traj.ok:
@@ -189,6 +188,25 @@ def _speed_events(t, v, law, traj, loading, activation) -> list:
         events.append(Event("steady_state", ts, f"from t = {ts:.3f} s the muscle speed stays "
                             f"below {threshold * 1e3:.2g} mm/s: steady state"))
     return events
+
+
+def _golden_minimum(fun, lo, hi, xtol=1e-8):
+    """Minimum of a unimodal ``fun`` on ``[lo, hi]`` by golden-section search: (x, fun(x))."""
+    r = 0.6180339887498949
+    a, b = lo, hi
+    c, d = b - r * (b - a), a + r * (b - a)
+    fc, fd = fun(c), fun(d)
+    while b - a > xtol:
+        if fc < fd:
+            b, d, fd = d, c, fc
+            c = b - r * (b - a)
+            fc = fun(c)
+        else:
+            a, c, fc = c, d, fd
+            d = a + r * (b - a)
+            fd = fun(d)
+    x = 0.5 * (a + b)
+    return x, fun(x)
 
 
 def _speed_limit_event(tc: float) -> Event:

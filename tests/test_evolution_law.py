@@ -1,0 +1,42 @@
+"""The evolution law's right-hand side against its definition from the curves (model.md §5)."""
+
+import numpy as np
+import pytest
+
+import musclelab as ml
+from musclelab.curves import curves_for
+from musclelab.evolution_law import EvolutionLaw
+from musclelab.integrator import StateOutOfDomain
+from musclelab.loading import GenericLoading, IsometricLoading, IsotonicLoading
+from musclelab.profiles import ConstantActivation, RampActivation
+
+
+@pytest.mark.parametrize("activation", [ConstantActivation(0.7), RampActivation(0.1, 0.5, 0.9)])
+def test_inline_rhs_equals_the_curves(p, activation):
+    c = curves_for(p)
+    law = EvolutionLaw(p)
+    rng = np.random.default_rng(1)
+    loadings = [IsometricLoading(0.43, c.tendon), IsotonicLoading(1300.0, c.tendon),
+                GenericLoading(ml.exponential_length(0.44, 0.41), c.tendon)]
+    for loading in loadings:
+        f = law.rhs(loading, activation)
+        for t, lm in zip(rng.uniform(0, 1, 200), rng.uniform(0.01, 0.059, 200)):
+            tau = loading.tendon_force_scalar(t, lm) - float(c.parallel(lm))
+            tau0 = activation.scalar(t) * p.max_isometric_force * float(c.force_length(lm))
+            expected = p.hill_b * (tau - tau0) / (tau + p.hill_a)
+            assert f(t, lm) == pytest.approx(expected, rel=1e-12, abs=1e-15)
+
+
+def test_rhs_refuses_the_singular_region(p):
+    law = EvolutionLaw(p)
+    f = law.rhs(IsometricLoading(0.4349, curves_for(p).tendon), ConstantActivation(1.0))
+    with pytest.raises(StateOutOfDomain):
+        f(0.0, 0.0602)
+
+
+def test_speed_saturates_at_minus_vmax(p):
+    """tau = 0 gives v = -vmax fL phi: exactly -vmax at LM_opt, full activation (model.md §5)."""
+    law = EvolutionLaw(p)
+    assert float(law.speed(0.0, p.max_isometric_force)) == pytest.approx(-0.4, rel=1e-15)
+    f = law.rhs(IsotonicLoading(0.0, curves_for(p).tendon), ConstantActivation(1.0))
+    assert f(0.0, 0.04) == pytest.approx(-p.max_contraction_speed, rel=1e-15)
