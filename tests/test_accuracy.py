@@ -4,10 +4,10 @@ import csv
 from collections import defaultdict
 from pathlib import Path
 
+import independent as ind
 import numpy as np
 import pytest
 
-import independent as ind
 import musclelab as ml
 
 #: The issue's accuracy claim: every muscle length within 2e-6 m of an rtol = 1e-11 solve.

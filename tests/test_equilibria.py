@@ -1,9 +1,9 @@
 """Equilibria A, B, C (model.md §7) and the passive equilibrium (§6)."""
 
+import independent as ind
 import numpy as np
 import pytest
 
-import independent as ind
 import musclelab as ml
 
 
