@@ -195,8 +195,8 @@ def integrate(f, t_start, y_start, t_stop, *, rtol=1e-7, atol=1e-10, kinks=(),
                     reason = "domain"
                     break
                 continue
-            if err > 1.0:
-                h *= max(MIN_FACTOR, SAFETY * err**-0.2)
+            if not err <= 1.0:  # also rejects a NaN error estimate
+                h *= MIN_FACTOR if err != err else max(MIN_FACTOR, SAFETY * err**-0.2)
                 if h < 1e-14 * max(1.0, abs(t)):
                     reason = "domain"
                     break
@@ -227,10 +227,12 @@ def integrate(f, t_start, y_start, t_stop, *, rtol=1e-7, atol=1e-10, kinks=(),
                         h = 0.5 * h_k
                         continue
                     h_used = h_k
-                else:
+                    t_cross = t + h_k
+                else:  # crossing at the very start or end of the step: keep the step
                     h_used = h
+                    t_cross = t + x * h
                 signs[i] = -signs[i]
-                crossings.append(Crossing(i, t + h_used, signs[i]))
+                crossings.append(Crossing(i, t_cross, signs[i]))
             else:
                 h_used = h
             ts.append(t)
