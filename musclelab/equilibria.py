@@ -70,9 +70,11 @@ def equilibria(experiment, parameters: MuscleParameters, *, time: float | None =
     if isinstance(experiment, Isometric):
         L = experiment.total_length
         load = lambda LM: c.tendon(L - LM)  # noqa: E731
+        load_scalar = lambda LM: c.tendon.scalar(L - LM)  # noqa: E731
         hi_limit = L
     elif isinstance(experiment, Isotonic):
         load = lambda LM: np.full(np.shape(LM), experiment.load)  # noqa: E731
+        load_scalar = lambda LM: experiment.load  # noqa: E731
         hi_limit = np.inf
     else:  # Generic
         prof = experiment.total_length
@@ -80,12 +82,13 @@ def equilibria(experiment, parameters: MuscleParameters, *, time: float | None =
         if L is None:
             raise ValueError("this total-length profile has no long-run value; pass time= (s)")
         load = lambda LM: c.tendon(L - LM)  # noqa: E731
+        load_scalar = lambda LM: c.tendon.scalar(L - LM)  # noqa: E731
         hi_limit = L
     kinks = [] if hi_limit == np.inf else [hi_limit - parameters.tendon_slack_length]
-    return _intersections(load, phi, parameters, hi_limit, kinks)
+    return _intersections(load, load_scalar, phi, parameters, hi_limit, kinks)
 
 
-def _intersections(load, phi, p, hi_limit, kinks):
+def _intersections(load, load_scalar, phi, p, hi_limit, kinks):
     from scipy.optimize import brentq
 
     c = curves_for(p)
@@ -93,6 +96,9 @@ def _intersections(load, phi, p, hi_limit, kinks):
 
     def g(LM):
         return load(LM) - c.parallel(LM) - phi * F0M * c.force_length(LM)
+
+    def g_scalar(LM):
+        return load_scalar(LM) - c.parallel.scalar(LM) - phi * F0M * c.force_length.scalar(LM)
 
     lo = SCAN_RANGE[0] * p.max_muscle_length
     hi = min(SCAN_RANGE[1] * p.max_muscle_length, hi_limit * (1 - 1e-9))
@@ -104,29 +110,24 @@ def _intersections(load, phi, p, hi_limit, kinks):
     tiny = 1e-9 * F0M  # |g| below this counts as zero (N)
     zero = np.abs(gx) <= tiny
     found = []
-    i = 0
-    n = x.size
-    while i < n:
-        if zero[i]:
-            j = i
-            while j + 1 < n and zero[j + 1]:
-                j += 1
-            left = gx[i - 1] if i > 0 else 0.0
-            right = gx[j + 1] if j + 1 < n else 0.0
-            if j > i and x[j] - x[i] > 1e-6:  # a whole interval of equilibria
-                found.append((x[i], True, (float(x[i]), float(x[j]))))
-            else:
-                found.append((x[i], left >= 0 >= right, None))
-            i = j + 1
-            continue
-        if i + 1 < n and not zero[i + 1] and gx[i] * gx[i + 1] < 0:
-            r = brentq(lambda s: float(g(np.array([s]))[0]), x[i], x[i + 1], xtol=1e-13)
-            found.append((r, gx[i] > 0, None))
-        i += 1
+    # sign changes between two non-zero grid values: refine with brentq
+    for i in np.flatnonzero((gx[:-1] * gx[1:] < 0) & ~zero[:-1] & ~zero[1:]):
+        r = brentq(g_scalar, x[i], x[i + 1], xtol=1e-13)
+        found.append((r, bool(gx[i] > 0), None))
+    # runs of grid zeros: a single zero (on a kink or a grid point) or a whole interval
+    edges = np.diff(np.concatenate([[0], zero.astype(np.int8), [0]]))
+    for i, j in zip(np.flatnonzero(edges == 1), np.flatnonzero(edges == -1) - 1):
+        left = gx[i - 1] if i > 0 else 0.0
+        right = gx[j + 1] if j + 1 < x.size else 0.0
+        if j > i and x[j] - x[i] > 1e-6:
+            found.append((x[i], True, (float(x[i]), float(x[j]))))
+        else:
+            found.append((x[i], bool(left >= 0 >= right), None))
+    found.sort(key=lambda item: item[0])
     result = []
     for k, (LM, stable, interval) in enumerate(found):
         LM = float(LM)
-        force = float(load(np.array([LM]))[0])
+        force = float(load_scalar(LM))
         physical = p.min_muscle_length <= LM <= p.max_muscle_length
         result.append(Equilibrium(LM, force, bool(stable), bool(physical),
                                   LABELS[k] if k < len(LABELS) else f"E{k + 1}", interval))
