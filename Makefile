@@ -5,6 +5,8 @@ PYTHON ?= python3
 VENV   ?= .venv
 PY      = $(VENV)/bin/python
 PORT   ?= 8866
+# One kernel kept pre-heated (the app already executed), so the first page load is quick.
+VOILA_FLAGS ?= --port=$(PORT) --no-browser --preheat_kernel=True --pool_size=1
 
 .PHONY: app test lint bench clean
 
@@ -20,7 +22,7 @@ $(VENV)/.stamp-test: pyproject.toml $(VENV)/.stamp-app
 
 app: $(VENV)/.stamp-app
 	@echo "musclelab: starting the app at http://localhost:$(PORT)  (Ctrl-C stops it)"
-	$(VENV)/bin/voila notebooks/app.ipynb --port=$(PORT) --no-browser --Voila.ip=0.0.0.0
+	$(VENV)/bin/voila notebooks/app.ipynb $(VOILA_FLAGS)
 
 lint: $(VENV)/.stamp-test
 	$(PY) -m ruff check musclelab tests benchmarks
