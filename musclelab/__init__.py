@@ -8,6 +8,7 @@ See ``model.md`` (the model), ``api.md`` (this API) and the README.
 1434
 """
 
+from . import io
 from .equilibria import Equilibrium, equilibria, passive_equilibrium
 from .evolution_law import EvolutionLaw
 from .experiments import Generic, Isometric, Isotonic
@@ -37,7 +38,7 @@ __version__ = "0.1.0"
 
 __all__ = [
     "COLUMNS", "PRESETS", "Equilibrium", "Event", "EvolutionLaw", "Generic", "Isometric",
-    "Isotonic", "ModelDomainError", "MuscleParameters", "Result", "constant_activation",
+    "Isotonic", "ModelDomainError", "io", "MuscleParameters", "Result", "constant_activation",
     "equilibria", "exponential_length", "gastrocnemius_medialis", "parameter_info",
     "passive_equilibrium", "preset", "ramp_activation", "sampled_activation", "sampled_length",
     "simulate", "soleus", "soleus_delp1990", "step_activation", "tibialis_anterior",

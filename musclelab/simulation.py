@@ -9,7 +9,6 @@ import numpy as np
 from .equilibria import passive_equilibrium
 from .evolution_law import EvolutionLaw
 from .experiments import (
-    Generic,
     Isometric,
     Isotonic,
     activation_profile,
@@ -31,6 +30,7 @@ STEADY_SPEED_FRACTION = 1e-3
 #: reaching the speed limit if it is within TOUCH_TOLERANCE vmax of it (the dense output's
 #: accuracy is far better than 1e-7 vmax = 0.04 mm/s).
 TOUCH_FRACTION, TOUCH_TOLERANCE = 1e-2, 1e-7
+MAX_FORCE_FACTOR = 10.0  # loads and tendon forces up to 10 F0M (see limits)
 MAX_DURATION = 1e4  # s; a bound against typos (a day of muscle time is not a teaching case)
 MAX_SAMPLES = 10_000_000
 
@@ -78,25 +78,56 @@ def simulate(experiment, parameters: MuscleParameters, duration: float = 1.0,
                   stats={"steps": int(traj.t0.size), "rhs_evaluations": traj.n_rhs})
 
 
+def limits(p: MuscleParameters) -> dict:
+    """Largest inputs the model is meant for, for parameter set ``p`` (SI units).
+
+    ``load``: 10 F0M. ``total_length``: 2 LM_max plus the tendon length at 10 F0M.
+    ``initial_muscle_length``: 2 LM_max. Beyond them the curves are far outside the range they
+    were fitted for (and forces grow like exp(exp(.)) towards overflow).
+    """
+    from .curves import curves_for
+
+    max_force = MAX_FORCE_FACTOR * p.max_isometric_force
+    return {
+        "load": max_force,
+        "total_length": 2.0 * p.max_muscle_length + float(curves_for(p).tendon.length(max_force)),
+        "initial_muscle_length": 2.0 * p.max_muscle_length,
+    }
+
+
 def setup(experiment, p: MuscleParameters):
     """The loading of ``experiment`` and its initial muscle length, checked against ``p``."""
     from .curves import curves_for
 
-    tendon = curves_for(p).tendon
-    if isinstance(experiment, Isometric):
-        return IsometricLoading(experiment.total_length, tendon), experiment.initial_muscle_length
-    if isinstance(experiment, Isotonic):
-        return IsotonicLoading(experiment.load, tendon), experiment.initial_muscle_length
-    if isinstance(experiment, Generic):
-        loading = GenericLoading(experiment.total_length, tendon)
-        L0 = loading.total_length_scalar(0.0)
-        if experiment.initial_muscle_length is None:
-            LM0 = passive_equilibrium(L0, p)
-        else:
-            LM0 = check_range("initial_muscle_length", experiment.initial_muscle_length, 0.0,
-                              L0, unit="m", low_inclusive=False, high_inclusive=False)
-        return loading, LM0
     check_experiment(experiment)
+    tendon = curves_for(p).tendon
+    top = limits(p)
+
+    def upper(name, value, unit):
+        try:
+            return check_range(name, value, None, top[name], unit=unit)
+        except ValueError as err:
+            raise ValueError(f"{err} for {p.name} (see musclelab.simulation.limits)") from None
+
+    if isinstance(experiment, Isometric):
+        upper("total_length", experiment.total_length, "m")
+        LM0 = upper("initial_muscle_length", experiment.initial_muscle_length, "m")
+        return IsometricLoading(experiment.total_length, tendon), LM0
+    if isinstance(experiment, Isotonic):
+        upper("load", experiment.load, "N")
+        LM0 = upper("initial_muscle_length", experiment.initial_muscle_length, "m")
+        return IsotonicLoading(experiment.load, tendon), LM0
+    loading = GenericLoading(experiment.total_length, tendon)
+    L0 = upper("total_length", loading.total_length_scalar(0.0), "m")
+    if experiment.total_length.final is not None:
+        upper("total_length", experiment.total_length.final, "m")
+    if experiment.initial_muscle_length is None:
+        LM0 = passive_equilibrium(L0, p)
+    else:
+        LM0 = check_range("initial_muscle_length", experiment.initial_muscle_length, 0.0,
+                          min(L0, top["initial_muscle_length"]), unit="m",
+                          low_inclusive=False, high_inclusive=L0 > top["initial_muscle_length"])
+    return loading, LM0
 
 
 def check_start(law, loading, LM0: float) -> None:
@@ -115,8 +146,8 @@ def domain_message(law, loading, LM: float, t: float, at_start: bool) -> str:
     where = "The start" if at_start else f"At t = {t:.3f} s the state"
     text = (
         f"{where} is in the singular region of the model: at a muscle length of "
-        f"{LM * 1e3:.1f} mm the parallel element pulls with {FPE:.0f} N while the tendon carries "
-        f"only {FT:.0f} N, so the active force tau = FT - FPE is at or below -a = "
+        f"{LM * 1e3:.1f} mm the parallel element pulls with {FPE:.4g} N while the tendon "
+        f"carries only {FT:.4g} N, so the active force tau = FT - FPE is at or below -a = "
         f"{-p.hill_a:.0f} N and the evolution law gives no physical speed."
     )
     if limit is not None:

@@ -1,0 +1,202 @@
+"""musclelab.io: two-column text files (AnyBody's exchange format)."""
+
+import re
+
+import numpy as np
+import pytest
+
+import musclelab as ml
+from musclelab import io as mlio
+
+
+def write(tmp_path, text, name="data.txt", mode="w"):
+    path = tmp_path / name
+    if mode == "wb":
+        path.write_bytes(text)
+    else:
+        path.write_text(text)
+    return path
+
+
+# --- good files ---------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    "text",
+    [
+        "0 0.1\n0.5 0.2\n1 0.3\n",  # spaces
+        "0\t0.1\n0.5\t0.2\n1\t0.3\n",  # tabs
+        "  0   0.1  \n0.5 0.2\n   1 0.3",  # ragged whitespace, no final newline
+        "0,0.1\n0.5,0.2\n1,0.3\n",  # comma
+        "0, 0.1\n0.5 , 0.2\n1 ,0.3,\n",  # comma with spaces, one trailing comma
+        "0;0.1\n0.5;0.2\n1;0.3\n",  # semicolon
+        "t [s], activation\n0, 0.1\n0.5, 0.2\n1, 0.3\n",  # header row
+        "time value\nTime Activity\n0 0.1\n0.5 0.2\n1 0.3\n",  # two header rows
+        "# exported from AnyBody\n# t phi\n0 0.1\n\n0.5 0.2  # halfway\n\n1 0.3\n",  # comments
+        "0 0.1\r\n0.5 0.2\r\n1 0.3\r\n",  # Windows line ends
+        "\ufefft,phi\n0,0.1\n0.5,0.2\n1,0.3\n",  # UTF-8 byte order mark
+        "0.0e0 1e-1\n5E-1 2.0e-1\n+1 .3\n",  # number spellings
+    ],
+)
+def test_read_two_column_good(tmp_path, text):
+    t, y = mlio.read_two_column(write(tmp_path, text))
+    np.testing.assert_allclose(t, [0.0, 0.5, 1.0])
+    np.testing.assert_allclose(y, [0.1, 0.2, 0.3])
+    assert t.dtype == float and y.dtype == float
+
+
+def test_read_two_column_accepts_str_path_and_latin1_header(tmp_path):
+    path = write(tmp_path, "angle [\xb0], value\n0 1\n1 2\n".encode("latin-1"), mode="wb")
+    t, y = mlio.read_two_column(str(path))
+    assert list(t) == [0.0, 1.0] and list(y) == [1.0, 2.0]
+
+
+def test_negative_values_and_times_are_numbers(tmp_path):
+    t, y = mlio.read_two_column(write(tmp_path, "-0.1 -5\n0 -2.5\n"))
+    assert list(t) == [-0.1, 0.0] and list(y) == [-5.0, -2.5]
+
+
+# --- bad files: every error names the file and the line ----------------------------------
+
+
+@pytest.mark.parametrize(
+    "text, line, words",
+    [
+        ("0 0.1\n0.5 0.2 0.7\n1 0.3\n", 2, "expected 2 columns"),
+        ("0 0.1\n0.5\n1 0.3\n", 2, "found 1"),
+        ("0,0.1\n0.5,,0.2\n", 2, "found 3"),
+        ("# c\n0 0.1\n0.5 abc\n", 3, "'abc' is not a number"),
+        ("0 0.1\n0.5 1_0\n", 2, "'1_0' is not a number"),
+        ("0 0.1\n,0.2\n", 2, "an empty field is not a number"),
+        ("0 0.1\n0.5 nan\n1 0.3\n", 2, "finite"),
+        ("0 0.1\ninf 0.2\n", 2, "finite"),
+        ("0 0.1\n0.5 0.2\nEND\n", 3, "header lines must come before the data"),
+        ("0 0.1\n0.5 0.2\n0.3 0.4\n", 3, "strictly increasing"),
+        ("0 0.1\n0.5 0.2\n0.5 0.4\n", 3, "strictly increasing"),
+        ("t phi\n\n0.5 0.2\n", 3, "at least 2 data rows"),
+    ],
+)
+def test_read_two_column_bad(tmp_path, text, line, words):
+    path = write(tmp_path, text, name="bad_input.txt")
+    with pytest.raises(ValueError) as info:
+        mlio.read_two_column(path)
+    message = str(info.value)
+    assert message.startswith(str(path))
+    assert re.search(rf"\bline {line}\b", message), message
+    assert words in message
+    assert "\n" not in message
+
+
+def test_unsorted_names_both_lines(tmp_path):
+    path = write(tmp_path, "# header\n0 0\n\n0.5 1\n0.3 1\n")
+    with pytest.raises(ValueError, match=r"line 5: time 0.3 s does not come after 0.5 s on line 4"):
+        mlio.read_two_column(path)
+
+
+def test_empty_and_header_only_files(tmp_path):
+    for text in ["", "\n\n", "# only a comment\n", "time, value\n"]:
+        path = write(tmp_path, text)
+        with pytest.raises(ValueError, match=r"needs at least 2 data rows .*found 0 \(none in"):
+            mlio.read_two_column(path)
+
+
+def test_binary_file(tmp_path):
+    path = write(tmp_path, b"\x00\x01\x02binary", name="x.bin", mode="wb")
+    with pytest.raises(ValueError, match=r"x\.bin: not a text file"):
+        mlio.read_two_column(path)
+
+
+def test_missing_file(tmp_path):
+    with pytest.raises(FileNotFoundError):
+        mlio.read_two_column(tmp_path / "nope.txt")
+
+
+def test_column_names_in_messages(tmp_path):
+    path = write(tmp_path, "0 0.1\n1 x\n")
+    with pytest.raises(ValueError, match=r"column 2: 'x' is not a number \(activation\)"):
+        mlio.read_activation(path)
+
+
+# --- profiles -----------------------------------------------------------------------------
+
+
+def test_read_activation_is_the_sampled_profile(tmp_path):
+    t = np.array([0.0, 0.1, 0.2, 0.4, 1.0])
+    phi = np.array([0.0, 0.0, 0.8, 1.0, 1.0])
+    path = write(tmp_path, "".join(f"{a} {b}\n" for a, b in zip(t, phi, strict=True)))
+    prof = mlio.read_activation(path)
+    ref = ml.sampled_activation(t, phi)
+    tt = np.linspace(-0.5, 1.5, 401)
+    np.testing.assert_allclose(prof(tt), ref(tt))
+    assert prof.final == 1.0
+    assert prof.scalar(0.3) == pytest.approx(float(ref(np.array([0.3]))[0]))
+    np.testing.assert_allclose(prof(t), phi)  # interpolates the samples
+
+
+def test_read_activation_pchip_does_not_overshoot(tmp_path):
+    # a sharp rise: a cubic spline would overshoot above 1 and below 0, PCHIP does not
+    path = write(tmp_path, "0 0\n0.1 0\n0.15 1\n0.3 1\n0.5 1\n")
+    prof = mlio.read_activation(path)
+    y = prof(np.linspace(0.0, 0.5, 2001))
+    assert y.min() >= 0.0 and y.max() <= 1.0
+    assert np.all(np.diff(y) >= -1e-15)  # monotone data, monotone interpolant
+
+
+def test_read_activation_clips_to_unit_interval(tmp_path):
+    # AnyBody's muscle activity exceeds 1 when the muscle is too weak; the model clips
+    path = write(tmp_path, "t,activity\n0,-0.2\n0.5,0.5\n1,1.3\n")
+    prof = mlio.read_activation(path)
+    assert prof.scalar(0.0) == 0.0
+    assert prof.scalar(1.0) == 1.0
+    assert prof.scalar(2.0) == 1.0  # held after the last sample
+    assert prof.final == 1.0
+    y = prof(np.linspace(-1.0, 2.0, 301))
+    assert y.min() == 0.0 and y.max() == 1.0
+
+
+def test_read_activation_drives_a_simulation(tmp_path):
+    path = write(tmp_path, "0 1\n1 1\n")
+    res = ml.simulate(ml.Isometric(0.423, 0.048, activation=mlio.read_activation(path)),
+                      ml.soleus())
+    assert round(float(res.tendon_force[-1])) == 1434
+
+
+def test_read_length(tmp_path):
+    path = write(tmp_path, "# t [s], L [m]\n0 0.415\n0.5 0.405\n1 0.405\n")
+    prof = mlio.read_length(path)
+    assert prof.scalar(0.0) == pytest.approx(0.415)
+    assert prof.scalar(5.0) == pytest.approx(0.405)
+    assert prof.final == pytest.approx(0.405)
+    v = prof.derivative(np.array([0.25]))[0]
+    assert v < 0.0
+
+
+def test_read_length_rejects_non_positive_lengths(tmp_path):
+    path = write(tmp_path, "0 0.415\n0.5 0\n", name="len.txt")
+    with pytest.raises(ValueError, match=r"len\.txt, line 2: total length 0 m must be > 0 m"):
+        mlio.read_length(path)
+
+
+# --- writing ------------------------------------------------------------------------------
+
+
+def test_write_anybody_round_trip(tmp_path):
+    res = ml.simulate(ml.Isometric(0.423, 0.048), ml.soleus(), duration=0.5, samples=51)
+    path = tmp_path / "force.txt"
+    mlio.write_anybody(res, path, "tendon_force")
+    t, F = mlio.read_two_column(path)
+    np.testing.assert_allclose(t, res.t)
+    np.testing.assert_allclose(F, res.tendon_force, rtol=1e-9)
+    with pytest.raises(ValueError, match="quantity must be one of"):
+        mlio.write_anybody(res, path, "nonsense")
+
+
+def test_write_csv(tmp_path):
+    res = ml.simulate(ml.Isotonic(1300.0, 0.025), ml.soleus(), duration=0.2, samples=21)
+    path = tmp_path / "r.csv"
+    mlio.write_csv(res, path)
+    lines = path.read_text().splitlines()
+    assert lines[0].split(",")[:2] == ["t [s]", "muscle_length [m]"]
+    assert len(lines) == 22
+    table = np.loadtxt(path, delimiter=",", skiprows=1)
+    np.testing.assert_allclose(table[:, 1], res.muscle_length, rtol=1e-9)
