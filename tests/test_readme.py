@@ -1,17 +1,19 @@
 """The README's Python example runs and prints what its comments say."""
 
 import re
+import subprocess
+import sys
 from pathlib import Path
 
 README = Path(__file__).resolve().parents[1] / "README.md"
 
 
-def test_readme_python_example(tmp_path, monkeypatch, capsys):
-    text = README.read_text()
-    (block,) = re.findall(r"```python\n(.*?)```", text, flags=re.S)
-    monkeypatch.chdir(tmp_path)
-    exec(compile(block, "README.md", "exec"), {})  # our own README, not user input
-    out = capsys.readouterr().out
+def test_readme_python_example(tmp_path):
+    (block,) = re.findall(r"```python\n(.*?)```", README.read_text(), flags=re.S)
+    script = tmp_path / "example.py"
+    script.write_text(block)
+    out = subprocess.run([sys.executable, str(script)], cwd=tmp_path, capture_output=True,
+                         text=True, check=True).stdout
     assert "Steady state: muscle length 32.3 mm, tendon force 1434 N." in out
     assert "A 31.8 mm stable True" in out and "B 48.2 mm unstable True" in out
     assert "C 63.0 mm stable False" in out
