@@ -36,6 +36,15 @@ from .validation import ModelDomainError
 
 __version__ = "0.1.0"
 
+
+def __getattr__(name):
+    # ``ml.ui`` on first use: the solver never imports the widget stack unless asked to.
+    if name == "ui":
+        import importlib
+
+        return importlib.import_module(".ui", __name__)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
 __all__ = [
     "COLUMNS", "PRESETS", "Equilibrium", "Event", "EvolutionLaw", "Generic", "Isometric",
     "Isotonic", "ModelDomainError", "io", "MuscleParameters", "Result", "constant_activation",

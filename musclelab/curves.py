@@ -18,6 +18,9 @@ from .parameters import MuscleParameters
 
 #: Value of the force-length curve at LM_min and LM_max that the Gaussian is fitted to.
 FL_EDGE_VALUE = 0.01
+#: Exponents are capped here so that a force never overflows to inf (e^700 ~ 1e304: any force
+#: this large is already far outside every input limit; it only keeps root finders finite).
+MAX_EXPONENT = 700.0
 
 
 class ForceLength:
@@ -88,20 +91,20 @@ class ParallelElement:
     def __call__(self, length):
         lam = np.asarray(length, dtype=float) / self.resting_length
         s = np.maximum(lam * lam - 1.0, 0.0)
-        return self._k * lam * s * np.exp(self.c2 * s * s)
+        return self._k * lam * s * np.exp(np.minimum(self.c2 * s * s, MAX_EXPONENT))
 
     def scalar(self, length: float) -> float:
         if length <= self.resting_length:
             return 0.0
         lam = length / self.resting_length
         s = lam * lam - 1.0
-        return self._k * lam * s * math.exp(self.c2 * s * s)
+        return self._k * lam * s * math.exp(min(self.c2 * s * s, MAX_EXPONENT))
 
     def energy(self, length):
         """Strain energy ``PsiPE`` in J (zero below L0M)."""
         lam = np.asarray(length, dtype=float) / self.resting_length
         s = np.maximum(lam * lam - 1.0, 0.0)
-        return self.c1 / (2.0 * self.c2) * np.expm1(self.c2 * s * s)
+        return self.c1 / (2.0 * self.c2) * np.expm1(np.minimum(self.c2 * s * s, MAX_EXPONENT))
 
 
 class Tendon:
@@ -123,20 +126,19 @@ class Tendon:
 
     def __call__(self, length):
         stretch = np.maximum(np.asarray(length, dtype=float) - self.slack_length, 0.0)
-        return self._scale * np.expm1(self._rate * stretch)
+        return self._scale * np.expm1(np.minimum(self._rate * stretch, MAX_EXPONENT))
 
     def scalar(self, length: float) -> float:
         stretch = length - self.slack_length
         if stretch <= 0.0:
             return 0.0
-        return self._scale * math.expm1(self._rate * stretch)
+        return self._scale * math.expm1(min(self._rate * stretch, MAX_EXPONENT))
 
     def stiffness(self, length):
         """``dFT/dLT`` in N/m (zero where slack)."""
         stretch = np.asarray(length, dtype=float) - self.slack_length
-        return np.where(
-            stretch > 0, self._scale * self._rate * np.exp(self._rate * np.maximum(stretch, 0)), 0.0
-        )
+        x = np.minimum(self._rate * np.maximum(stretch, 0.0), MAX_EXPONENT)
+        return np.where(stretch > 0, self._scale * self._rate * np.exp(x), 0.0)
 
     def length(self, force):
         """Inverse for ``F >= 0``: ``LT = LsT + (L0T - LsT)/J ln(F (e^J - 1)/F0M + 1)``."""
@@ -146,7 +148,8 @@ class Tendon:
     def energy(self, length):
         """Strain energy ``PsiT = integral of FT from LsT`` in J."""
         stretch = np.maximum(np.asarray(length, dtype=float) - self.slack_length, 0.0)
-        return self._scale * (np.expm1(self._rate * stretch) / self._rate - stretch)
+        x = np.minimum(self._rate * stretch, MAX_EXPONENT)
+        return self._scale * (np.expm1(x) / self._rate - stretch)
 
 
 class Curves:

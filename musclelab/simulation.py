@@ -152,8 +152,11 @@ def domain_message(law, loading, LM: float, t: float, at_start: bool) -> str:
     )
     if limit is not None:
         text += f" Keep the muscle length below {limit * 1e3:.1f} mm"
-        text += (" (lower the initial muscle length" if at_start else " (")
-        text += ", or give the tendon more load or a longer total length)."
+        if at_start:
+            text += (" (lower the initial muscle length, or give the tendon more load or a "
+                     "longer total length).")
+        else:
+            text += " (give the tendon more load or a longer total length)."
     return text
 
 

@@ -1,1 +1,38 @@
-"""Dashboards (ipywidgets + bqplot). The only part of musclelab that imports widget libraries."""
+"""Dashboards (ipywidgets + bqplot). The only part of musclelab that imports widget libraries.
+
+``musclelab.ui.App()`` is the whole teaching app, one tab per experiment; the labs can also be
+shown one at a time (``IsometricLab()``, ``IsotonicLab()``, ``GenericLab()``). Importing this
+package is cheap: the widget libraries are imported on first use of one of these names.
+
+Modules: ``controls`` (sliders, activation, parameters, scrubber), ``snapshot`` (everything a
+figure shows, computed by the core, before anything is drawn), ``status`` (the words of the
+status line), ``figures`` (the three bqplot figures), ``export`` (CSV, PNG, SVG), ``labs`` (one
+widget class per experiment) and ``app`` (the tabs).
+"""
+
+from __future__ import annotations
+
+import importlib
+
+_LAZY = {
+    "App": "app",
+    "Lab": "labs",
+    "IsometricLab": "labs",
+    "IsotonicLab": "labs",
+    "GenericLab": "labs",
+}
+
+__all__ = list(_LAZY)
+
+
+def __getattr__(name):
+    if name in _LAZY:
+        module = importlib.import_module(f"{__name__}.{_LAZY[name]}")
+        value = getattr(module, name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted(set(globals()) | set(__all__))

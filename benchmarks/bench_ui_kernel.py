@@ -1,0 +1,89 @@
+"""Kernel-side time of one lab update (solve + equilibria + mark updates), per lab.
+
+Drags the main slider of each lab across its range, as a student would, and prints the median
+and 90th percentile of ``lab.last_update_seconds`` (the target is under 10 ms), plus the time
+of one scrubber step. Widget messages are JSON-encoded as a kernel would send them (their
+binary buffers counted), so the serialisation cost is included; no front end is needed.
+
+    .venv/bin/python benchmarks/bench_ui_kernel.py [--steps 200]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import statistics
+import time
+
+import comm
+import numpy as np
+
+BUDGET_MS = 10.0
+
+
+class EncodingComm(comm.DummyComm):
+    """A comm that encodes every message like a kernel would, then drops it."""
+
+    sent_bytes = 0
+    messages = 0
+
+    def publish_msg(self, msg_type, data=None, metadata=None, buffers=None, **keys):
+        payload = json.dumps(data, default=str)
+        EncodingComm.messages += 1
+        EncodingComm.sent_bytes += len(payload) + sum(memoryview(b).nbytes for b in buffers or ())
+
+
+def _drag_values(s, steps):
+    """A back-and-forth drag over the middle 80 % of a slider's range."""
+    lo, hi = s.min + 0.1 * (s.max - s.min), s.max - 0.1 * (s.max - s.min)
+    ramp = np.linspace(lo, hi, steps // 2)
+    return np.round(np.concatenate([ramp, ramp[::-1]]) / s.step) * s.step
+
+
+def bench_lab(lab, control, steps):
+    lab.update_times.clear()
+    EncodingComm.messages = EncodingComm.sent_bytes = 0
+    for value in _drag_values(control, steps):
+        control.value = float(value)
+    times = np.array(lab.update_times) * 1e3
+    n_updates = len(times)
+    per_update_kb = EncodingComm.sent_bytes / max(n_updates, 1) / 1024
+    scrub = []
+    n = len(lab.snapshot.t)
+    for i in np.linspace(0, n - 1, 100).astype(int):
+        t0 = time.perf_counter()
+        lab.time_index.value = int(i)
+        scrub.append((time.perf_counter() - t0) * 1e3)
+    return times, per_update_kb, scrub
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--steps", type=int, default=200, help="slider positions per lab")
+    args = parser.parse_args()
+    comm.create_comm = EncodingComm
+
+    t0 = time.perf_counter()
+    import musclelab.ui as mui
+
+    app = mui.App()
+    print(f"App() built and first-drawn in {(time.perf_counter() - t0) * 1e3:.0f} ms "
+          f"(imports, three labs, three first runs)")
+    print(f"{'lab':10s} {'control':16s} {'updates':>7s} {'median ms':>10s} {'p90 ms':>8s} "
+          f"{'max ms':>8s} {'kB/update':>10s} {'scrub ms':>9s}")
+    worst = 0.0
+    for lab, control in ((app.isometric, app.isometric.total_length),
+                         (app.isotonic, app.isotonic.load),
+                         (app.generic, app.generic.total_length)):
+        times, kb, scrub = bench_lab(lab, control, args.steps)
+        median = statistics.median(times)
+        worst = max(worst, median)
+        print(f"{lab.kind:10s} {control._dom_classes[0]:16s} {len(times):7d} "
+              f"{median:10.2f} {np.percentile(times, 90):8.2f} {times.max():8.2f} {kb:10.1f} "
+              f"{statistics.median(scrub):9.2f}")
+    verdict = "within" if worst < BUDGET_MS else "OVER"
+    print(f"worst median {worst:.2f} ms: {verdict} the {BUDGET_MS:.0f} ms budget")
+
+
+if __name__ == "__main__":
+    main()

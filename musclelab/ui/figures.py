@@ -1,0 +1,376 @@
+"""The three bqplot figures of a lab, each built once and updated in place.
+
+* :class:`ForceLengthFigure` (``ml-fig-force-length``): passive, active and zero-speed muscle
+  curves, the load line, the equilibria A, B, C, the landmarks LM_min, LM_opt, L0M, LM_max, the
+  trajectory and the moving state point.
+* :class:`TimeFigure` (``ml-fig-time``): forces (left axis) and lengths (right axis) against
+  time, with the events marked.
+* :class:`SpeedFigure` (``ml-fig-speed``): contraction and tendon speed, the -vmax line and
+  where the contractile force is zero.
+
+Every figure has ``draw(snapshot)`` (a new run) and ``show_state(snapshot, index)`` (the
+scrubber). Arrays reach a mark only through :func:`set_xy`, which drops non-finite points.
+"""
+
+from __future__ import annotations
+
+import bqplot as bq
+import ipywidgets as widgets
+import numpy as np
+
+BLUE, ORANGE, GREEN, RED = "#1f77b4", "#ff7f0e", "#2ca02c", "#d62728"
+BLACK, GREY, LIGHT_GREY, DARK = "#111111", "#9e9e9e", "#c8c8c8", "#333333"
+EVENT_COLOURS = {"tendon_taut": RED, "tendon_slack": "#8c564b",
+                 "speed_limit_reached": "#9467bd", "domain_reached": BLACK}
+MARGIN = {"top": 40, "bottom": 56, "left": 64, "right": 24}
+#: Fraction of the data's span left empty above it in the time and speed plots (their legend).
+LEGEND_ROOM = 0.55
+
+
+def set_xy(mark, x, y, **extra) -> None:
+    """Give ``mark`` new data in one message; points with a non-finite coordinate are dropped."""
+    x = np.asarray(x, dtype=float)
+    y = np.asarray(y, dtype=float)
+    if x.shape == y.shape and x.ndim in (1, 2):
+        keep = np.isfinite(x) & np.isfinite(y)
+        if keep.ndim == 2:  # several lines, one per row: drop a row with any bad point
+            keep = keep.all(axis=1)
+        if not keep.all():
+            x, y = x[keep], y[keep]
+            if "text" in extra:  # one text per point (Label marks)
+                extra["text"] = np.asarray(extra["text"])[keep]
+    with mark.hold_sync():
+        mark.x = x
+        mark.y = y
+        for name, value in extra.items():
+            setattr(mark, name, value)
+
+
+def set_scale(scale, lo: float, hi: float) -> None:
+    """Set a scale's domain (finite, non-empty)."""
+    lo, hi = float(lo), float(hi)
+    if not (np.isfinite(lo) and np.isfinite(hi)):
+        return
+    if hi - lo <= 1e-12 * max(1.0, abs(lo)):
+        pad = max(abs(lo) * 0.05, 1e-3)
+        lo, hi = lo - pad, hi + pad
+    with scale.hold_sync():
+        scale.min = lo
+        scale.max = hi
+
+
+def padded(*arrays, pad: float = 0.05, include=()) -> tuple[float, float]:
+    """Range covering the finite values of ``arrays`` and ``include``, padded on both sides."""
+    parts = [np.asarray(a, dtype=float).ravel() for a in arrays] + [np.asarray(include, float)]
+    values = np.concatenate(parts) if parts else np.zeros(1)
+    values = values[np.isfinite(values)]
+    if values.size == 0:
+        return 0.0, 1.0
+    lo, hi = float(values.min()), float(values.max())
+    span = hi - lo if hi > lo else max(abs(hi), 1.0)
+    return lo - pad * span, hi + pad * span
+
+
+def _vertical_lines(xs):
+    xs = np.asarray(xs, dtype=float)
+    return np.column_stack([xs, xs]), np.tile([0.0, 1.0], (xs.size, 1))
+
+
+class ForceLengthFigure(bq.Figure):
+    """Force–length plane (muscle length in mm, force in N)."""
+
+    def __init__(self, height: str = "430px"):
+        sx, sy = bq.LinearScale(), bq.LinearScale()
+        s01 = bq.LinearScale(min=0.0, max=1.0, allow_padding=False)
+        xy, x01 = {"x": sx, "y": sy}, {"x": sx, "y": s01}
+        self.scale_length, self.scale_force = sx, sy
+        self.landmark_lines = bq.Lines(x=[[0, 0]], y=[[0, 1]], scales=x01, colors=[LIGHT_GREY],
+                                       stroke_width=1, line_style="dashed", enable_hover=False)
+        self.landmark_labels = bq.Label(x=[0.0], y=[1.0], text=["LM_opt"], scales=x01,
+                                        colors=["#555555"], default_size=11, align="middle",
+                                        font_weight="normal", enable_hover=False,
+                                        y_offset=-12, apply_clip=False)
+        self.passive = bq.Lines(x=[0, 1], y=[0, 0], scales=xy, colors=[BLUE], stroke_width=1.5,
+                                labels=["passive FPE(LM)"], display_legend=True)
+        self.active = bq.Lines(x=[0, 1], y=[0, 0], scales=xy, colors=[ORANGE],
+                               stroke_width=1.5, labels=["active φ·F0M·fL(LM)"],
+                               display_legend=True)
+        self.muscle = bq.Lines(x=[0, 1], y=[0, 0], scales=xy, colors=[BLACK], stroke_width=2.5,
+                               labels=["muscle at v = 0: FPE + φ·F0M·fL"], display_legend=True)
+        self.load = bq.Lines(x=[0, 1], y=[0, 0], scales=xy, colors=[RED], stroke_width=2,
+                             labels=["load line"], display_legend=True)
+        self.final_load = bq.Lines(x=[0, 1], y=[0, 0], scales=xy, colors=[RED], stroke_width=1.5,
+                                   line_style="dashed", labels=["long-run load line"],
+                                   display_legend=False, visible=False)
+        self.rest_interval = bq.Lines(x=[0, 1], y=[0, 0], scales=xy, colors=[GREEN],
+                                      stroke_width=7, opacities=[0.6], visible=False)
+        self.trajectory = bq.Lines(x=[0, 1], y=[0, 0], scales=xy, colors=[DARK],
+                                   stroke_width=1.5, line_style="dotted",
+                                   labels=["trajectory (LM(t), FT(t))"], display_legend=True)
+        self.state = bq.Scatter(x=[0.0], y=[0.0], scales=xy, marker="square", colors=[DARK],
+                                default_size=70, labels=["state at time t"],
+                                display_legend=True)
+        # the kind of each point is written next to it (eq_kinds) and shown on hover
+        eq = {"scales": xy, "default_size": 110, "stroke_width": 2.5,
+              "tooltip": bq.Tooltip(fields=["x", "y"], labels=["LM [mm]", "force [N]"],
+                                    formats=[".1f", ".0f"])}
+        self.eq_stable = bq.Scatter(x=[], y=[], colors=[GREEN], stroke=GREEN, **eq,
+                                    labels=["stable (filled)"])
+        self.eq_unstable = bq.Scatter(x=[], y=[], colors=["white"], stroke=GREEN, **eq,
+                                      labels=["unstable (hollow)"])
+        self.eq_outside = bq.Scatter(x=[], y=[], colors=[GREY], stroke=GREY, **eq,
+                                     labels=["outside [LM_min, LM_max] (grey)"])
+        self.eq_outside_unstable = bq.Scatter(x=[], y=[], colors=["white"], stroke=GREY, **eq,
+                                              labels=["unstable, outside (grey, hollow)"])
+        self.eq_labels = bq.Label(x=[], y=[], text=[], scales=xy, colors=[BLACK],
+                                  default_size=13, align="middle", y_offset=-27,
+                                  font_weight="bold", enable_hover=False)
+        self.eq_kinds = bq.Label(x=[], y=[], text=[], scales=xy, colors=["#444444"],
+                                 default_size=11, align="middle", y_offset=-13,
+                                 font_weight="normal", enable_hover=False)
+        marks = [self.landmark_lines, self.landmark_labels, self.passive, self.active,
+                 self.muscle, self.final_load, self.load, self.rest_interval, self.trajectory,
+                 self.eq_outside, self.eq_outside_unstable, self.eq_stable, self.eq_unstable,
+                 self.state, self.eq_labels, self.eq_kinds]
+        axes = [bq.Axis(scale=sx, label="muscle length LM [mm]", grid_lines="none",
+                        label_offset="36px"),
+                bq.Axis(scale=sy, label="force [N]", side="left",
+                        grid_lines="dashed", tick_format=".0f")]
+        _figure_init(self, "ml-fig-force-length", "Force–length plane", marks, axes, height,
+                     margin={"top": 84})
+
+    def draw(self, snap, title: str = "") -> None:
+        with self.hold_sync():
+            set_scale(self.scale_length, *snap.x_range)
+            set_scale(self.scale_force, *snap.force_range)
+            names = list(snap.landmarks)
+            xs = [snap.landmarks[n] for n in names]
+            lx, ly = _vertical_lines(xs)
+            set_xy(self.landmark_lines, lx, ly)
+            set_xy(self.landmark_labels, xs, [1.0] * len(xs), text=np.array(names))
+            set_xy(self.passive, snap.curve_x, snap.passive)
+            set_xy(self.active, snap.curve_x, snap.active,
+                   labels=[f"active φ·F0M·fL(LM), φ = {snap.level:.2f}"])
+            set_xy(self.muscle, snap.curve_x, snap.muscle)
+            set_xy(self.load, snap.load_x, snap.load_y, labels=[snap.load_label])
+            if snap.final_load_x is not None:
+                set_xy(self.final_load, snap.final_load_x, snap.final_load_y,
+                       labels=[snap.final_load_label], visible=True, display_legend=True)
+            else:
+                with self.final_load.hold_sync():
+                    self.final_load.visible = False
+                    self.final_load.display_legend = False
+            self._draw_equilibria(snap)
+            set_xy(self.trajectory, snap.muscle_length, snap.tendon_force)
+            if title:
+                self.title = title
+
+    def _draw_equilibria(self, snap) -> None:
+        groups = {"stable": [], "unstable": [], "outside": [], "outside_unstable": []}
+        for mk in snap.marks:
+            groups[_group(mk)].append(mk)
+        for key, mark in (("stable", self.eq_stable), ("unstable", self.eq_unstable),
+                          ("outside", self.eq_outside),
+                          ("outside_unstable", self.eq_outside_unstable)):
+            pts = groups[key]
+            set_xy(mark, [p.length_mm for p in pts], [p.force for p in pts])
+        marks = snap.marks
+        x = [mk.length_mm for mk in marks]
+        y = [mk.force for mk in marks]
+        set_xy(self.eq_labels, x, y, text=np.array([mk.text for mk in marks], dtype=str),
+               visible=bool(marks))
+        set_xy(self.eq_kinds, x, y, text=np.array([mk.kind for mk in marks], dtype=str),
+               visible=bool(marks))
+        intervals = [mk.interval_mm for mk in marks if mk.interval_mm is not None]
+        if intervals:
+            lo, hi = intervals[0]
+            set_xy(self.rest_interval, [lo, hi], [0.0, 0.0], visible=True)
+        else:
+            self.rest_interval.visible = False
+
+    def show_state(self, snap, index: int) -> None:
+        set_xy(self.state, [snap.muscle_length[index]], [snap.tendon_force[index]])
+        if snap.total_length_at is not None:
+            set_xy(self.load, *snap.load_line_at(index))
+
+
+def _group(mk) -> str:
+    """Which scatter an equilibrium goes to: filled/hollow, green/grey."""
+    if mk.interval_mm is not None:
+        return "stable"
+    if mk.physical:
+        return "stable" if mk.stable else "unstable"
+    return "outside" if mk.stable else "outside_unstable"
+
+
+def _figure_init(fig, css, title, marks, axes, height, **kw):
+    """Initialise a Figure subclass in place with the shared look of the labs."""
+    margin = dict(MARGIN, **kw.pop("margin", {}))
+    bq.Figure.__init__(
+        fig, marks=marks, axes=axes, title=title, fig_margin=margin,
+        layout=widgets.Layout(width="100%", height=height, min_width="320px"),
+        legend_location=kw.pop("legend_location", "top-left"),
+        # bqplot sizes the legend box as (longest label + 2) em of the box's own font size:
+        # 7px makes it fit 11.5px text (it would be twice too wide otherwise)
+        legend_style={"fill": "white", "fill-opacity": 0.85, "stroke": LIGHT_GREY,
+                      "font-size": "7px"},
+        legend_text={"font-size": "11.5px"}, title_style={"font-size": "14px"},
+        animation_duration=0, **kw)
+    fig.add_class(css)
+
+
+class _TimeBase(bq.Figure):
+    """Shared time axis, event lines and cursor of the time and speed figures."""
+
+    def _time_marks(self, st):
+        s01 = bq.LinearScale(min=0.0, max=1.0, allow_padding=False)
+        t01 = {"x": st, "y": s01}
+        self.event_lines = bq.Lines(x=[[0, 0]], y=[[0, 1]], scales=t01, colors=[RED],
+                                    stroke_width=1.2, line_style="dashed", visible=False,
+                                    enable_hover=False)
+        self.event_labels = bq.Label(x=[0.0], y=[0.95], text=[""], scales=t01, colors=[RED],
+                                     default_size=11, font_weight="normal", x_offset=4,
+                                     visible=False, enable_hover=False)
+        self.cursor = bq.Lines(x=[0, 0], y=[0, 1], scales=t01, colors=[DARK], stroke_width=1,
+                               opacities=[0.6], enable_hover=False)
+        return [self.event_lines, self.event_labels, self.cursor]
+
+    def _draw_events(self, snap, names=None) -> None:
+        events = [e for e in snap.events if names is None or e[0] in names]
+        if not events:
+            self.event_lines.visible = False
+            self.event_labels.visible = False
+            return
+        times = [e[1] for e in events]
+        colours = [EVENT_COLOURS.get(e[0], RED) for e in events]
+        lx, ly = _vertical_lines(times)
+        set_xy(self.event_lines, lx, ly, colors=colours, visible=True)
+        heights = [0.95 - 0.075 * (i % 4) for i in range(len(events))]
+        set_xy(self.event_labels, times, heights,
+               text=np.array([f"{e[2]} {e[1]:.3f} s" for e in events], dtype=str),
+               colors=colours, visible=True)
+
+    def _move_cursor(self, snap, index):
+        t = float(snap.t[index])
+        set_xy(self.cursor, [t, t], [0.0, 1.0])
+        return t
+
+
+class TimeFigure(_TimeBase):
+    """Forces [N] on the left axis and lengths [mm] on the right axis, against time [s]."""
+
+    def __init__(self, height: str = "340px"):
+        st, sf, sl = bq.LinearScale(), bq.LinearScale(), bq.LinearScale()
+        self.scale_time, self.scale_force, self.scale_length = st, sf, sl
+        tf, tl = {"x": st, "y": sf}, {"x": st, "y": sl}
+        self.tendon_force = bq.Lines(x=[0, 1], y=[0, 0], scales=tf, colors=[RED],
+                                     labels=["tendon force FT"], display_legend=True)
+        self.available_force = bq.Lines(x=[0, 1], y=[0, 0], scales=tf, colors=[BLACK],
+                                        labels=["available FM = FPE + FCE"],
+                                        display_legend=True)
+        self.muscle_length = bq.Lines(x=[0, 1], y=[0, 0], scales=tl, colors=[BLUE],
+                                      labels=["muscle length LM"], display_legend=True)
+        self.tendon_stretch = bq.Lines(x=[0, 1], y=[0, 0], scales=tl, colors=[ORANGE],
+                                       labels=["tendon stretch LT − LsT"],
+                                       display_legend=True)
+        self.force_dots = bq.Scatter(x=[0.0, 0.0], y=[0.0, 0.0], scales=tf,
+                                     colors=[RED, BLACK], default_size=36, enable_hover=False)
+        self.length_dots = bq.Scatter(x=[0.0, 0.0], y=[0.0, 0.0], scales=tl,
+                                      colors=[BLUE, ORANGE], default_size=36,
+                                      enable_hover=False)
+        marks = [*self._time_marks(st), self.tendon_force, self.available_force,
+                 self.muscle_length, self.tendon_stretch, self.force_dots, self.length_dots]
+        axes = [bq.Axis(scale=st, label="time t [s]", grid_lines="none", label_offset="36px"),
+                bq.Axis(scale=sf, label="force [N]: FT, FM", side="left",
+                        grid_lines="dashed", tick_format=".0f"),
+                bq.Axis(scale=sl, label="length [mm]: LM, LT − LsT", side="right",
+                        grid_lines="none", label_offset="40px")]
+        _figure_init(self, "ml-fig-time", "Time evolution", marks, axes, height,
+                     margin={"right": 60}, legend_location="top")
+
+    def draw(self, snap, title: str = "") -> None:
+        with self.hold_sync():
+            set_scale(self.scale_time, 0.0, max(float(snap.t[-1]), 1e-6))
+            # room at the top for the legend
+            lo, hi = padded(snap.tendon_force, snap.available_force, include=[0.0])
+            set_scale(self.scale_force, min(lo, 0.0), hi + LEGEND_ROOM * (hi - min(lo, 0.0)))
+            lo, hi = padded(snap.muscle_length, snap.tendon_stretch, include=[0.0])
+            set_scale(self.scale_length, lo, hi + LEGEND_ROOM * (hi - lo))
+            set_xy(self.tendon_force, snap.t, snap.tendon_force)
+            set_xy(self.available_force, snap.t, snap.available_force)
+            set_xy(self.muscle_length, snap.t, snap.muscle_length)
+            set_xy(self.tendon_stretch, snap.t, snap.tendon_stretch)
+            self._draw_events(snap)
+            if title:
+                self.title = title
+
+    def show_state(self, snap, index: int) -> None:
+        t = self._move_cursor(snap, index)
+        set_xy(self.force_dots, [t, t],
+               [snap.tendon_force[index], snap.available_force[index]])
+        set_xy(self.length_dots, [t, t],
+               [snap.muscle_length[index], snap.tendon_stretch[index]])
+
+
+class SpeedFigure(_TimeBase):
+    """Contraction speed and tendon speed [m/s] against time, with -vmax and FCE = 0 shaded."""
+
+    def __init__(self, height: str = "340px"):
+        st, sv = bq.LinearScale(), bq.LinearScale()
+        s01 = bq.LinearScale(min=0.0, max=1.0, allow_padding=False)
+        self.scale_time, self.scale_speed = st, sv
+        tv = {"x": st, "y": sv}
+        self.limit_band = bq.Lines(x=[0, 1], y=[-1, -1], scales=tv, colors=[RED],
+                                   line_style="dashed", stroke_width=1.5, fill="bottom",
+                                   fill_colors=[RED], fill_opacities=[0.08],
+                                   labels=["−vmax"], display_legend=True)
+        self.zero_force = bq.Lines(x=[0, 1], y=[0, 0], scales={"x": st, "y": s01},
+                                   colors=["#9467bd"], stroke_width=0, fill="bottom",
+                                   fill_colors=["#9467bd"], fill_opacities=[0.18],
+                                   interpolation="step-after",
+                                   labels=["FCE ≈ 0 (v at −vmax)"],
+                                   display_legend=True)
+        self.contraction_speed = bq.Lines(x=[0, 1], y=[0, 0], scales=tv, colors=[BLUE],
+                                          labels=["contraction speed v"],
+                                          display_legend=True)
+        self.tendon_speed = bq.Lines(x=[0, 1], y=[0, 0], scales=tv, colors=[ORANGE],
+                                     stroke_width=1.5, labels=["tendon speed vT"],
+                                     display_legend=True)
+        self.limit_points = bq.Scatter(x=[], y=[], scales=tv, colors=["#9467bd"],
+                                       default_size=50, labels=["v reaches −vmax"],
+                                       display_legend=True)
+        self.speed_dots = bq.Scatter(x=[0.0, 0.0], y=[0.0, 0.0], scales=tv,
+                                     colors=[BLUE, ORANGE], default_size=36,
+                                     enable_hover=False)
+        marks = [self.zero_force, self.limit_band, *self._time_marks(st),
+                 self.tendon_speed, self.contraction_speed, self.limit_points, self.speed_dots]
+        axes = [bq.Axis(scale=st, label="time t [s]", grid_lines="none", label_offset="36px"),
+                bq.Axis(scale=sv, label="speed [m/s]", side="left",
+                        grid_lines="dashed", tick_format=".2f")]
+        _figure_init(self, "ml-fig-speed", "Speeds", marks, axes, height, legend_location="top")
+
+    def draw(self, snap, title: str = "") -> None:
+        vmax = snap.speed_limit
+        t_end = max(float(snap.t[-1]), 1e-6)
+        with self.hold_sync():
+            set_scale(self.scale_time, 0.0, t_end)
+            lo, hi = padded(snap.contraction_speed, snap.tendon_speed,
+                            include=[-1.15 * vmax, 0.15 * vmax])
+            set_scale(self.scale_speed, lo, hi + LEGEND_ROOM * (hi - lo))
+            set_xy(self.limit_band, [0.0, t_end], [-vmax, -vmax],
+                   labels=[f"−vmax = −{vmax:.2f} m/s"])
+            shaded = bool(snap.at_speed_limit.any())
+            set_xy(self.zero_force, snap.t, snap.at_speed_limit.astype(float),
+                   visible=shaded, display_legend=shaded)
+            set_xy(self.contraction_speed, snap.t, snap.contraction_speed)
+            set_xy(self.tendon_speed, snap.t, snap.tendon_speed)
+            hits = [e[1] for e in snap.events if e[0] == "speed_limit_reached"]
+            set_xy(self.limit_points, hits, [-vmax] * len(hits), display_legend=bool(hits))
+            self._draw_events(snap, names=("speed_limit_reached", "domain_reached"))
+            if title:
+                self.title = title
+
+    def show_state(self, snap, index: int) -> None:
+        t = self._move_cursor(snap, index)
+        set_xy(self.speed_dots, [t, t],
+               [snap.contraction_speed[index], snap.tendon_speed[index]])

@@ -1,0 +1,456 @@
+"""One widget class per experiment (model.md §6), on a shared base :class:`Lab`.
+
+A lab is an ``ipywidgets.VBox`` (CSS class ``ml-lab-<kind>``) holding its controls, the three
+figures, the status line, the time scrubber and the export buttons, all reachable as attributes
+(``lab.total_length``, ``lab.fig_force_length``, ``lab.status``, ...). Any control change calls
+:meth:`Lab.update`: one ``ml.simulate`` + ``ml.equilibria`` (see :mod:`.snapshot`), then the
+marks are updated in place. Every callback is guarded: an exception never reaches the notebook,
+it becomes a sentence in the status line and the last valid plot stays.
+"""
+
+from __future__ import annotations
+
+import time
+from collections import deque
+from contextlib import contextmanager
+
+import ipywidgets as widgets
+
+import musclelab as ml
+
+from . import defaults as d
+from .controls import (
+    DESCRIPTION_WIDTH,
+    ActivationControls,
+    ParameterPanel,
+    Scrubber,
+    set_range,
+    slider,
+)
+from .export import ExportPanel
+from .figures import ForceLengthFigure, SpeedFigure, TimeFigure
+from .snapshot import take_snapshot
+from .status import StatusLine, describe
+
+HELP = """
+<div style="font-size:12.5px;line-height:1.4">
+<b>Force–length plane.</b> Black: what the muscle can hold at zero speed, the passive parallel
+element (blue) plus the active element at the current activation (orange). Red: the load the
+tendon puts on the muscle. Where they cross the muscle can rest: the points A, B, C.
+A <b>filled</b> point is stable (a small push dies out), a <b>hollow</b> one unstable (the muscle
+runs away from it), a <b>grey</b> one lies outside [LM_min, LM_max], where the contractile
+element makes almost no force. The dotted line is the run, the square the state at the time of
+the scrubber.<br>
+<b>Time plot.</b> Tendon force and the force the muscle can deliver (left axis), muscle length
+and tendon stretch (right axis). Dashed lines mark events.<br>
+<b>Speeds.</b> The muscle cannot shorten faster than vmax: at −vmax the contractile element
+gives no force at all (shaded).
+</div>
+"""
+
+
+class Lab(widgets.VBox):
+    """Base of the three labs: controls, figures, status, scrubber, export.
+
+    Subclasses set ``kind``, ``title`` and ``intro`` and implement ``_make_controls``,
+    ``_ranges``, ``_defaults``, ``experiment`` and ``settings_words``.
+    """
+
+    kind = ""
+    title = ""
+    intro = ""
+
+    def __init__(self, preset: str = "soleus", *, samples: int = d.LIVE_SAMPLES):
+        super().__init__()
+        self._quiet_depth = 0
+        self.initial_preset = preset
+        self.samples = int(samples)
+        self.snapshot = None
+        #: kernel-side seconds of the most recent updates (solve + equilibria + marks)
+        self.update_times: deque = deque(maxlen=2000)
+        self.last_update_seconds = float("nan")
+        self._scrub_time = None  # None: the state point follows the end of the run
+
+        self.parameter_panel = ParameterPanel(preset)
+        self.preset = self.parameter_panel.preset
+        self.parameter_sliders = self.parameter_panel.sliders
+        p = self.parameter_panel.base
+        self.experiment_controls = self._make_controls(p)
+        self.activation_panel = ActivationControls()
+        self.activation = self.activation_panel.level
+        self.duration = slider("simulated time [s]", d.DEFAULT_DURATION, d.DURATION_RANGE,
+                               css="ml-duration", fmt=".2f", tooltip="length of the run in s")
+        self.reset_button = widgets.Button(description="Reset lab", icon="undo",
+                                           tooltip="back to the starting setting of this lab")
+        self.reset_button.add_class("ml-reset")
+
+        self.fig_force_length = ForceLengthFigure()
+        self.fig_time = TimeFigure()
+        self.fig_speed = SpeedFigure()
+        self.status_line = StatusLine()
+        self.status = self.status_line.widget
+        self.scrubber = Scrubber()
+        self.time_index = self.scrubber.index
+        self.play = self.scrubber.play
+        self.export = ExportPanel(self)
+
+        self._layout()
+        self.add_class(f"ml-lab-{self.kind}")
+        with self._quiet():
+            self._apply_preset(p)
+        self._connect()
+        self.update()
+
+    # --- subclass hooks -----------------------------------------------------------------
+    def _make_controls(self, p) -> list:
+        raise NotImplementedError
+
+    def _ranges(self, p) -> dict:
+        raise NotImplementedError
+
+    def _defaults(self, p) -> dict:
+        raise NotImplementedError
+
+    def experiment(self):
+        """The experiment the controls describe (SI units); raises ValueError if invalid."""
+        raise NotImplementedError
+
+    def settings_words(self) -> str:
+        raise NotImplementedError
+
+    # --- layout and wiring --------------------------------------------------------------
+    def _layout(self) -> None:
+        header = widgets.HTML(f"<div style='font-size:13px;line-height:1.4'>{self.intro}</div>")
+        help_box = widgets.Accordion(children=[widgets.HTML(HELP)],
+                                     titles=("How to read the figures",), selected_index=None)
+        controls = widgets.VBox(
+            [header, *self.experiment_controls, self.activation_panel.box, self.duration,
+             self.preset, self.parameter_panel.accordion,
+             widgets.HBox([self.reset_button]), widgets.HTML("<b>Export</b>"),
+             self.export.box, help_box],
+            layout=widgets.Layout(width="410px", min_width="340px", padding="0 12px 0 0"),
+        )
+        controls.add_class("ml-controls")
+        self.fig_time.layout.width = "auto"
+        self.fig_speed.layout.width = "auto"
+        self.fig_time.layout.flex = "1 1 380px"
+        self.fig_speed.layout.flex = "1 1 380px"
+        figures = widgets.VBox(
+            [self.status, self.scrubber.box, self.fig_force_length,
+             widgets.HBox([self.fig_time, self.fig_speed],
+                          layout=widgets.Layout(width="100%", flex_flow="row wrap"))],
+            layout=widgets.Layout(flex="1 1 600px", min_width="340px"),
+        )
+        figures.add_class("ml-figures")
+        self.children = [widgets.HBox([controls, figures],
+                                      layout=widgets.Layout(width="100%", flex_flow="row wrap"))]
+
+    @property
+    def controls(self) -> tuple:
+        """Every control that changes the run."""
+        return (*self.experiment_controls, *self.activation_panel.controls, self.duration,
+                *self.parameter_sliders.values())
+
+    def _connect(self) -> None:
+        for control in self.controls:
+            control.observe(self._on_setting, "value")
+        self.preset.observe(self._on_preset, "value")
+        self.reset_button.on_click(self._on_reset)
+        self.time_index.observe(self._on_scrub, "value")
+        self.export.csv_button.on_click(self._on_csv)
+        self.export.png_button.on_click(self._on_png)
+        self.export.svg_button.on_click(self._on_svg)
+
+    @contextmanager
+    def _quiet(self):
+        """Change controls without triggering an update for each one."""
+        self._quiet_depth += 1
+        try:
+            yield
+        finally:
+            self._quiet_depth -= 1
+
+    def _guarded(self, action, *args) -> None:
+        """Run a callback; any exception becomes a message in the status line."""
+        try:
+            action(*args)
+        except Exception as exc:  # noqa: BLE001 - Voila hides tracebacks: show it in words
+            self.status_line.show_error(exc)
+
+    # --- callbacks ----------------------------------------------------------------------
+    def _on_setting(self, change) -> None:
+        if self._quiet_depth == 0:
+            self._guarded(self.update)
+
+    def _on_preset(self, change) -> None:
+        if self._quiet_depth == 0:
+            self._guarded(self.choose_preset, change["new"])
+
+    def _on_reset(self, button=None) -> None:
+        self._guarded(self.reset)
+
+    def _on_scrub(self, change) -> None:
+        if self._quiet_depth == 0:
+            self._guarded(self.show_time, change["new"])
+
+    def _on_csv(self, button=None) -> None:
+        self._guarded(self.export.prepare_csv)
+
+    def _on_png(self, button=None) -> None:
+        self._guarded(self.export.save_png)
+
+    def _on_svg(self, button=None) -> None:
+        self._guarded(self.export.save_svg)
+
+    # --- actions ------------------------------------------------------------------------
+    def _apply_preset(self, p) -> None:
+        self.parameter_panel.load(p)
+        self.parameter_panel.accordion.set_title(0, f"Muscle parameters ({p.name})")
+        for name, rng in self._ranges(p).items():
+            set_range(getattr(self, name), rng)
+        for name, value in self._defaults(p).items():
+            getattr(self, name).value = value
+
+    def choose_preset(self, name: str) -> None:
+        """Load preset ``name``: its parameters, ranges and default setting; then update."""
+        p = ml.preset(name)
+        with self._quiet():
+            if self.preset.value != name:
+                self.preset.value = name
+            self._apply_preset(p)
+        self.update()
+
+    def reset(self) -> None:
+        """Back to the starting setting of the lab (initial preset, thesis's case)."""
+        with self._quiet():
+            self.preset.value = self.initial_preset
+            self.activation_panel.reset()
+            self.duration.value = d.DEFAULT_DURATION
+            self._scrub_time = None
+            self._apply_preset(ml.preset(self.initial_preset))
+        self.update()
+
+    def configure(self, **values) -> None:
+        """Set several controls at once (display units, by attribute name), then update once.
+
+        ``lab.configure(total_length=423, activation=0)``; ``activation_mode="step"`` and
+        ``step_time=0.1`` reach the activation panel.
+        """
+        panel = self.activation_panel
+        aliases = {"activation_mode": panel.mode, "step_time": panel.step_time,
+                   "ramp": panel.ramp}
+        with self._quiet():
+            for name, value in values.items():
+                control = aliases.get(name) or getattr(self, name, None)
+                if control is None and name in self.parameter_sliders:
+                    control = self.parameter_sliders[name]
+                if control is None or not hasattr(control, "value"):
+                    raise ValueError(f"{type(self).__name__} has no control {name!r}")
+                control.value = value
+        self.update()
+
+    def update(self) -> bool:
+        """Recompute the run for the current controls and redraw in place.
+
+        Returns True if the setting was valid. A setting outside the model leaves the last
+        valid plot and says why in the status line. The kernel-side time is stored in
+        ``last_update_seconds`` (and ``update_times``).
+        """
+        start = time.perf_counter()
+        ok = False
+        try:
+            snap = take_snapshot(self.kind, self.experiment(), self.parameter_panel.parameters(),
+                                 float(self.duration.value), self.samples,
+                                 float(self.activation.value))
+            status = describe(snap)
+        except Exception as exc:  # noqa: BLE001
+            self.status_line.show_error(exc)
+        else:
+            try:
+                self._draw(snap)
+                self.status_line.show(status)
+                ok = True
+            except Exception as exc:  # noqa: BLE001
+                self.status_line.show_error(exc)
+        self.last_update_seconds = time.perf_counter() - start
+        self.update_times.append(self.last_update_seconds)
+        return ok
+
+    def _draw(self, snap) -> None:
+        self.snapshot = snap
+        self.fig_force_length.draw(snap, f"{self.title}: {self.settings_words()}")
+        self.fig_time.draw(snap, "Lengths and forces against time")
+        self.fig_speed.draw(snap, "Speeds (the muscle saturates at −vmax)")
+        index = self._index_for(snap)
+        with self._quiet():
+            self.scrubber.set_samples(len(snap.t), index)
+        self._show_index(snap, index)
+        self.export.invalidate(snap)
+        self._after_draw(snap)
+
+    def _after_draw(self, snap) -> None:
+        """Hook for subclasses (the generic lab shows the initial length it used)."""
+
+    def _index_for(self, snap) -> int:
+        n = len(snap.t)
+        if self._scrub_time is None or n < 2:
+            return n - 1
+        dt = (snap.t[-1] - snap.t[0]) / (n - 1)
+        return int(min(max(round(self._scrub_time / dt), 0), n - 1)) if dt > 0 else n - 1
+
+    def show_time(self, index: int) -> None:
+        """Move the state point of every figure to sample ``index`` of the run shown."""
+        snap = self.snapshot
+        if snap is None:
+            return
+        index = int(min(max(index, 0), len(snap.t) - 1))
+        self._scrub_time = None if index == len(snap.t) - 1 else float(snap.t[index])
+        self._show_index(snap, index)
+
+    def _show_index(self, snap, index: int) -> None:
+        self.fig_force_length.show_state(snap, index)
+        self.fig_time.show_state(snap, index)
+        self.fig_speed.show_state(snap, index)
+        self.scrubber.label.value = f"t = {snap.t[index]:.3f} s"
+
+    def time_update(self, repeats: int = 20) -> list:
+        """Kernel-side seconds of ``repeats`` updates (the same setting each time)."""
+        out = []
+        for _ in range(repeats):
+            self.update()
+            out.append(self.last_update_seconds)
+        return out
+
+    def figures(self) -> tuple:
+        return (self.fig_force_length, self.fig_time, self.fig_speed)
+
+
+def _length_slider(description, css=None, tooltip=""):
+    return slider(description, 0.0, d.Range(0.0, 1.0, 0.1), css=css, fmt=".1f",
+                  tooltip=tooltip)
+
+
+class IsometricLab(Lab):
+    """Total length held fixed: the muscle works against its own tendon."""
+
+    kind = "isometric"
+    title = "Isometric"
+    intro = ("<b>Isometric experiment.</b> The total length L = LM + LT of muscle and tendon "
+             "is held fixed; the activated muscle shortens and stretches the tendon until the "
+             "forces balance.")
+
+    def _make_controls(self, p):
+        self.total_length = _length_slider(
+            "total length L [mm]", "ml-total-length",
+            "total length of muscle plus tendon, held fixed (mm)")
+        self.initial_length = _length_slider(
+            "initial muscle length [mm]", "ml-initial-length",
+            "muscle length at t = 0 (mm)")
+        return [self.total_length, self.initial_length]
+
+    def _ranges(self, p):
+        return {"total_length": d.total_length_range(p),
+                "initial_length": d.muscle_length_range(p)}
+
+    def _defaults(self, p):
+        return d.isometric_defaults(p)
+
+    def experiment(self):
+        return ml.Isometric(total_length=d.m(self.total_length.value),
+                            initial_muscle_length=d.m(self.initial_length.value),
+                            activation=self.activation_panel.profile())
+
+    def settings_words(self):
+        return (f"L = {self.total_length.value:.1f} mm, LM0 = {self.initial_length.value:.1f} mm,"
+                f" {self.activation_panel.describe()}")
+
+
+class IsotonicLab(Lab):
+    """Constant load: the tendon length is fixed by the load, the total length follows."""
+
+    kind = "isotonic"
+    title = "Isotonic"
+    intro = ("<b>Isotonic experiment.</b> A constant load F hangs on the tendon, so the tendon "
+             "length is fixed and the muscle shortens or stretches until it holds the load "
+             "(or cannot).")
+
+    def _make_controls(self, p):
+        self.load = slider("load F [N]", 0.0, d.Range(0.0, 1.0, 1.0), css="ml-load", fmt=".0f",
+                           tooltip="constant force on the tendon (N)")
+        self.initial_length = _length_slider(
+            "initial muscle length [mm]", "ml-initial-length",
+            "muscle length at t = 0 (mm)")
+        return [self.load, self.initial_length]
+
+    def _ranges(self, p):
+        return {"load": d.load_range(p), "initial_length": d.muscle_length_range(p)}
+
+    def _defaults(self, p):
+        return d.isotonic_defaults(p)
+
+    def experiment(self):
+        return ml.Isotonic(load=float(self.load.value),
+                           initial_muscle_length=d.m(self.initial_length.value),
+                           activation=self.activation_panel.profile())
+
+    def settings_words(self):
+        return (f"F = {self.load.value:.0f} N, LM0 = {self.initial_length.value:.1f} mm, "
+                f"{self.activation_panel.describe()}")
+
+
+class GenericLab(Lab):
+    """Prescribed total length ``L(t) = (L0 - L∞) exp(-C t) + L∞``."""
+
+    kind = "generic"
+    title = "Generic"
+    intro = ("<b>Generic experiment.</b> The total length is moved: "
+             "L(t) = (L0 − L∞)·exp(−C·t) + L∞. The muscle starts at rest (its passive "
+             "equilibrium at L0) unless you untick the box.")
+
+    def _make_controls(self, p):
+        self.total_length = _length_slider(
+            "initial total length L0 [mm]", "ml-total-length", "total length at t = 0 (mm)")
+        self.final_length = _length_slider(
+            "final total length L∞ [mm]", "ml-final-length", "total length in the long run (mm)")
+        self.rate = slider("rate C [1/s]", 8.0, d.RATE_RANGE, css="ml-rate", fmt=".1f",
+                           tooltip="how fast L(t) moves from L0 to L∞ (1/s)")
+        self.passive_start = widgets.Checkbox(
+            value=True, description="start at the passive equilibrium at L0", indent=False,
+            style={"description_width": "initial"})
+        self.passive_start.add_class("ml-passive-start")
+        self.initial_length = _length_slider(
+            "initial muscle length [mm]", "ml-initial-length",
+            "muscle length at t = 0 (mm); untick the box above to choose it")
+        self.initial_length.disabled = True
+        self.initial_length.style.description_width = DESCRIPTION_WIDTH
+        return [self.total_length, self.final_length, self.rate, self.passive_start,
+                self.initial_length]
+
+    def _ranges(self, p):
+        rng = d.total_length_range(p)
+        return {"total_length": rng, "final_length": rng,
+                "initial_length": d.muscle_length_range(p)}
+
+    def _defaults(self, p):
+        return d.generic_defaults(p)
+
+    def _on_setting(self, change) -> None:
+        if change.get("owner") is self.passive_start:
+            self.initial_length.disabled = bool(self.passive_start.value)
+        super()._on_setting(change)
+
+    def experiment(self):
+        length = ml.exponential_length(d.m(self.total_length.value),
+                                       d.m(self.final_length.value), rate=float(self.rate.value))
+        initial = None if self.passive_start.value else d.m(self.initial_length.value)
+        return ml.Generic(total_length=length, activation=self.activation_panel.profile(),
+                          initial_muscle_length=initial)
+
+    def _after_draw(self, snap) -> None:
+        if self.passive_start.value:
+            with self._quiet():
+                self.initial_length.value = round(float(snap.muscle_length[0]), 1)
+
+    def settings_words(self):
+        return (f"L0 = {self.total_length.value:.1f} mm, L∞ = {self.final_length.value:.1f} mm,"
+                f" C = {self.rate.value:.1f} 1/s, {self.activation_panel.describe()}")

@@ -1,0 +1,67 @@
+"""Every notebook in notebooks/ runs from top to bottom and is committed without outputs."""
+
+from __future__ import annotations
+
+import pathlib
+import re
+
+import nbformat
+import pytest
+
+NOTEBOOKS = sorted((pathlib.Path(__file__).parent.parent / "notebooks").glob("*.ipynb"))
+#: Seconds per cell; generous, a cold kernel imports scipy, bqplot and ipywidgets first.
+CELL_TIMEOUT = 300
+TUTORIALS = ("01-isometric.ipynb", "02-isotonic.ipynb", "03-generic.ipynb")
+
+
+def test_the_notebooks_are_there():
+    names = {nb.name for nb in NOTEBOOKS}
+    assert {"app.ipynb", *TUTORIALS} <= names
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name)
+def test_committed_without_outputs(path):
+    nb = nbformat.read(path, as_version=4)
+    for cell in nb.cells:
+        if cell.cell_type == "code":
+            assert cell.outputs == [], f"{path.name}: a code cell has outputs"
+            assert cell.execution_count is None, f"{path.name}: a code cell has a count"
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name)
+def test_executes(path):
+    from nbclient import NotebookClient
+
+    nb = nbformat.read(path, as_version=4)
+    client = NotebookClient(nb, timeout=CELL_TIMEOUT, kernel_name="python3",
+                            resources={"metadata": {"path": str(path.parent)}})
+    client.execute()
+    for cell in nb.cells:
+        if cell.cell_type != "code":
+            continue
+        for out in cell.outputs:
+            assert out.output_type != "error", f"{path.name}: {out.get('ename')}"
+            assert out.get("name") != "stderr", f"{path.name} wrote to stderr: {out.get('text')}"
+    widgets = [out for cell in nb.cells if cell.cell_type == "code" for out in cell.outputs
+               if "application/vnd.jupyter.widget-view+json" in out.get("data", {})]
+    assert widgets, f"{path.name} displays no widget"
+
+
+def test_app_notebook_is_the_app_and_a_title():
+    nb = nbformat.read(next(p for p in NOTEBOOKS if p.name == "app.ipynb"), as_version=4)
+    kinds = [c.cell_type for c in nb.cells]
+    assert kinds == ["markdown", "code"]
+    assert nb.cells[0].source.startswith("# ")
+    assert "App()" in nb.cells[1].source
+
+
+@pytest.mark.parametrize("name", TUTORIALS)
+def test_tutorials_explain_with_equations_and_hold_no_physics(name):
+    nb = nbformat.read(next(p for p in NOTEBOOKS if p.name == name), as_version=4)
+    markdown = "\n".join(c.source for c in nb.cells if c.cell_type == "markdown")
+    code = "\n".join(c.source for c in nb.cells if c.cell_type == "code")
+    assert "$$" in markdown and "\\frac" in markdown  # display equations
+    assert "## Questions" in markdown
+    assert re.search(r"mui\.(Isometric|Isotonic|Generic)Lab\(\)", code)
+    for physics in ("simulate", "equilibria", "numpy", "scipy", "curves", "def "):
+        assert physics not in code, f"{name}: notebook code should only show the lab"

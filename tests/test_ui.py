@@ -1,0 +1,434 @@
+"""Headless tests of musclelab.ui: set controls, compare the figures with the API's answers.
+
+No browser: widgets are created without a front end (ipywidgets' dummy comm), their values set
+from Python as a front end would, and the marks' data read back.
+"""
+
+from __future__ import annotations
+
+import base64
+import re
+
+import bqplot as bq
+import ipywidgets as widgets
+import numpy as np
+import pytest
+
+import musclelab as ml
+import musclelab.ui as mui
+from musclelab.result import COLUMNS
+from musclelab.ui import labs as labs_module
+from musclelab.ui.status import Status, describe
+
+#: Muscle lengths on the figures are in mm; the API's in m. Labels print one decimal, so a
+#: label and the API agree to 0.05 mm; marks carry the exact value (float round-off only).
+MM = 1e3
+EXACT = 1e-9
+
+
+@pytest.fixture(scope="module")
+def app():
+    return mui.App()
+
+
+@pytest.fixture
+def isometric():
+    return mui.IsometricLab()
+
+
+@pytest.fixture
+def isotonic():
+    return mui.IsotonicLab()
+
+
+@pytest.fixture
+def generic():
+    return mui.GenericLab()
+
+
+def label_texts(lab):
+    return [str(t) for t in np.atleast_1d(lab.fig_force_length.eq_labels.text)]
+
+
+def expected_labels(experiment, p=None):
+    eqs = ml.equilibria(experiment, p or ml.soleus())
+    return [f"{e.label} {e.muscle_length * MM:.1f} mm" for e in eqs]
+
+
+def assert_figures_finite(lab):
+    """No NaN or inf in any mark's x/y, any scale's domain, or any label text."""
+    for fig in lab.figures():
+        for mark in fig.marks:
+            x = np.asarray(mark.x, dtype=float)
+            y = np.asarray(mark.y, dtype=float)
+            assert np.all(np.isfinite(x)), (fig.title, type(mark).__name__, "x")
+            assert np.all(np.isfinite(y)), (fig.title, type(mark).__name__, "y")
+            assert x.shape == y.shape, (fig.title, type(mark).__name__, x.shape, y.shape)
+            if isinstance(mark, bq.Label) and mark.text is not None:
+                for t in np.atleast_1d(mark.text):
+                    assert "nan" not in str(t).lower() and "inf" not in str(t).lower()
+            for scale in mark.scales.values():
+                for bound in (scale.min, scale.max):
+                    assert bound is None or np.isfinite(bound)
+
+
+# --- the DOM/class contract -------------------------------------------------------------
+
+
+def test_app_is_a_widget_with_three_tabs(app):
+    assert isinstance(app, widgets.Widget)
+    assert isinstance(app.tabs, widgets.Tab)
+    assert app.tabs in app.children
+    assert tuple(app.tabs.titles) == ("Isometric", "Isotonic", "Generic")
+    assert list(app.tabs.children) == [app.isometric, app.isotonic, app.generic]
+    for lab, kind in zip(app.labs, ("isometric", "isotonic", "generic"), strict=True):
+        assert f"ml-lab-{kind}" in lab._dom_classes
+
+
+def test_controls_and_figures_carry_their_css_classes(app):
+    for lab in app.labs:
+        assert "ml-initial-length" in lab.initial_length._dom_classes
+        assert "ml-activation" in lab.activation._dom_classes
+        assert "ml-status" in lab.status._dom_classes
+        assert isinstance(lab.status, widgets.HTML)
+        for fig, css in zip(lab.figures(), ("ml-fig-force-length", "ml-fig-time", "ml-fig-speed"),
+                            strict=True):
+            assert isinstance(fig, bq.Figure)
+            assert css in fig._dom_classes
+    for lab in (app.isometric, app.generic):
+        s = lab.total_length
+        assert isinstance(s, widgets.FloatSlider)
+        assert "ml-total-length" in s._dom_classes
+        assert s.continuous_update is True
+        assert "[mm]" in s.description
+    assert "ml-load" in app.isotonic.load._dom_classes
+    assert "[N]" in app.isotonic.load.description
+    assert "[mm]" in app.isotonic.initial_length.description
+
+
+def test_defaults_are_the_thesis_cases(app):
+    iso, ton, gen = app.labs
+    assert (iso.total_length.value, iso.initial_length.value, iso.activation.value) == \
+        (407.0, 52.0, 1.0)
+    assert (ton.load.value, ton.initial_length.value, ton.activation.value) == (1300.0, 25.0, 1.0)
+    assert (gen.total_length.value, gen.final_length.value, gen.rate.value,
+            gen.activation.value) == (415.0, 405.0, 8.0, 1.0)
+    for lab in app.labs:
+        assert lab.status_line.level == "ok"
+        assert lab.status_line.text.startswith("Steady state at A:")
+
+
+# --- figures agree with the API --------------------------------------------------------
+
+
+def test_isotonic_points_abc_match_the_api(isotonic):
+    exp = ml.Isotonic(1300.0, 0.025, activation=1.0)
+    assert label_texts(isotonic) == expected_labels(exp) == ["A 31.8 mm", "B 48.2 mm",
+                                                            "C 63.0 mm"]
+    fl = isotonic.fig_force_length
+    eqs = ml.equilibria(exp, ml.soleus())
+    assert np.allclose(fl.eq_stable.x, [eqs[0].muscle_length * MM], atol=EXACT)
+    assert np.allclose(fl.eq_unstable.x, [eqs[1].muscle_length * MM], atol=EXACT)
+    assert np.allclose(fl.eq_outside.x, [eqs[2].muscle_length * MM], atol=EXACT)
+    assert np.allclose(fl.eq_stable.y, [1300.0])
+    assert list(np.atleast_1d(fl.eq_kinds.text)) == ["stable", "unstable",
+                                                    "stable, beyond LM_max"]
+    assert np.allclose(fl.load.y, 1300.0)
+
+
+def test_moving_total_length_moves_labels_and_load_line(isometric):
+    before = np.array(isometric.fig_force_length.load.y)
+    isometric.total_length.value = 423.0
+    exp = ml.Isometric(0.423, 0.052, activation=1.0)
+    assert label_texts(isometric) == expected_labels(exp)
+    assert not np.array_equal(before, isometric.fig_force_length.load.y)
+    assert "Steady state at A: muscle length 32.3 mm, tendon force 1434 N" in \
+        isometric.status_line.text
+    # the load line is the tendon curve FT(L - LM)
+    fl = isometric.fig_force_length
+    tendon = ml.EvolutionLaw(ml.soleus()).curves.tendon
+    assert np.allclose(fl.load.y, tendon((423.0 - np.asarray(fl.load.x)) / MM), rtol=1e-12)
+
+
+def test_trajectory_and_time_series_are_the_simulation(isometric):
+    isometric.configure(total_length=434.9, initial_length=35.0)
+    exp = ml.Isometric(0.4349, 0.035, activation=1.0)
+    res = ml.simulate(exp, ml.soleus(), duration=1.0, samples=isometric.samples)
+    fl, tf, sf = isometric.figures()
+    assert np.allclose(fl.trajectory.x, res.muscle_length * MM, atol=EXACT)
+    assert np.allclose(fl.trajectory.y, res.tendon_force, rtol=1e-12)
+    assert np.allclose(tf.tendon_force.x, res.t)
+    assert np.allclose(tf.available_force.y, res.available_force, rtol=1e-12)
+    assert np.allclose(sf.contraction_speed.y, res.contraction_speed, rtol=1e-12)
+    assert np.allclose(sf.tendon_speed.y, res.tendon_speed, rtol=1e-12, atol=1e-15)
+    assert label_texts(isometric) == expected_labels(exp)
+    assert "2830 N" in isometric.status_line.text
+
+
+def test_curves_are_the_core_curves(isometric):
+    isometric.activation.value = 0.4
+    fl = isometric.fig_force_length
+    law = ml.EvolutionLaw(ml.soleus())
+    x = np.asarray(fl.muscle.x) / MM
+    assert np.allclose(fl.muscle.y, law.steady_muscle_force(x, 0.4), rtol=1e-12)
+    assert np.allclose(fl.passive.y, law.curves.parallel(x), rtol=1e-12)
+    assert np.allclose(fl.active.y, 0.4 * 2830.0 * law.curves.force_length(x), rtol=1e-12)
+    marks = dict(zip(np.atleast_1d(fl.landmark_labels.text), fl.landmark_labels.x, strict=True))
+    assert marks == {"LM_min": 20.0, "LM_opt": 40.0, "L0M": 48.0, "LM_max": 60.0}
+
+
+def test_speed_plot_draws_minus_vmax(isometric):
+    sf = isometric.fig_speed
+    assert np.allclose(sf.limit_band.y, -0.4)
+    assert isometric.snapshot.events  # the default run reaches -vmax at 0.054 s
+    hits = ml.simulate(ml.Isometric(0.407, 0.052), ml.soleus()).event_times(
+        "speed_limit_reached")
+    assert np.allclose(sf.limit_points.x, hits, atol=1e-9)
+
+
+def test_events_are_marked_on_the_time_plot(isometric):
+    res = ml.simulate(ml.Isometric(0.407, 0.052), ml.soleus(), samples=isometric.samples)
+    taut = res.event_times("tendon_taut")
+    assert taut
+    lines = np.asarray(isometric.fig_time.event_lines.x)
+    assert any(np.allclose(row, [taut[0], taut[0]]) for row in lines)
+    assert any(str(t).startswith("tendon taut") for t in isometric.fig_time.event_labels.text)
+
+
+def test_scrubber_moves_the_state_point_on_every_figure(isometric):
+    snap = isometric.snapshot
+    isometric.time_index.value = 40
+    fl, tf, sf = isometric.figures()
+    assert np.allclose(fl.state.x, [snap.muscle_length[40]])
+    assert np.allclose(fl.state.y, [snap.tendon_force[40]])
+    assert np.allclose(tf.cursor.x, [snap.t[40]] * 2)
+    assert np.allclose(sf.speed_dots.y, [snap.contraction_speed[40], snap.tendon_speed[40]])
+    assert isometric.scrubber.label.value == f"t = {snap.t[40]:.3f} s"
+    # the state point keeps its time when the setting changes
+    isometric.total_length.value = 410.0
+    assert isometric.time_index.value == 40
+
+
+def test_generic_load_line_follows_the_scrubber(generic):
+    fl = generic.fig_force_length
+    generic.time_index.value = 0
+    at_start = np.array(fl.load.y)
+    generic.time_index.value = generic.time_index.max
+    assert not np.array_equal(at_start, fl.load.y)
+    tendon = ml.EvolutionLaw(ml.soleus()).curves.tendon
+    x = np.asarray(fl.load.x)
+    L_end = generic.snapshot.total_length_at(float(generic.snapshot.t[-1]))
+    assert np.allclose(fl.load.y, tendon((L_end - x) / MM), rtol=1e-12)
+    assert fl.final_load.visible
+
+
+def test_generic_initial_length(generic):
+    assert generic.initial_length.disabled
+    assert generic.initial_length.value == pytest.approx(
+        ml.passive_equilibrium(0.415, ml.soleus()) * MM, abs=0.05)
+    generic.passive_start.value = False
+    assert not generic.initial_length.disabled
+    generic.initial_length.value = 30.0
+    assert generic.experiment().initial_muscle_length == pytest.approx(0.030)
+    assert np.isclose(generic.snapshot.muscle_length[0], 30.0)
+
+
+def test_activation_profiles(isometric):
+    isometric.activation_panel.mode.value = "step"
+    isometric.activation_panel.step_time.value = 0.2
+    phi = isometric.snapshot.result.activation
+    t = isometric.snapshot.t
+    assert np.all(phi[t < 0.19] == 0.0) and np.all(phi[t > 0.21] == 1.0)
+    isometric.activation_panel.mode.value = "ramp"
+    isometric.activation_panel.ramp.value = (0.1, 0.5)
+    phi = isometric.snapshot.result.activation
+    assert np.isclose(np.interp(0.3, isometric.snapshot.t, phi), 0.5, atol=0.01)
+    assert isometric.status_line.level in ("ok", "info")
+    assert "ramp" in isometric.fig_force_length.title
+
+
+# --- errors end up in words, plots stay --------------------------------------------------
+
+
+def test_singular_region_gives_a_message_and_keeps_the_plot(isometric):
+    fl = isometric.fig_force_length
+    before = {m: (np.array(m.x), np.array(m.y)) for m in fl.marks}
+    labels = label_texts(isometric)
+    isometric.total_length.value = 400.0  # slack tendon: fine so far
+    kept = {m: (np.array(m.x), np.array(m.y)) for m in fl.marks}
+    isometric.initial_length.value = 62.0  # beyond 60.008 mm with a slack tendon
+    assert "singular" in isometric.status_line.text
+    assert isometric.status_line.level == "error"
+    assert "Traceback" not in isometric.status.value
+    assert "last valid" in isometric.status_line.text
+    for m, (x, y) in kept.items():
+        assert np.array_equal(m.x, x) and np.array_equal(m.y, y)
+    assert before  # and the earlier plot was replaced only by valid runs
+    isometric.initial_length.value = 52.0
+    isometric.total_length.value = 407.0
+    assert label_texts(isometric) == labels
+    assert isometric.status_line.level == "ok"
+
+
+def test_invalid_parameters_give_a_message(isometric):
+    isometric.parameter_sliders["min_muscle_length"].value = 45.0  # above LM_opt
+    assert isometric.status_line.level == "error"
+    assert "outside the model" in isometric.status_line.text
+    assert "min_muscle_length" in isometric.status_line.text
+
+
+def test_unexpected_errors_are_short_and_without_traceback(isometric, monkeypatch):
+    def broken(*args, **kwargs):
+        raise RuntimeError("solver exploded")
+
+    monkeypatch.setattr(labs_module, "take_snapshot", broken)
+    isometric.total_length.value = 420.0
+    assert isometric.status_line.text.startswith("Something went wrong: RuntimeError: "
+                                                 "solver exploded")
+    assert "Traceback" not in isometric.status.value
+    monkeypatch.undo()
+    isometric.total_length.value = 421.0
+    assert isometric.status_line.level == "ok"
+
+
+def test_a_callback_error_never_escapes(isometric, monkeypatch):
+    monkeypatch.setattr(isometric.export, "save_png", lambda: 1 / 0)
+    isometric.export.png_button.click()
+    assert "ZeroDivisionError" in isometric.status_line.text
+
+
+def test_run_stopped_midway_is_reported(isometric):
+    snap = isometric.snapshot
+    snap.result = snap.result.replace(ok=False, message="Stopped at t = 0.500 s: singular.")
+    status = describe(snap)
+    assert status.level == "warning"
+    assert "Stopped at t = 0.500 s" in status.text and "up to that point" in status.text
+
+
+def test_passive_interval_is_explained(isometric):
+    isometric.activation.value = 0.0
+    assert label_texts(isometric) == ["A 32.0 mm"]
+    assert "from 32.0 to 48.0 mm" in isometric.status_line.text
+    assert isometric.fig_force_length.rest_interval.visible
+
+
+# --- presets, parameters, reset ----------------------------------------------------------
+
+
+def test_parameter_sliders_come_from_the_metadata(isometric):
+    assert set(isometric.parameter_sliders) == set(ml.parameters.PARAMETER_NAMES)
+    for name, s in isometric.parameter_sliders.items():
+        info = ml.parameter_info(name)
+        lo, hi, step = info["slider"]
+        factor = 1e3 if info["unit"] == "m" else 1.0
+        assert s.min == pytest.approx(lo * factor) and s.max == pytest.approx(hi * factor)
+        assert s.step == pytest.approx(step * factor)
+        assert (info["unit"] == "m") == ("[mm]" in s.description)
+        assert info["meaning"] in s.tooltip
+    assert isinstance(isometric.parameter_panel.accordion, widgets.Accordion)
+    assert isometric.parameter_panel.accordion.selected_index is None  # folded away
+
+
+@pytest.mark.parametrize("name", list(ml.PRESETS))
+def test_presets_load_their_parameters(isometric, name):
+    isometric.preset.value = name
+    assert isometric.parameter_panel.parameters() == ml.preset(name)
+    assert isometric.status_line.level in ("ok", "info")
+    p = ml.preset(name)
+    L = isometric.total_length
+    assert L.min <= L.value <= L.max
+    assert L.value == pytest.approx((p.tendon_slack_length + 0.8 * p.optimal_muscle_length) * MM,
+                                    abs=0.051)
+
+
+def test_changed_parameter_reaches_the_model(isotonic):
+    isotonic.parameter_sliders["max_isometric_force"].value = 3000.0
+    p = isotonic.snapshot.parameters
+    assert p.max_isometric_force == 3000.0
+    exp = ml.Isotonic(1300.0, 0.025, activation=1.0)
+    assert label_texts(isotonic) == expected_labels(exp, p)
+
+
+def test_reset_restores_the_starting_setting(isotonic):
+    start = label_texts(isotonic)
+    isotonic.configure(load=2000.0, initial_length=40.0, activation=0.5)
+    isotonic.preset.value = "tibialis anterior"
+    isotonic.reset_button.click()
+    assert isotonic.preset.value == "soleus"
+    assert (isotonic.load.value, isotonic.initial_length.value) == (1300.0, 25.0)
+    assert label_texts(isotonic) == start
+
+
+# --- export --------------------------------------------------------------------------------
+
+
+def test_csv_export_is_a_data_link_with_the_full_run(isotonic):
+    assert isotonic.export.csv_link.value == ""
+    isotonic.export.csv_button.click()
+    html = isotonic.export.csv_link.value
+    m = re.search(r'download="([^"]+)" href="data:text/csv;base64,([^"]+)"', html)
+    assert m and m.group(1) == "musclelab-isotonic.csv"
+    text = base64.b64decode(m.group(2)).decode()
+    lines = text.strip().splitlines()
+    assert lines[0] == ",".join(f"{n} [{u}]" for n, u in COLUMNS.items())
+    assert len(lines) == 1 + 1001
+    res = ml.simulate(ml.Isotonic(1300.0, 0.025), ml.soleus(), samples=1001)
+    last = np.array(lines[-1].split(","), dtype=float)
+    assert np.allclose(last[1], res.muscle_length[-1], rtol=1e-9)
+    isotonic.load.value = 1200.0  # a new run: the old link no longer matches
+    assert isotonic.export.csv_link.value == ""
+
+
+def test_png_and_svg_buttons_ask_the_figure_to_save(isometric, monkeypatch):
+    sent = []
+    for fig in isometric.figures():
+        monkeypatch.setattr(fig, "send", lambda msg, buffers=None, _f=fig: sent.append(msg))
+    isometric.export.png_button.click()
+    isometric.export.figure_choice.value = "speed"
+    isometric.export.svg_button.click()
+    assert sent == [{"type": "save_png", "filename": "musclelab-isometric-force-length.png",
+                     "scale": None},
+                    {"type": "save_svg", "filename": "musclelab-isometric-speed.svg"}]
+
+
+# --- speed ----------------------------------------------------------------------------------
+
+
+def test_update_is_timed_and_fast(isometric):
+    times = isometric.time_update(10)
+    assert len(times) == 10 and all(np.isfinite(times))
+    # the target is 10 ms (benchmarks/bench_ui_kernel.py); a loaded CI machine gets slack
+    assert np.median(times) < 0.05
+
+
+def test_live_updates_are_small(isometric):
+    assert isometric.samples <= 401
+    assert len(isometric.snapshot.t) == isometric.samples
+
+
+def test_status_widget_shows_the_text(isometric):
+    isometric.status_line.show(Status("ok", "a < b & c"))
+    assert "a &lt; b &amp; c" in isometric.status.value
+    assert_figures_finite(isometric)
+
+
+def test_numbers_too_large_are_explained():
+    from musclelab.ui.status import explain_error
+
+    status = explain_error(OverflowError("math range error"))
+    assert status.level == "error"
+    assert "outside what the model can compute" in status.text
+
+
+def test_set_xy_drops_non_finite_points():
+    from musclelab.ui.figures import set_xy
+
+    line = bq.Lines(x=[0.0], y=[0.0], scales={"x": bq.LinearScale(), "y": bq.LinearScale()})
+    set_xy(line, [0.0, 1.0, 2.0, 3.0], [1.0, np.nan, np.inf, 4.0])
+    assert list(line.x) == [0.0, 3.0] and list(line.y) == [1.0, 4.0]
+    set_xy(line, [[0.0, 0.0], [np.nan, 1.0]], [[0.0, 1.0], [0.0, 1.0]])
+    assert np.asarray(line.x).size == 2  # one line left (bqplot squeezes it to 1-D)
+    label = bq.Label(x=[0.0], y=[0.0], text=["a"],
+                     scales={"x": bq.LinearScale(), "y": bq.LinearScale()})
+    set_xy(label, [0.0, np.nan], [1.0, 1.0], text=np.array(["kept", "dropped"]))
+    assert list(np.atleast_1d(label.text)) == ["kept"]
