@@ -1,0 +1,305 @@
+"""How fast the dashboard reacts in a real browser, against the floor of the stack.
+
+One run starts two real Voila servers, one for benchmarks/trivial_bqplot.ipynb (one FloatSlider
+whose observer sets one bqplot Lines mark's y: Voila + ipywidgets + bqplot and nothing else) and
+one for the app, notebooks/app.ipynb, and drives headless Debian Chromium (/usr/bin/chromium)
+through Playwright. For each case it measures
+
+  first render      page.goto to every figure drawn (for the app: the isometric lab's three
+                    figures), read from performance.now() in the page, i.e. from the start of
+                    the navigation; median of N fresh loads (each one a new browser context,
+                    so a cold HTTP cache, and a new kernel);
+  key -> redraw     ArrowRight / ArrowLeft on the slider's noUi-handle (for the app: the
+                    isometric total length) to the redrawn force-length figure, measured in the
+                    page with performance.now(): from the keydown (a capturing listener on
+                    window, the first page-side sight of the key) to the figure's last DOM
+                    mutation (a MutationObserver on the figure; "last" = no further mutation
+                    for QUIET_MS); median over the presses. The first mutation is shown too.
+
+and prints a table with the app/floor ratios (targets: both within 1.5x the floor).
+
+    .venv/bin/python benchmarks/bench_ui.py           # full run, ~2 minutes
+    .venv/bin/python benchmarks/bench_ui.py --quick   # fewer repetitions, ~1 minute
+    .venv/bin/python benchmarks/bench_ui.py --preheat # both servers pre-heat a kernel, as
+                                                      # `make app` does for the app
+
+The pages are offline (see CHROMIUM_ARGS in tests/browser/browser_harness.py): Voila's Font
+Awesome CSS from a CDN fails fast instead of loading, identically for both cases.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import statistics
+import sys
+import tempfile
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(REPO / "tests" / "browser"))
+
+import browser_harness as harness  # noqa: E402
+
+# Fresh page loads per case for the first-render median.
+LOADS, QUICK_LOADS = 5, 2
+# Measured key presses per case, after WARMUP presses that are not counted (the first updates
+# pay for lazy imports and JIT warm-up in the kernel and the page).
+PRESSES, QUICK_PRESSES = 30, 8
+WARMUP, QUICK_WARMUP = 3, 2
+# A redraw is over when the figure has not changed for this long. The app may update its marks
+# in several comm messages; they arrive within a few ms of each other, far less than this.
+QUIET_MS = 200
+# A press that changes nothing within this time is an error (slider at its end, app broken).
+REDRAW_TIMEOUT_MS = 20_000
+# Page loads and kernel starts on a loaded 2-core machine.
+RENDER_TIMEOUT_MS = 120_000
+# After a page is closed its kernel is shut down; let that finish before the next measurement,
+# so it does not compete for the CPU. After a render, let the kernel and the page go idle.
+SETTLE_S = 1.0
+# With --preheat, each load takes the pooled kernel and Voila refills the pool in the background
+# (start a kernel, execute the notebook: ~3 s for the app here); the next load must find it full.
+PREHEAT_REFILL_S = 8.0
+# Targets of the issue: the app within 1.5x the floor, for first render and for key -> redraw.
+TARGET_RATIO = 1.5
+
+
+class BenchError(RuntimeError):
+    pass
+
+
+@dataclass(frozen=True)
+class Case:
+    name: str
+    notebook: Path
+    scope: str  # CSS selector of the page part that holds the slider and the figures
+    figures: tuple[str, ...]  # figure classes that must be drawn for "first render"
+    slider: str = "ml-total-length"
+    figure: str = "ml-fig-force-length"
+
+
+FLOOR = Case("trivial bqplot (floor)", harness.TRIVIAL_NOTEBOOK, "body", ("ml-fig-force-length",))
+APP = Case(
+    "musclelab app (isometric)",
+    harness.APP_NOTEBOOK,
+    ".ml-lab-isometric",
+    ("ml-fig-force-length", "ml-fig-time", "ml-fig-speed"),
+)
+
+# performance.now() once every figure in the scope shows at least one drawn line, else false;
+# the text of an error output if the notebook failed (Voila renders it as stderr output).
+# Polled by page.wait_for_function on every animation frame.
+DRAWN_JS = """([scope, figures]) => {
+  const error = document.querySelector('[data-mime-type="application/vnd.jupyter.stderr"]');
+  if (error) return error.innerText || 'error output';
+  const root = document.querySelector(scope);
+  if (!root) return false;
+  for (const cls of figures) {
+    const svg = root.querySelector(`.${cls} svg.svg-figure`);
+    if (!svg || svg.getBoundingClientRect().width <= 0) return false;
+    const lines = [...svg.querySelectorAll('path.line')];
+    if (!lines.some(p => (p.getAttribute('d') || '').length > 0)) return false;
+  }
+  return performance.now();
+}"""
+
+# window.__mlArm(selector): watch the figure, and resolve window.__mlPending with the times from
+# the next keydown to the figure's first and last mutation.
+ARM_JS = """([selector, quietMs, timeoutMs]) => {
+  const figure = document.querySelector(selector);
+  window.__mlPending = new Promise((resolve, reject) => {
+    let tKey = null, tFirst = null, tLast = null, quiet = null;
+    const onKey = () => { tKey = performance.now(); };
+    window.addEventListener('keydown', onKey, {capture: true, once: true});
+    const observer = new MutationObserver(() => {
+      if (tKey === null) return;  // not caused by our key press
+      const now = performance.now();
+      if (tFirst === null) tFirst = now;
+      tLast = now;
+      clearTimeout(quiet);
+      quiet = setTimeout(done, quietMs);
+    });
+    const giveUp = setTimeout(() => {
+      observer.disconnect();
+      reject(new Error(`no redraw within ${timeoutMs} ms of the key press`));
+    }, timeoutMs);
+    function done() {
+      observer.disconnect();
+      clearTimeout(giveUp);
+      resolve({first: tFirst - tKey, last: tLast - tKey});
+    }
+    observer.observe(figure, {subtree: true, childList: true, attributes: true,
+                              characterData: true});
+  });
+}"""
+
+
+def fresh_page(browser):
+    context = browser.new_context(viewport=harness.VIEWPORT)
+    context.set_default_timeout(RENDER_TIMEOUT_MS)
+    page = context.new_page()
+    # Voila has no beforeunload prompt; accept any so that close() really closes.
+    page.on("dialog", lambda d: d.accept())
+    return context, page
+
+
+def close(context, page, settle_s: float) -> None:
+    """Close with beforeunload, which sends Voila's kernel-shutdown beacon; then settle."""
+    with page.expect_event("close", timeout=10_000):
+        page.close(run_before_unload=True)
+    context.close()
+    time.sleep(settle_s)
+
+
+def load_and_wait(page, url: str, case: Case) -> float:
+    """Navigate, wait until the case's figures are drawn; return that moment in page time."""
+    page.goto(url)
+    handle = page.wait_for_function(
+        DRAWN_JS, arg=[case.scope, list(case.figures)], polling="raf",
+        timeout=RENDER_TIMEOUT_MS,
+    )
+    value = handle.json_value()
+    if isinstance(value, str):
+        raise BenchError(f"{case.notebook.name} failed in Voila: {value[:2000]}")
+    return float(value)
+
+
+def first_render_ms(browser, url: str, case: Case, settle_s: float) -> float:
+    context, page = fresh_page(browser)
+    try:
+        return load_and_wait(page, url, case)
+    finally:
+        close(context, page, settle_s)
+
+
+def key_to_redraw_ms(browser, url: str, case: Case, presses: int, warmup: int, settle_s: float):
+    """(first-mutation times, last-mutation times) of ``presses`` key presses, in ms."""
+    context, page = fresh_page(browser)
+    try:
+        load_and_wait(page, url, case)
+        time.sleep(SETTLE_S)
+        scope = page.locator(case.scope)
+        handle = harness.slider_handle(scope, case.slider)
+        figure = f"{case.scope} .{case.figure}"
+        lo, hi, now = (float(handle.get_attribute(a))
+                       for a in ("aria-valuemin", "aria-valuemax", "aria-valuenow"))
+        # Alternate right and left so the handle never reaches an end of its range; start
+        # towards the farther end.
+        keys = ("ArrowRight", "ArrowLeft") if hi - now >= now - lo else ("ArrowLeft", "ArrowRight")
+        handle.focus()
+        first, last = [], []
+        for i in range(warmup + presses):
+            page.evaluate(ARM_JS, [figure, QUIET_MS, REDRAW_TIMEOUT_MS])
+            handle.press(keys[i % 2])
+            times = page.evaluate("() => window.__mlPending")
+            if i >= warmup:
+                first.append(times["first"])
+                last.append(times["last"])
+        return first, last
+    finally:
+        close(context, page, settle_s)
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--quick", action="store_true", help="fewer repetitions")
+    parser.add_argument("--preheat", action="store_true",
+                        help="both Voila servers keep one pre-heated kernel (as `make app`)")
+    args = parser.parse_args(argv)
+    loads = QUICK_LOADS if args.quick else LOADS
+    presses = QUICK_PRESSES if args.quick else PRESSES
+    warmup = QUICK_WARMUP if args.quick else WARMUP
+
+    missing = harness.chromium_missing_reason()
+    if missing:
+        print(f"bench_ui: {missing}", file=sys.stderr)
+        return 2
+    cases = (FLOOR, APP)
+    try:
+        results, version = measure(cases, loads=loads, presses=presses, warmup=warmup,
+                                   preheat=args.preheat)
+    except (BenchError, RuntimeError, FileNotFoundError) as exc:
+        print(f"bench_ui: {exc}\n(server logs: {harness.ARTIFACTS}/bench-voila-*.log)",
+              file=sys.stderr)
+        return 1
+    print_table(results, cases, loads=loads, presses=presses, version=version,
+                preheat=args.preheat)
+    return 0
+
+
+def measure(cases, *, loads: int, presses: int, warmup: int, preheat: bool):
+    from playwright.sync_api import sync_playwright
+
+    extra = harness.VOILA_PREHEAT_ARGS if preheat else ()
+    settle_s = PREHEAT_REFILL_S if preheat else SETTLE_S
+
+    results: dict[str, dict[str, float]] = {c.name: {} for c in cases}
+    with tempfile.TemporaryDirectory(prefix="bench_ui-") as tmp:
+        env = harness.isolated_jupyter_env(Path(tmp))
+        with (
+            harness.voila_server(
+                FLOOR.notebook, env=env, log_path=harness.ARTIFACTS / "bench-voila-floor.log",
+                extra_args=extra,
+            ) as floor_url,
+            harness.voila_server(
+                APP.notebook, env=env, log_path=harness.ARTIFACTS / "bench-voila-app.log",
+                extra_args=extra,
+            ) as app_url,
+            sync_playwright() as playwright,
+        ):
+            urls = {FLOOR.name: floor_url, APP.name: app_url}
+            browser = harness.launch_chromium(playwright)
+            try:
+                # Interleaved loads, so that a slow phase of the machine hits both cases alike.
+                renders: dict[str, list[float]] = {c.name: [] for c in cases}
+                for _ in range(loads):
+                    for case in cases:
+                        renders[case.name].append(
+                            first_render_ms(browser, urls[case.name], case, settle_s)
+                        )
+                for case in cases:
+                    first, last = key_to_redraw_ms(
+                        browser, urls[case.name], case, presses, warmup, settle_s
+                    )
+                    results[case.name] = {
+                        "render": statistics.median(renders[case.name]),
+                        "first": statistics.median(first),
+                        "last": statistics.median(last),
+                        "last_min": min(last),
+                        "last_max": max(last),
+                    }
+                version = browser.version
+            finally:
+                browser.close()
+    return results, version
+
+
+def print_table(
+    results, cases, *, loads: int, presses: int, version: str, preheat: bool
+) -> None:
+    floor, app = (results[c.name] for c in cases)
+    kernels = "pre-heated kernels" if preheat else "a new kernel per load"
+    print(f"bench_ui: Chromium {version}, {os.cpu_count()} CPUs, {kernels}; medians of {loads} "
+          f"fresh page loads and {presses} key presses (after warm-up); quiet window "
+          f"{QUIET_MS} ms")
+    header = (f"{'case':<28} {'first render [ms]':>18} {'key->1st change [ms]':>21} "
+              f"{'key->redraw [ms]':>17} {'(min..max)':>14}")
+    print(header)
+    print("-" * len(header))
+    for case in cases:
+        r = results[case.name]
+        spread = f"{r['last_min']:.0f}..{r['last_max']:.0f}"
+        print(f"{case.name:<28} {r['render']:>18.0f} {r['first']:>21.1f} {r['last']:>17.1f} "
+              f"{spread:>14}")
+    ratios = {key: app[key] / floor[key] for key in ("render", "first", "last")}
+    print(f"{'ratio app/floor':<28} {ratios['render']:>18.2f} {ratios['first']:>21.2f} "
+          f"{ratios['last']:>17.2f}")
+    for what, key in (("first render", "render"), ("key->redraw", "last")):
+        verdict = "met" if ratios[key] <= TARGET_RATIO else "MISSED"
+        print(f"target {what} <= {TARGET_RATIO}x floor: {verdict} ({ratios[key]:.2f}x)")
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,121 @@
+"""The real teaching app (notebooks/app.ipynb: ``musclelab.ui.App()``) served by a real Voila,
+driven with the keyboard in Chromium. Selectors are the CSS-class contract of shared/api.md:
+lab roots ``ml-lab-<experiment>``; sliders ``ml-total-length``, ``ml-initial-length``,
+``ml-load``; figures ``ml-fig-force-length``, ``ml-fig-time``, ``ml-fig-speed``; status line
+``ml-status``."""
+
+import re
+
+from browser_harness import (
+    MAX_PRESSES,
+    PRESS_SETTLE_S,
+    equilibrium_labels,
+    expect_plot_area,
+    keep_pressing_until_changed,
+    line_paths,
+    move_slider,
+    slider_handle,
+    slider_value,
+    wait_for_change,
+)
+from playwright.sync_api import expect
+
+FIGURES = ("ml-fig-force-length", "ml-fig-time", "ml-fig-speed")
+# One slider step costs the kernel a solve plus the browser a redraw, ~0.1 s here; a loaded
+# 2-core runner gets 200 times that.
+REDRAW_TIMEOUT_S = 20.0
+REDRAW_TIMEOUT_MS = int(REDRAW_TIMEOUT_S * 1000)
+# Labels may need several presses to change (see keep_pressing_until_changed): room for
+# MAX_PRESSES presses of PRESS_SETTLE_S each, plus a slow last redraw.
+LABEL_TIMEOUT_S = MAX_PRESSES * PRESS_SETTLE_S + REDRAW_TIMEOUT_S
+# The core's ModelDomainError text for a start with tau + a <= 0 says "singular".
+SINGULAR = re.compile("singular", re.IGNORECASE)
+
+
+def open_lab(page, url: str, experiment: str = "isometric"):
+    """Load the app and return the lab's root once its three figures are drawn."""
+    page.goto(url)
+    lab = page.locator(f".ml-lab-{experiment}")
+    expect_figures_drawn(lab)
+    return lab
+
+
+def expect_figures_drawn(lab) -> None:
+    for css_class in FIGURES:
+        figure = lab.locator(f".{css_class}")
+        expect(figure.locator("svg.svg-figure")).to_be_visible()
+        expect_plot_area(figure)
+    # marks are drawn after the figure's frame: wait for the force-length curves themselves
+    expect(lab.locator(".ml-fig-force-length svg.svg-figure path.line").first).to_be_attached()
+
+
+def test_renders_without_errors(page, page_log, voila_app_url):
+    lab = open_lab(page, voila_app_url)
+    expect(lab.locator(".ml-status")).to_have_text(re.compile(r"\S"))
+    # Late errors (a failing comm message, a widget that cannot render) would come now.
+    page.wait_for_load_state("networkidle")
+
+    assert page_log.page_errors == []
+    assert page_log.errors == [], "console errors (the ignored ones are listed in the artifact)"
+    expect(page.locator("body")).not_to_contain_text("Traceback")
+
+
+def test_total_length_moves_tendon_curve_and_labels(page, page_log, voila_app_url):
+    lab = open_lab(page, voila_app_url)
+    figure = lab.locator(".ml-fig-force-length")
+    curves = line_paths(figure)
+    labels = equilibrium_labels(figure)
+    assert labels, "no equilibrium labels (texts like 'A 25.5 mm') on the force-length figure"
+
+    total = slider_handle(lab, "ml-total-length")
+    key = move_slider(total)
+
+    wait_for_change(lambda: line_paths(figure), curves, timeout_s=REDRAW_TIMEOUT_S,
+                    what="the force-length curves")
+    keep_pressing_until_changed(total, key, lambda: equilibrium_labels(figure), labels,
+                                timeout_s=LABEL_TIMEOUT_S, what="the equilibrium labels")
+    assert page_log.page_errors == []
+
+
+def test_singular_start_shows_message(page, page_log, voila_app_url):
+    """Longest initial muscle length and shortest total length: the tendon is slack at the start
+    and the parallel element carries more than Hill's a (soleus: muscle length >= ~60.01 mm with
+    total - muscle < 375 mm), so the evolution law is singular at t = 0."""
+    lab = open_lab(page, voila_app_url)
+    initial = slider_handle(lab, "ml-initial-length")
+    total = slider_handle(lab, "ml-total-length")
+    initial.focus()
+    initial.press("End")
+    total.focus()
+    total.press("Home")
+
+    status = lab.locator(".ml-status")
+    try:
+        expect(status).to_contain_text(SINGULAR, timeout=REDRAW_TIMEOUT_MS)
+    except AssertionError as exc:
+        raise AssertionError(
+            f"no 'singular' message at initial length {slider_value(initial)} and total length "
+            f"{slider_value(total)}: {exc}"
+        ) from exc
+    expect(page.locator("body")).not_to_contain_text("Traceback")
+    assert page_log.page_errors == []
+
+
+def test_isotonic_tab_load_moves_labels(page, page_log, voila_app_url):
+    open_lab(page, voila_app_url)
+    isotonic = page.locator(".ml-lab-isotonic")
+    expect(isotonic.locator(".ml-fig-force-length svg.svg-figure")).to_be_hidden()
+
+    page.locator(".widget-tab .lm-TabBar-tab", has_text=re.compile("isotonic", re.I)).click()
+    expect_figures_drawn(isotonic)
+    figure = isotonic.locator(".ml-fig-force-length")
+    labels = equilibrium_labels(figure)
+
+    load = slider_handle(isotonic, "ml-load")
+    key = move_slider(load)
+
+    after = keep_pressing_until_changed(load, key, lambda: equilibrium_labels(figure), labels,
+                                        timeout_s=LABEL_TIMEOUT_S,
+                                        what="the isotonic equilibrium labels")
+    assert labels or after, "no equilibrium labels on the isotonic force-length figure"
+    assert page_log.page_errors == []
