@@ -1,6 +1,7 @@
 """Accuracy against an independent tight-tolerance solve, and meaning against the thesis's code."""
 
 import csv
+import os
 from collections import defaultdict
 from pathlib import Path
 
@@ -79,8 +80,11 @@ def _seed_experiment(case):
     return ml.Isotonic(1300.0, float(parts[1][3:]), float(parts[2][1:]))
 
 
-@pytest.mark.skipif(not SEED_CSV.exists(), reason="shared/reference not beside the checkout")
 def test_same_meaning_as_the_thesis_code(p):
+    if not SEED_CSV.exists():
+        if os.environ.get("CI"):
+            pytest.fail(f"{SEED_CSV} is missing: CI must have shared/ beside the checkout")
+        pytest.skip("shared/reference not beside the checkout")
     runs = _seed_runs()
     assert len(runs) == 11
     for case, data in runs.items():
