@@ -40,23 +40,61 @@ def set_xy(mark, x, y, **extra) -> None:
             if "text" in extra:  # one text per point (Label marks)
                 extra["text"] = np.asarray(extra["text"])[keep]
     with mark.hold_sync():
-        mark.x = x
-        mark.y = y
+        # an unchanged array is not sent again: the front end would redraw the mark for nothing
+        if not _same(mark.x, x):
+            mark.x = x
+        if not _same(mark.y, y):
+            mark.y = y
         for name, value in extra.items():
-            setattr(mark, name, value)
+            if not _same(getattr(mark, name), value):
+                setattr(mark, name, value)
 
 
-def set_scale(scale, lo: float, hi: float) -> None:
-    """Set a scale's domain (finite, non-empty)."""
+def _same(old, new) -> bool:
+    if isinstance(old, np.ndarray) or isinstance(new, np.ndarray):
+        old, new = np.asarray(old), np.asarray(new)
+        return old.shape == new.shape and old.dtype.kind == new.dtype.kind and bool(
+            np.array_equal(old, new))
+    return old == new
+
+
+#: A scale keeps its domain while the wanted one fits inside it and fills at least this share
+#: of it: a drag then redraws only the marks, not the axes and every other mark of the figure.
+STICKY_FILL = 0.7
+
+
+def set_scale(scale, lo: float, hi: float, *, sticky: bool = True) -> None:
+    """Set a scale's domain (finite, non-empty); with ``sticky``, only when it must change.
+
+    A new domain is widened by 10 % of its span on both sides (rounded outwards), so that the
+    small changes of a slider drag fit inside it and leave the axes untouched.
+    """
     lo, hi = float(lo), float(hi)
     if not (np.isfinite(lo) and np.isfinite(hi)):
         return
     if hi - lo <= 1e-12 * max(1.0, abs(lo)):
         pad = max(abs(lo) * 0.05, 1e-3)
         lo, hi = lo - pad, hi + pad
+    old_lo, old_hi = scale.min, scale.max
+    if sticky and old_lo is not None and old_hi is not None:
+        fits = old_lo <= lo and hi <= old_hi
+        if fits and (hi - lo) >= STICKY_FILL * (old_hi - old_lo):
+            return
+        span = hi - lo
+        lo, hi = _round_out(lo - 0.1 * span, hi + 0.1 * span, lo, hi)
     with scale.hold_sync():
         scale.min = lo
         scale.max = hi
+
+
+def _round_out(lo, hi, data_lo, data_hi):
+    """Round ``[lo, hi]`` outwards to a step of about 1/50 of its span, never below 0 where
+    the data are not negative (times, forces)."""
+    step = 10 ** np.floor(np.log10((hi - lo) / 50.0))
+    new_lo = np.floor(lo / step) * step
+    if data_lo >= 0.0:
+        new_lo = max(new_lo, 0.0)
+    return float(new_lo), float(np.ceil(hi / step) * step)
 
 
 def padded(*arrays, pad: float = 0.05, include=()) -> tuple[float, float]:

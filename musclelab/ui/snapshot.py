@@ -190,7 +190,7 @@ def _collect(kind, experiment, p, duration, res, eqs, level) -> Snapshot:
     if kind == "isometric":
         L = experiment.total_length * MM_PER_M
         load_x, load_y = tendon_line(p, L, (lo, hi), force_range)
-        load_label = f"tendon FT(L − LM), L = {L:.1f} mm"
+        load_label = "tendon FT(L − LM)"  # L itself is in the title: a fixed legend
     elif kind == "isotonic":
         load_x, load_y = np.array([lo, hi]), np.array([load, load], dtype=float)
         load_label = f"load F = {load:.0f} N"
