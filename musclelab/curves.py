@@ -49,11 +49,6 @@ class ForceLength:
         d = length - self.mu
         return math.exp(-d * d * self._inv_two_var)
 
-    def derivative(self, length):
-        """``dfL/dLM`` in 1/m."""
-        x = np.asarray(length, dtype=float)
-        return -(x - self.mu) / self.sigma**2 * self(x)
-
 
 def _fit_gaussian(points):
     """Least-squares (mu, sigma) of a unit-height Gaussian through the three fit points."""
@@ -133,12 +128,6 @@ class Tendon:
         if stretch <= 0.0:
             return 0.0
         return self._scale * math.expm1(min(self._rate * stretch, MAX_EXPONENT))
-
-    def stiffness(self, length):
-        """``dFT/dLT`` in N/m (zero where slack)."""
-        stretch = np.asarray(length, dtype=float) - self.slack_length
-        x = np.minimum(self._rate * np.maximum(stretch, 0.0), MAX_EXPONENT)
-        return np.where(stretch > 0, self._scale * self._rate * np.exp(x), 0.0)
 
     def length(self, force):
         """Inverse for ``F >= 0``: ``LT = LsT + (L0T - LsT)/J ln(F (e^J - 1)/F0M + 1)``."""

@@ -33,9 +33,6 @@ class IsometricLoading:
     def total_length(self, t, LM):
         return np.full(np.shape(LM), self.L)
 
-    def total_length_scalar(self, t: float) -> float:
-        return self.L
-
     def tendon_length(self, t, LM):
         return self.L - np.asarray(LM)
 
@@ -71,9 +68,6 @@ class IsotonicLoading:
     def total_length(self, t, LM):
         return np.asarray(LM) + self.LT
 
-    def total_length_scalar(self, t: float, LM: float = 0.0) -> float:
-        return LM + self.LT
-
     def total_length_rate(self, t, v):
         return np.asarray(v, dtype=float).copy()
 
@@ -97,9 +91,6 @@ class GenericLoading:
 
     def total_length(self, t, LM):
         return self.length(t)
-
-    def total_length_scalar(self, t: float) -> float:
-        return self.length.scalar(t)
 
     def tendon_length(self, t, LM):
         return self.length(t) - np.asarray(LM)

@@ -118,7 +118,7 @@ def setup(experiment, p: MuscleParameters):
         LM0 = upper("initial_muscle_length", experiment.initial_muscle_length, "m")
         return IsotonicLoading(experiment.load, tendon), LM0
     loading = GenericLoading(experiment.total_length, tendon)
-    L0 = upper("total_length", loading.total_length_scalar(0.0), "m")
+    L0 = upper("total_length", experiment.total_length.scalar(0.0), "m")
     if experiment.total_length.final is not None:
         upper("total_length", experiment.total_length.final, "m")
     if experiment.initial_muscle_length is None:

@@ -17,6 +17,12 @@ def test_arrays_are_read_only(res):
     assert res.status == 0 and res.ok and res.stats["steps"] > 0
 
 
+def test_as_dict_has_every_column(res):
+    d = res.as_dict()
+    assert list(d) == list(ml.COLUMNS)
+    assert d["tendon_force"] is res.tendon_force
+
+
 def test_csv_round_trip(res, tmp_path):
     path = tmp_path / "run.csv"
     res.to_csv(path)
