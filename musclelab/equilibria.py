@@ -49,8 +49,27 @@ class Equilibrium:
 def equilibria(experiment, parameters: MuscleParameters, *, time: float | None = None):
     """All intersections of the zero-speed muscle curve with the load line, sorted by length.
 
-    ``time`` chooses the activation (and, for ``Generic``, the total length) used; the default
-    is the long-run value of each profile (the constant itself for a constant activation).
+    Parameters
+    ----------
+    experiment : Isometric, Isotonic or Generic
+        Gives the load line (tendon curve at its total length, or the load) and activation.
+    parameters : MuscleParameters
+        The muscle–tendon unit.
+    time : float, optional
+        Time in s at which the activation (and, for ``Generic``, the total length) is taken;
+        by default the long-run value of each profile (a constant activation is its own).
+
+    Returns
+    -------
+    list of Equilibrium
+        Sorted by muscle length and labelled A, B, C, ... in that order.
+
+    Examples
+    --------
+    >>> import musclelab as ml
+    >>> [(e.label, round(e.muscle_length, 4), e.kind, e.physical)
+    ...  for e in ml.equilibria(ml.Isotonic(1300.0, 0.025), ml.soleus())]
+    [('A', 0.0318, 'stable', True), ('B', 0.0482, 'unstable', True), ('C', 0.063, 'stable', False)]
     """
     from .experiments import (
         Isometric,

@@ -39,10 +39,41 @@ def simulate(experiment, parameters: MuscleParameters, duration: float = 1.0,
              samples: int = 1001, *, model=EvolutionLaw) -> Result:
     """Simulate ``experiment`` for ``duration`` seconds, sampled at ``samples`` equal steps.
 
-    Returns a :class:`~musclelab.result.Result`. A start in the singular region of the
-    evolution law (``tau + a <= 0``, model.md §5) raises
-    :class:`~musclelab.validation.ModelDomainError`; a run that reaches it mid-way returns
-    ``ok=False``, the samples up to that point and the reason in ``message``.
+    Parameters
+    ----------
+    experiment : Isometric, Isotonic or Generic
+        What is held or prescribed (model.md §6).
+    parameters : MuscleParameters
+        The muscle–tendon unit, e.g. ``ml.soleus()``.
+    duration : float
+        Simulated time in s, ``0 < duration <= 1e4``.
+    samples : int
+        Number of equally spaced output times from 0 to ``duration``, both included (>= 2).
+    model : class, optional
+        The formulation: called with ``parameters``, it provides ``rhs``, ``outputs``,
+        ``kinks``, ``domain_margin`` and ``vmax`` as :class:`~musclelab.evolution_law.
+        EvolutionLaw` does (the default, model.md §5); other formulations slot in here.
+
+    Returns
+    -------
+    Result
+        Every output array at the sample times, ``ok``/``message`` and the ``events``.
+        A run that reaches the singular region mid-way returns ``ok=False``, the samples up to
+        that point and the reason in ``message``.
+
+    Raises
+    ------
+    ModelDomainError
+        The start lies in the singular region of the law (``tau + a <= 0``, model.md §5).
+    ValueError
+        Any input out of range; the message names the quantity, its value and the range.
+
+    Examples
+    --------
+    >>> import musclelab as ml
+    >>> res = ml.simulate(ml.Isotonic(load=1300.0, initial_muscle_length=0.025), ml.soleus())
+    >>> res.ok, round(float(res.muscle_length[-1]), 4)
+    (True, 0.0318)
     """
     check_parameters(parameters)
     check_experiment(experiment)
