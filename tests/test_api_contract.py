@@ -1,0 +1,57 @@
+"""The public API exactly as shared/api.md writes it."""
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+import musclelab as ml
+
+ARRAYS = ("t", "muscle_length", "tendon_length", "total_length", "tendon_force",
+          "parallel_force", "contractile_force", "available_force", "contraction_speed",
+          "tendon_speed", "activation", "virtual_activation")
+
+
+def test_api_md_walkthrough():
+    p = ml.soleus()
+    assert isinstance(p, ml.MuscleParameters)
+    p2 = dataclasses.replace(p, max_isometric_force=3000.0)
+    assert p2.max_isometric_force == 3000.0
+    with pytest.raises(ValueError):
+        dataclasses.replace(p, max_isometric_force=-3000.0)
+    assert (p.max_contraction_speed, p.hill_a, p.hill_b) == pytest.approx((0.4, 707.5, 0.1))
+
+    experiments = [
+        ml.Isometric(total_length=0.423, initial_muscle_length=0.048, activation=1.0),
+        ml.Isotonic(load=1300.0, initial_muscle_length=0.025, activation=1.0),
+        ml.Generic(total_length=ml.exponential_length(0.415, 0.405, rate=8.0), activation=1.0),
+        ml.Generic(total_length=ml.sampled_length([0, 1], [0.415, 0.405]),
+                   activation=ml.sampled_activation([0, 0.5, 1], [0, 1, 1])),
+        ml.Generic(total_length=lambda t: 0.41, activation=1.0),
+    ]
+    for exp in experiments:
+        res = ml.simulate(exp, p, duration=1.0, samples=1001)
+        assert isinstance(res, ml.Result)
+        assert res.ok is True and isinstance(res.message, str) and res.message
+        for name in ARRAYS:
+            arr = getattr(res, name)
+            assert isinstance(arr, np.ndarray) and len(arr) == 1001, name
+        eqs = ml.equilibria(exp, p) if not isinstance(exp, ml.Generic) or \
+            exp.total_length.final is not None else ml.equilibria(exp, p, time=1.0)
+        assert eqs == sorted(eqs, key=lambda e: e.muscle_length)
+        for e in eqs:
+            assert isinstance(e, ml.Equilibrium)
+            assert {"muscle_length", "force", "stable", "physical", "label"} <= set(
+                f.name for f in dataclasses.fields(e))
+    # Generic.initial_muscle_length defaults to the passive equilibrium at L(0)
+    res = ml.simulate(experiments[2], p)
+    assert res.muscle_length[0] == pytest.approx(ml.passive_equilibrium(0.415, p))
+
+
+def test_domain_error_is_a_value_error():
+    assert issubclass(ml.ModelDomainError, ValueError)
+
+
+def test_ui_app_is_reachable_from_the_package():
+    pytest.importorskip("ipywidgets")
+    assert callable(ml.ui.App)
