@@ -40,3 +40,9 @@ def test_speed_saturates_at_minus_vmax(p):
     assert float(law.speed(0.0, p.max_isometric_force)) == pytest.approx(-0.4, rel=1e-15)
     f = law.rhs(IsotonicLoading(0.0, curves_for(p).tendon), ConstantActivation(1.0))
     assert f(0.0, 0.04) == pytest.approx(-p.max_contraction_speed, rel=1e-15)
+
+
+def test_evolution_law_is_a_formulation(p):
+    from musclelab.formulation import Formulation
+
+    assert isinstance(EvolutionLaw(p), Formulation)
