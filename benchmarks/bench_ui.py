@@ -15,8 +15,15 @@ through Playwright. For each case it measures
                     window, the first page-side sight of the key) to the figure's last DOM
                     mutation (a MutationObserver on the figure; "last" = no further mutation
                     for QUIET_MS); median over the presses. The first mutation is shown too.
+  key -> all figs   the same, to the last DOM mutation of ANY of the case's figures (for the
+                    app: force-length, time and speed; the floor has only its one figure): when
+                    the whole app has answered the key, not only the force-length plane.
+                    The app draws the force-length plane first and, inside a kernel, the time
+                    and speed figures SECONDARY_DELAY_S later (musclelab/ui/labs.py): the two
+                    columns differ by design, and only this one is the whole app's latency.
 
-and prints a table with the app/floor ratios (targets: both within 1.5x the floor).
+and prints a table with the app/floor ratios (targets: first render and key -> F-L redraw
+within 1.5x the floor; key -> all figures is compared with the same floor and target).
 
     .venv/bin/python benchmarks/bench_ui.py           # full run, ~2 minutes
     .venv/bin/python benchmarks/bench_ui.py --quick   # fewer repetitions, ~1 minute
@@ -105,19 +112,24 @@ DRAWN_JS = """([scope, figures]) => {
   return performance.now();
 }"""
 
-# window.__mlArm(selector): watch the figure, and resolve window.__mlPending with the times from
-# the next keydown to the figure's first and last mutation.
-ARM_JS = """([selector, quietMs, timeoutMs]) => {
+# window.__mlPending: after the next keydown, the times to the first and the last mutation of the
+# measured figure (the force-length plane) and to the last mutation of any of the case's figures
+# (for the app: all three); resolved once none of them has changed for quietMs.
+ARM_JS = """([selector, allSelectors, quietMs, timeoutMs]) => {
   const figure = document.querySelector(selector);
+  const all = allSelectors.map(s => document.querySelector(s)).filter(f => f);
   window.__mlPending = new Promise((resolve, reject) => {
-    let tKey = null, tFirst = null, tLast = null, quiet = null;
+    let tKey = null, tFirst = null, tLast = null, tAll = null, quiet = null;
     const onKey = () => { tKey = performance.now(); };
     window.addEventListener('keydown', onKey, {capture: true, once: true});
-    const observer = new MutationObserver(() => {
+    const observer = new MutationObserver((records) => {
       if (tKey === null) return;  // not caused by our key press
       const now = performance.now();
-      if (tFirst === null) tFirst = now;
-      tLast = now;
+      if (records.some(r => figure.contains(r.target))) {
+        if (tFirst === null) tFirst = now;
+        tLast = now;
+      }
+      tAll = now;
       clearTimeout(quiet);
       quiet = setTimeout(done, quietMs);
     });
@@ -126,12 +138,15 @@ ARM_JS = """([selector, quietMs, timeoutMs]) => {
       reject(new Error(`no redraw within ${timeoutMs} ms of the key press`));
     }, timeoutMs);
     function done() {
+      if (tLast === null) return;  // only the other figures changed so far: keep waiting
       observer.disconnect();
       clearTimeout(giveUp);
-      resolve({first: tFirst - tKey, last: tLast - tKey});
+      resolve({first: tFirst - tKey, last: tLast - tKey, all: tAll - tKey});
     }
-    observer.observe(figure, {subtree: true, childList: true, attributes: true,
-                              characterData: true});
+    for (const f of new Set([figure, ...all])) {
+      observer.observe(f, {subtree: true, childList: true, attributes: true,
+                           characterData: true});
+    }
   });
 }"""
 
@@ -175,7 +190,8 @@ def first_render_ms(browser, url: str, case: Case, settle_s: float) -> float:
 
 
 def key_to_redraw_ms(browser, url: str, case: Case, presses: int, warmup: int, settle_s: float):
-    """(first-mutation times, last-mutation times) of ``presses`` key presses, in ms."""
+    """(first-mutation, last-mutation, last-mutation-of-all-figures times) of ``presses`` key
+    presses, in ms."""
     context, page = fresh_page(browser)
     try:
         load_and_wait(page, url, case)
@@ -183,21 +199,23 @@ def key_to_redraw_ms(browser, url: str, case: Case, presses: int, warmup: int, s
         scope = page.locator(case.scope)
         handle = harness.slider_handle(scope, case.slider)
         figure = f"{case.scope} .{case.figure}"
+        every = [f"{case.scope} .{cls}" for cls in case.figures]
         lo, hi, now = (float(handle.get_attribute(a))
                        for a in ("aria-valuemin", "aria-valuemax", "aria-valuenow"))
         # Alternate right and left so the handle never reaches an end of its range; start
         # towards the farther end.
         keys = ("ArrowRight", "ArrowLeft") if hi - now >= now - lo else ("ArrowLeft", "ArrowRight")
         handle.focus()
-        first, last = [], []
+        first, last, whole = [], [], []
         for i in range(warmup + presses):
-            page.evaluate(ARM_JS, [figure, QUIET_MS, REDRAW_TIMEOUT_MS])
+            page.evaluate(ARM_JS, [figure, every, QUIET_MS, REDRAW_TIMEOUT_MS])
             handle.press(keys[i % 2])
             times = page.evaluate("() => window.__mlPending")
             if i >= warmup:
                 first.append(times["first"])
                 last.append(times["last"])
-        return first, last
+                whole.append(times["all"])
+        return first, last, whole
     finally:
         close(context, page, settle_s)
 
@@ -260,7 +278,7 @@ def measure(cases, *, loads: int, presses: int, warmup: int, preheat: bool):
                             first_render_ms(browser, urls[case.name], case, settle_s)
                         )
                 for case in cases:
-                    first, last = key_to_redraw_ms(
+                    first, last, whole = key_to_redraw_ms(
                         browser, urls[case.name], case, presses, warmup, settle_s
                     )
                     results[case.name] = {
@@ -269,6 +287,7 @@ def measure(cases, *, loads: int, presses: int, warmup: int, preheat: bool):
                         "last": statistics.median(last),
                         "last_min": min(last),
                         "last_max": max(last),
+                        "all": statistics.median(whole),
                     }
                 version = browser.version
             finally:
@@ -285,18 +304,21 @@ def print_table(
           f"fresh page loads and {presses} key presses (after warm-up); quiet window "
           f"{QUIET_MS} ms")
     header = (f"{'case':<28} {'first render [ms]':>18} {'key->1st change [ms]':>21} "
-              f"{'key->redraw [ms]':>17} {'(min..max)':>14}")
+              f"{'key->F-L redraw [ms]':>21} {'(min..max)':>11} {'key->all figures [ms]':>22}")
     print(header)
     print("-" * len(header))
     for case in cases:
         r = results[case.name]
         spread = f"{r['last_min']:.0f}..{r['last_max']:.0f}"
-        print(f"{case.name:<28} {r['render']:>18.0f} {r['first']:>21.1f} {r['last']:>17.1f} "
-              f"{spread:>14}")
-    ratios = {key: app[key] / floor[key] for key in ("render", "first", "last")}
+        print(f"{case.name:<28} {r['render']:>18.0f} {r['first']:>21.1f} {r['last']:>21.1f} "
+              f"{spread:>11} {r['all']:>22.1f}")
+    ratios = {key: app[key] / floor[key] for key in ("render", "first", "last", "all")}
     print(f"{'ratio app/floor':<28} {ratios['render']:>18.2f} {ratios['first']:>21.2f} "
-          f"{ratios['last']:>17.2f}")
-    for what, key in (("first render", "render"), ("key->redraw", "last")):
+          f"{ratios['last']:>21.2f} {'':>11} {ratios['all']:>22.2f}")
+    print("F-L redraw: last change of the force-length figure; all figures: last change of any "
+          "of the app's three figures (the floor has one)")
+    for what, key in (("first render", "render"), ("key->F-L redraw", "last"),
+                      ("key->all figures", "all")):
         verdict = "met" if ratios[key] <= TARGET_RATIO else "MISSED"
         print(f"target {what} <= {TARGET_RATIO}x floor: {verdict} ({ratios[key]:.2f}x)")
 

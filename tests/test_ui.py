@@ -6,6 +6,7 @@ from Python as a front end would, and the marks' data read back.
 
 from __future__ import annotations
 
+import asyncio
 import base64
 import re
 
@@ -18,6 +19,7 @@ import musclelab as ml
 import musclelab.ui as mui
 from musclelab.result import COLUMNS
 from musclelab.ui import labs as labs_module
+from musclelab.ui.figures import GREEN, GREY
 from musclelab.ui.status import Status, describe
 
 #: Muscle lengths on the figures are in mm; the API's in m. Labels print one decimal, so a
@@ -46,8 +48,36 @@ def generic():
     return mui.GenericLab()
 
 
+#: An equilibrium label reads "A 31.8 mm · stable": the "A 31.8 mm" prefix, then the kind.
+KIND_SEPARATOR = " · "
+
+
+def label_parts(lab):
+    return [str(t).split(KIND_SEPARATOR, 1)
+            for t in np.atleast_1d(lab.fig_force_length.eq_labels.text)]
+
+
 def label_texts(lab):
-    return [str(t) for t in np.atleast_1d(lab.fig_force_length.eq_labels.text)]
+    """The "A 31.8 mm" part of every equilibrium label (letter, space, length in mm)."""
+    return [parts[0] for parts in label_parts(lab)]
+
+
+def label_kinds(lab):
+    """The kind written after the length: "stable", "unstable, beyond LM_max", ..."""
+    return [parts[1] if len(parts) > 1 else "" for parts in label_parts(lab)]
+
+
+def marker_styles(lab):
+    """("filled" or "hollow", colour) of every equilibrium marker, in label order.
+
+    One Scatter holds them all: each point's colour fills and outlines it (stroke None), and
+    the unstable points are its selection, which the selected style paints white inside."""
+    eq = lab.fig_force_length.equilibria
+    assert eq.stroke is None and eq.selected_style == {"fill": "white"}
+    hollow = set() if eq.selected is None else {int(i) for i in np.atleast_1d(eq.selected)}
+    n = np.asarray(eq.x).size
+    colours = [eq.colors[i % len(eq.colors)] for i in range(n)]
+    return [("hollow" if i in hollow else "filled", c) for i, c in enumerate(colours)]
 
 
 def expected_labels(experiment, p=None):
@@ -127,12 +157,11 @@ def test_isotonic_points_abc_match_the_api(isotonic):
                                                             "C 63.0 mm"]
     fl = isotonic.fig_force_length
     eqs = ml.equilibria(exp, ml.soleus())
-    assert np.allclose(fl.eq_stable.x, [eqs[0].muscle_length * MM], atol=EXACT)
-    assert np.allclose(fl.eq_unstable.x, [eqs[1].muscle_length * MM], atol=EXACT)
-    assert np.allclose(fl.eq_outside.x, [eqs[2].muscle_length * MM], atol=EXACT)
-    assert np.allclose(fl.eq_stable.y, [1300.0])
-    assert list(np.atleast_1d(fl.eq_kinds.text)) == ["stable", "unstable",
-                                                    "stable, beyond LM_max"]
+    assert np.allclose(fl.equilibria.x, [e.muscle_length * MM for e in eqs], atol=EXACT)
+    assert np.allclose(fl.equilibria.y, [1300.0] * 3)
+    # A stable: filled green; B unstable: hollow green; C beyond LM_max: grey
+    assert marker_styles(isotonic) == [("filled", GREEN), ("hollow", GREEN), ("filled", GREY)]
+    assert label_kinds(isotonic) == ["stable", "unstable", "stable, beyond LM_max"]
     assert np.allclose(fl.load.y, 1300.0)
 
 
@@ -157,10 +186,13 @@ def test_trajectory_and_time_series_are_the_simulation(isometric):
     fl, tf, sf = isometric.figures()
     assert np.allclose(fl.trajectory.x, res.muscle_length * MM, atol=EXACT)
     assert np.allclose(fl.trajectory.y, res.tendon_force, rtol=1e-12)
-    assert np.allclose(tf.tendon_force.x, res.t)
-    assert np.allclose(tf.available_force.y, res.available_force, rtol=1e-12)
-    assert np.allclose(sf.contraction_speed.y, res.contraction_speed, rtol=1e-12)
-    assert np.allclose(sf.tendon_speed.y, res.tendon_speed, rtol=1e-12, atol=1e-15)
+    # multi-line marks, one row per line: forces (FT, FM), lengths (LM, LT - LsT), speeds (v, vT)
+    assert np.allclose(tf.forces.x[0], res.t)
+    assert np.allclose(tf.forces.y[0], res.tendon_force, rtol=1e-12)
+    assert np.allclose(tf.forces.y[1], res.available_force, rtol=1e-12)
+    assert np.allclose(tf.lengths.y[0], res.muscle_length * MM, atol=EXACT)
+    assert np.allclose(sf.speeds.y[0], res.contraction_speed, rtol=1e-12)
+    assert np.allclose(sf.speeds.y[1], res.tendon_speed, rtol=1e-12, atol=1e-15)
     assert label_texts(isometric) == expected_labels(exp)
     assert "2830 N" in isometric.status_line.text
 
@@ -203,6 +235,15 @@ def test_scrubber_moves_the_state_point_on_every_figure(isometric):
     assert np.allclose(fl.state.y, [snap.tendon_force[40]])
     assert np.allclose(tf.cursor.x, [snap.t[40]] * 2)
     assert np.allclose(sf.speed_dots.y, [snap.contraction_speed[40], snap.tendon_speed[40]])
+    # the time figure's four dots sit on a [0, 1] scale: fractions of the force / length axes
+    f0, f1 = tf.scale_force.min, tf.scale_force.max
+    l0, l1 = tf.scale_length.min, tf.scale_length.max
+    dots = np.asarray(tf.state_dots.y)
+    assert np.allclose(f0 + dots[:2] * (f1 - f0), [snap.tendon_force[40],
+                                                   snap.available_force[40]])
+    assert np.allclose(l0 + dots[2:] * (l1 - l0), [snap.muscle_length[40],
+                                                   snap.tendon_stretch[40]])
+    assert np.allclose(tf.state_dots.x, [snap.t[40]] * 4)
     assert isometric.scrubber.label.value == f"t = {snap.t[40]:.3f} s"
     # the state point keeps its time when the setting changes
     isometric.total_length.value = 410.0
@@ -244,7 +285,9 @@ def test_activation_profiles(isometric):
     phi = isometric.snapshot.result.activation
     assert np.isclose(np.interp(0.3, isometric.snapshot.t, phi), 0.5, atol=0.01)
     assert isometric.status_line.level in ("ok", "info")
-    assert "ramp" in isometric.fig_force_length.title
+    # the setting is written on the first line of the status line (the titles stay fixed)
+    assert "ramp" in isometric.settings_text
+    assert isometric.settings_text in isometric.status.value
 
 
 # --- errors end up in words, plots stay --------------------------------------------------
@@ -391,6 +434,17 @@ def test_png_and_svg_buttons_ask_the_figure_to_save(isometric, monkeypatch):
                     {"type": "save_svg", "filename": "musclelab-isometric-speed.svg"}]
 
 
+def test_an_exported_force_length_figure_names_the_setting(isometric, monkeypatch):
+    fl = isometric.fig_force_length
+    monkeypatch.setattr(fl, "send", lambda msg, buffers=None: None)
+    assert fl.title == "Force–length plane"  # on screen: fixed, the setting is in the status
+    isometric.export.png_button.click()
+    assert fl.title == isometric.settings_text
+    assert fl.title.startswith("Isometric: L = 407.0 mm, LM0 = 52.0 mm")
+    isometric.total_length.value = 410.0
+    assert fl.title == "Force–length plane"
+
+
 # --- speed ----------------------------------------------------------------------------------
 
 
@@ -404,6 +458,139 @@ def test_update_is_timed_and_fast(isometric):
 def test_live_updates_are_small(isometric):
     assert isometric.samples <= 401
     assert len(isometric.snapshot.t) == isometric.samples
+
+
+# --- what a change sends to the browser ---------------------------------------------------------
+
+
+@pytest.fixture
+def sent(monkeypatch):
+    """Every widget message from now on: (widget, message)."""
+    messages = []
+    send = widgets.Widget._send
+
+    def record(self, msg, buffers=None):
+        messages.append((self, msg))
+        return send(self, msg, buffers)
+
+    monkeypatch.setattr(widgets.Widget, "_send", record)
+    return messages
+
+
+def touched(lab, messages):
+    """The marks (and figures) of each figure that got a message."""
+    out = []
+    for fig in lab.figures():
+        parts = [fig, *fig.marks]
+        out.append({id(w) for w, _ in messages if any(w is part for part in parts)})
+    return out
+
+
+def test_a_change_touches_few_marks(isometric, sent):
+    isometric.total_length.value = 410.0
+    fl, tf, sf = touched(isometric, sent)
+    # load line, trajectory, state point, the equilibria and their labels; never the title
+    assert len(fl) <= 5 and id(isometric.fig_force_length) not in fl
+    assert len(tf) <= 5 and len(sf) <= 5
+    status = [msg for w, msg in sent if w is isometric.status]
+    assert len(status) == 1  # the status line and the setting it names: one message
+
+
+def test_an_unchanged_setting_sends_nothing_to_the_figures(isometric, sent):
+    isometric.update()
+    assert touched(isometric, sent) == [set(), set(), set()]
+    isometric.time_index.value = isometric.time_index.value  # no change: nothing either
+    assert touched(isometric, sent) == [set(), set(), set()]
+
+
+# --- the time and speed figures follow a moment later inside a kernel ----------------------
+
+
+def run_in_event_loop(scenario):
+    """Run ``scenario()`` in an event loop, as a kernel runs the callbacks; fail on any
+    exception the loop reports (one raised by a deferred redraw would end up there)."""
+    reported = []
+
+    async def main():
+        asyncio.get_running_loop().set_exception_handler(lambda loop, ctx: reported.append(ctx))
+        await scenario()
+
+    asyncio.run(main())
+    assert reported == []
+
+
+def test_time_and_speed_figures_follow_the_force_length_plane():
+    delay = labs_module.SECONDARY_DELAY_S
+
+    async def scenario():
+        lab = mui.IsometricLab()  # in a running loop: the time and speed figures are deferred
+        assert lab.defer_seconds() == delay
+        assert not lab.redraw_pending  # the first picture is complete at once
+        draws = []
+        draw = lab.fig_time.draw
+        lab.fig_time.draw = lambda snap: draws.append(snap) or draw(snap)
+        before = np.array(lab.fig_time.forces.y)
+        lab.total_length.value = 423.0
+        # the force-length plane answered at once; the time figure waits
+        assert label_texts(lab) == expected_labels(ml.Isometric(0.423, 0.052))
+        assert lab.redraw_pending and np.array_equal(lab.fig_time.forces.y, before)
+        lab.total_length.value = 424.0  # before the redraw: it will show this run only
+        await asyncio.sleep(5 * delay)
+        assert not lab.redraw_pending and len(draws) == 1
+        res = ml.simulate(ml.Isometric(0.424, 0.052), ml.soleus(), samples=lab.samples)
+        assert np.allclose(lab.fig_time.forces.y[0], res.tendon_force, rtol=1e-12)
+        assert np.allclose(lab.fig_speed.speeds.y[0], res.contraction_speed, rtol=1e-12)
+        assert_figures_finite(lab)
+
+    run_in_event_loop(scenario)
+
+
+def test_flush_draws_a_deferred_redraw_at_once():
+    async def scenario():
+        lab = mui.IsometricLab()
+        lab.total_length.value = 423.0
+        lab.time_index.value = 40  # while the redraw waits: it will show the state at 40
+        assert lab.redraw_pending
+        lab.flush()
+        assert not lab.redraw_pending
+        snap = lab.snapshot
+        assert np.allclose(lab.fig_time.forces.y[0], snap.tendon_force)
+        assert np.allclose(lab.fig_time.cursor.x, [snap.t[40]] * 2)
+        assert np.allclose(lab.fig_speed.speed_dots.y,
+                           [snap.contraction_speed[40], snap.tendon_speed[40]])
+        lab.flush()  # nothing pending: nothing happens
+
+    run_in_event_loop(scenario)
+
+
+def test_no_deferral_when_asked_or_outside_an_event_loop(isometric):
+    assert isometric.defer_seconds() == 0.0  # no running loop here: drawn at once
+
+    async def scenario():
+        lab = mui.IsometricLab(defer=0)
+        assert lab.defer_seconds() == 0.0
+        lab.total_length.value = 423.0
+        assert not lab.redraw_pending
+        assert np.allclose(lab.fig_time.forces.y[0], lab.snapshot.tendon_force)
+
+    run_in_event_loop(scenario)
+
+
+def test_a_failing_deferred_redraw_becomes_a_message():
+    async def scenario():
+        lab = mui.IsometricLab()
+
+        def broken(snap):
+            raise RuntimeError("time plot exploded")
+
+        lab.fig_time.draw = broken
+        lab.total_length.value = 423.0
+        await asyncio.sleep(5 * labs_module.SECONDARY_DELAY_S)
+        assert lab.status_line.text.startswith("Something went wrong: RuntimeError: time plot "
+                                               "exploded")
+        assert "Traceback" not in lab.status.value
+
+    run_in_event_loop(scenario)  # and nothing reached the event loop
 
 
 def test_status_widget_shows_the_text(isometric):

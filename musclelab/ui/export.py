@@ -18,6 +18,7 @@ import numpy as np
 import musclelab as ml
 
 from .defaults import EXPORT_SAMPLES
+from .figures import set_attrs
 
 
 def csv_text(result: ml.Result) -> str:
@@ -102,8 +103,21 @@ class ExportPanel:
         return {"force-length": self.lab.fig_force_length, "time": self.lab.fig_time,
                 "speed": self.lab.fig_speed}[self.figure_choice.value]
 
+    def titled_figure(self):
+        """The chosen figure, up to date; the force-length plane gets the setting in its title
+        (on screen the status line names it and the title stays fixed; the next update puts
+        the fixed title back)."""
+        flush = getattr(self.lab, "flush", None)
+        if flush is not None:  # a deferred redraw of the time and speed figures goes first
+            flush()
+        fig = self.figure()
+        words = getattr(self.lab, "settings_text", "")
+        if fig is self.lab.fig_force_length and words:
+            set_attrs(fig, title=words)
+        return fig
+
     def save_png(self) -> None:
-        self.figure().save_png(self.filename(f"-{self.figure_choice.value}.png"))
+        self.titled_figure().save_png(self.filename(f"-{self.figure_choice.value}.png"))
 
     def save_svg(self) -> None:
-        self.figure().save_svg(self.filename(f"-{self.figure_choice.value}.svg"))
+        self.titled_figure().save_svg(self.filename(f"-{self.figure_choice.value}.svg"))

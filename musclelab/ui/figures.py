@@ -9,7 +9,13 @@
   where the contractile force is zero.
 
 Every figure has ``draw(snapshot)`` (a new run) and ``show_state(snapshot, index)`` (the
-scrubber). Arrays reach a mark only through :func:`set_xy`, which drops non-finite points.
+scrubber). Arrays reach a mark only through :func:`set_xy`, which drops non-finite points and
+sends nothing that has not changed; other traits go through :func:`set_attrs`.
+
+Few marks change per update, because each changed mark costs a message from the kernel through
+the server to the browser (about a millisecond each here), a redraw of the mark, and a rebuild
+of the figure's whole legend: lines that share scales are one multi-line Lines mark, all the
+equilibria are one Scatter, their texts one Label, and the titles are fixed.
 """
 
 from __future__ import annotations
@@ -56,6 +62,16 @@ def _same(old, new) -> bool:
         return old.shape == new.shape and old.dtype.kind == new.dtype.kind and bool(
             np.array_equal(old, new))
     return old == new
+
+
+def set_attrs(widget, **values) -> None:
+    """Set traits of ``widget`` in one message, leaving out those that already have the value
+    (an unchanged array would otherwise be sent again and redrawn for nothing)."""
+    changed = {k: v for k, v in values.items() if not _same(getattr(widget, k), v)}
+    if changed:
+        with widget.hold_sync():
+            for name, value in changed.items():
+                setattr(widget, name, value)
 
 
 #: A scale keeps its domain while the wanted one fits inside it and fills at least this share
@@ -115,13 +131,20 @@ def _vertical_lines(xs):
 
 
 class ForceLengthFigure(bq.Figure):
-    """Force–length plane (muscle length in mm, force in N)."""
+    """Force–length plane (muscle length in mm, force in N).
 
-    def __init__(self, height: str = "430px"):
+    What changes on a slider move touches few marks (every mark update makes bqplot redraw
+    the mark and rebuild the figure's whole legend): the load line, the trajectory, the state
+    point, one Scatter for every equilibrium and one Label for their texts. The title is
+    fixed; the lab writes the setting in the status line (and in the title of an export).
+    """
+
+    def __init__(self, height: str = "470px", title: str = "Force–length plane"):
         sx, sy = bq.LinearScale(), bq.LinearScale()
         s01 = bq.LinearScale(min=0.0, max=1.0, allow_padding=False)
         xy, x01 = {"x": sx, "y": sy}, {"x": sx, "y": s01}
         self.scale_length, self.scale_force = sx, sy
+        self.static_title = title
         self.landmark_lines = bq.Lines(x=[[0, 0]], y=[[0, 1]], scales=x01, colors=[LIGHT_GREY],
                                        stroke_width=1, line_style="dashed", enable_hover=False)
         self.landmark_labels = bq.Label(x=[0.0], y=[1.0], text=["LM_opt"], scales=x01,
@@ -148,36 +171,36 @@ class ForceLengthFigure(bq.Figure):
         self.state = bq.Scatter(x=[0.0], y=[0.0], scales=xy, marker="square", colors=[DARK],
                                 default_size=70, labels=["state at time t"],
                                 display_legend=True)
-        # the kind of each point is written next to it (eq_kinds) and shown on hover
-        eq = {"scales": xy, "default_size": 110, "stroke_width": 2.5,
-              "tooltip": bq.Tooltip(fields=["x", "y"], labels=["LM [mm]", "force [N]"],
-                                    formats=[".1f", ".0f"])}
-        self.eq_stable = bq.Scatter(x=[], y=[], colors=[GREEN], stroke=GREEN, **eq,
-                                    labels=["stable (filled)"])
-        self.eq_unstable = bq.Scatter(x=[], y=[], colors=["white"], stroke=GREEN, **eq,
-                                      labels=["unstable (hollow)"])
-        self.eq_outside = bq.Scatter(x=[], y=[], colors=[GREY], stroke=GREY, **eq,
-                                     labels=["outside [LM_min, LM_max] (grey)"])
-        self.eq_outside_unstable = bq.Scatter(x=[], y=[], colors=["white"], stroke=GREY, **eq,
-                                              labels=["unstable, outside (grey, hollow)"])
+        # Every equilibrium in one Scatter: the fill and the outline take the point's colour
+        # (green inside [LM_min, LM_max], grey outside); the unstable points are "selected"
+        # and the selected style paints them white inside, i.e. hollow.
+        self.equilibria = bq.Scatter(
+            x=[], y=[], scales=xy, colors=[GREEN], stroke=None, default_size=EQ_SIZE,
+            stroke_width=EQ_STROKE, selected_style={"fill": "white"},
+            tooltip=bq.Tooltip(fields=["x", "y"], labels=["LM [mm]", "force [N]"],
+                               formats=[".1f", ".0f"]))
+        # what the marker styles mean, in the legend: marks without data that never change
+        self.equilibrium_legend = [
+            bq.Scatter(x=[], y=[], scales=xy, colors=[colour], fill=fill, stroke=colour,
+                       default_size=EQ_SIZE, stroke_width=EQ_STROKE, labels=[label],
+                       display_legend=True, enable_hover=False)
+            for colour, fill, label in EQUILIBRIUM_STYLES]
+        # "A 31.8 mm · stable": the letter and the length (the prefix the tests read), then
+        # the kind of the point; grey for a point outside [LM_min, LM_max]
         self.eq_labels = bq.Label(x=[], y=[], text=[], scales=xy, colors=[BLACK],
-                                  default_size=13, align="middle", y_offset=-27,
+                                  default_size=12.5, align="middle", y_offset=-15,
                                   font_weight="bold", enable_hover=False)
-        self.eq_kinds = bq.Label(x=[], y=[], text=[], scales=xy, colors=["#444444"],
-                                 default_size=11, align="middle", y_offset=-13,
-                                 font_weight="normal", enable_hover=False)
         marks = [self.landmark_lines, self.landmark_labels, self.passive, self.active,
                  self.muscle, self.final_load, self.load, self.rest_interval, self.trajectory,
-                 self.eq_outside, self.eq_outside_unstable, self.eq_stable, self.eq_unstable,
-                 self.state, self.eq_labels, self.eq_kinds]
+                 *self.equilibrium_legend, self.equilibria, self.state, self.eq_labels]
         axes = [bq.Axis(scale=sx, label="muscle length LM [mm]", grid_lines="none",
                         label_offset="36px"),
                 bq.Axis(scale=sy, label="force [N]", side="left",
                         grid_lines="dashed", tick_format=".0f")]
-        _figure_init(self, "ml-fig-force-length", "Force–length plane", marks, axes, height,
+        _figure_init(self, "ml-fig-force-length", title, marks, axes, height,
                      margin={"top": 84})
 
-    def draw(self, snap, title: str = "") -> None:
+    def draw(self, snap) -> None:
         with self.hold_sync():
             set_scale(self.scale_length, *snap.x_range)
             set_scale(self.scale_force, *snap.force_range)
@@ -195,36 +218,29 @@ class ForceLengthFigure(bq.Figure):
                 set_xy(self.final_load, snap.final_load_x, snap.final_load_y,
                        labels=[snap.final_load_label], visible=True, display_legend=True)
             else:
-                with self.final_load.hold_sync():
-                    self.final_load.visible = False
-                    self.final_load.display_legend = False
+                set_attrs(self.final_load, visible=False, display_legend=False)
             self._draw_equilibria(snap)
             set_xy(self.trajectory, snap.muscle_length, snap.tendon_force)
-            if title:
-                self.title = title
+            set_attrs(self, title=self.static_title)
 
     def _draw_equilibria(self, snap) -> None:
-        groups = {"stable": [], "unstable": [], "outside": [], "outside_unstable": []}
-        for mk in snap.marks:
-            groups[_group(mk)].append(mk)
-        for key, mark in (("stable", self.eq_stable), ("unstable", self.eq_unstable),
-                          ("outside", self.eq_outside),
-                          ("outside_unstable", self.eq_outside_unstable)):
-            pts = groups[key]
-            set_xy(mark, [p.length_mm for p in pts], [p.force for p in pts])
-        marks = snap.marks
+        marks = [mk for mk in snap.marks if np.isfinite(mk.length_mm) and np.isfinite(mk.force)]
         x = [mk.length_mm for mk in marks]
         y = [mk.force for mk in marks]
-        set_xy(self.eq_labels, x, y, text=np.array([mk.text for mk in marks], dtype=str),
-               visible=bool(marks))
-        set_xy(self.eq_kinds, x, y, text=np.array([mk.kind for mk in marks], dtype=str),
+        colours = [_colour(mk) for mk in marks]
+        hollow = np.array([i for i, mk in enumerate(marks) if _hollow(mk)], dtype=np.int32)
+        set_xy(self.equilibria, x, y, colors=colours or [GREEN],
+               selected=hollow if hollow.size else None)
+        text = np.array([f"{mk.text} · {mk.kind}" for mk in marks], dtype=str)
+        set_xy(self.eq_labels, x, y, text=text,
+               colors=[DARK if c == GREEN else LABEL_GREY for c in colours] or [BLACK],
                visible=bool(marks))
         intervals = [mk.interval_mm for mk in marks if mk.interval_mm is not None]
         if intervals:
             lo, hi = intervals[0]
             set_xy(self.rest_interval, [lo, hi], [0.0, 0.0], visible=True)
         else:
-            self.rest_interval.visible = False
+            set_attrs(self.rest_interval, visible=False)
 
     def show_state(self, snap, index: int) -> None:
         set_xy(self.state, [snap.muscle_length[index]], [snap.tendon_force[index]])
@@ -232,13 +248,22 @@ class ForceLengthFigure(bq.Figure):
             set_xy(self.load, *snap.load_line_at(index))
 
 
-def _group(mk) -> str:
-    """Which scatter an equilibrium goes to: filled/hollow, green/grey."""
-    if mk.interval_mm is not None:
-        return "stable"
-    if mk.physical:
-        return "stable" if mk.stable else "unstable"
-    return "outside" if mk.stable else "outside_unstable"
+#: Equilibrium markers: size, outline width, and (colour, filled, legend text) of each style.
+EQ_SIZE, EQ_STROKE = 110, 2.5
+LABEL_GREY = "#757575"
+EQUILIBRIUM_STYLES = ((GREEN, True, "equilibrium, stable (filled)"),
+                      (GREEN, False, "equilibrium, unstable (hollow)"),
+                      (GREY, True, "outside [LM_min, LM_max] (grey)"))
+
+
+def _colour(mk) -> str:
+    """Green for a point inside [LM_min, LM_max] (or a rest interval), grey outside."""
+    return GREEN if mk.physical or mk.interval_mm is not None else GREY
+
+
+def _hollow(mk) -> bool:
+    """Unstable points are drawn hollow (a rest interval counts as stable)."""
+    return mk.interval_mm is None and not mk.stable
 
 
 def _figure_init(fig, css, title, marks, axes, height, **kw):
@@ -261,7 +286,7 @@ class _TimeBase(bq.Figure):
     """Shared time axis, event lines and cursor of the time and speed figures."""
 
     def _time_marks(self, st):
-        s01 = bq.LinearScale(min=0.0, max=1.0, allow_padding=False)
+        self.scale_01 = s01 = bq.LinearScale(min=0.0, max=1.0, allow_padding=False)
         t01 = {"x": st, "y": s01}
         self.event_lines = bq.Lines(x=[[0, 0]], y=[[0, 1]], scales=t01, colors=[RED],
                                     stroke_width=1.2, line_style="dashed", visible=False,
@@ -276,8 +301,8 @@ class _TimeBase(bq.Figure):
     def _draw_events(self, snap, names=None) -> None:
         events = [e for e in snap.events if names is None or e[0] in names]
         if not events:
-            self.event_lines.visible = False
-            self.event_labels.visible = False
+            set_attrs(self.event_lines, visible=False)
+            set_attrs(self.event_labels, visible=False)
             return
         times = [e[1] for e in events]
         colours = [EVENT_COLOURS.get(e[0], RED) for e in events]
@@ -294,39 +319,56 @@ class _TimeBase(bq.Figure):
         return t
 
 
-class TimeFigure(_TimeBase):
-    """Forces [N] on the left axis and lengths [mm] on the right axis, against time [s]."""
+def _rows(*series):
+    """Several lines of one Lines mark: a 2-D array, one row per line."""
+    return np.vstack([np.asarray(s, dtype=float) for s in series])
 
-    def __init__(self, height: str = "340px"):
+
+def fraction_of(scale, values) -> np.ndarray:
+    """``values`` as fractions of ``scale``'s domain (0 at its min, 1 at its max): where they
+    sit on a [0, 1] scale that spans the same pixels (neither scale padded)."""
+    lo, hi = scale.min, scale.max
+    values = np.asarray(values, dtype=float)
+    if lo is None or hi is None or not hi > lo:
+        return np.full(values.shape, 0.5)
+    return (values - lo) / (hi - lo)
+
+
+class TimeFigure(_TimeBase):
+    """Forces [N] on the left axis and lengths [mm] on the right axis, against time [s].
+
+    Two Lines marks of two lines each (forces, lengths) and one Scatter for the four state
+    dots, placed on a [0, 1] scale (as fractions of the force and length axes) so that one mark
+    serves both axes.
+    """
+
+    def __init__(self, height: str = "340px", title: str = "Lengths and forces against time"):
         st, sf, sl = bq.LinearScale(), bq.LinearScale(), bq.LinearScale()
         self.scale_time, self.scale_force, self.scale_length = st, sf, sl
-        tf, tl = {"x": st, "y": sf}, {"x": st, "y": sl}
-        self.tendon_force = bq.Lines(x=[0, 1], y=[0, 0], scales=tf, colors=[RED],
-                                     labels=["tendon force FT"], display_legend=True)
-        self.available_force = bq.Lines(x=[0, 1], y=[0, 0], scales=tf, colors=[BLACK],
-                                        labels=["available FM = FPE + FCE"],
-                                        display_legend=True)
-        self.muscle_length = bq.Lines(x=[0, 1], y=[0, 0], scales=tl, colors=[BLUE],
-                                      labels=["muscle length LM"], display_legend=True)
-        self.tendon_stretch = bq.Lines(x=[0, 1], y=[0, 0], scales=tl, colors=[ORANGE],
-                                       labels=["tendon stretch LT − LsT"],
-                                       display_legend=True)
-        self.force_dots = bq.Scatter(x=[0.0, 0.0], y=[0.0, 0.0], scales=tf,
-                                     colors=[RED, BLACK], default_size=36, enable_hover=False)
-        self.length_dots = bq.Scatter(x=[0.0, 0.0], y=[0.0, 0.0], scales=tl,
-                                      colors=[BLUE, ORANGE], default_size=36,
-                                      enable_hover=False)
-        marks = [*self._time_marks(st), self.tendon_force, self.available_force,
-                 self.muscle_length, self.tendon_stretch, self.force_dots, self.length_dots]
+        # no Scatter on sf or sl: their pixel range is not padded, like that of the dots' scale
+        self.forces = bq.Lines(x=[[0, 1], [0, 1]], y=[[0, 0], [0, 0]],
+                               scales={"x": st, "y": sf}, colors=[RED, BLACK],
+                               labels=["tendon force FT", "available FM = FPE + FCE"],
+                               display_legend=True)
+        self.lengths = bq.Lines(x=[[0, 1], [0, 1]], y=[[0, 0], [0, 0]],
+                                scales={"x": st, "y": sl}, colors=[BLUE, ORANGE],
+                                labels=["muscle length LM", "tendon stretch LT − LsT"],
+                                display_legend=True)
+        marks = self._time_marks(st)
+        self.state_dots = bq.Scatter(x=[0.0] * 4, y=[0.0] * 4,
+                                     scales={"x": st, "y": self.scale_01},
+                                     colors=[RED, BLACK, BLUE, ORANGE], default_size=36,
+                                     enable_hover=False)
+        marks = [*marks, self.forces, self.lengths, self.state_dots]
         axes = [bq.Axis(scale=st, label="time t [s]", grid_lines="none", label_offset="36px"),
                 bq.Axis(scale=sf, label="force [N]: FT, FM", side="left",
                         grid_lines="dashed", tick_format=".0f"),
                 bq.Axis(scale=sl, label="length [mm]: LM, LT − LsT", side="right",
                         grid_lines="none", label_offset="40px")]
-        _figure_init(self, "ml-fig-time", "Time evolution", marks, axes, height,
+        _figure_init(self, "ml-fig-time", title, marks, axes, height,
                      margin={"right": 60}, legend_location="top")
 
-    def draw(self, snap, title: str = "") -> None:
+    def draw(self, snap) -> None:
         with self.hold_sync():
             set_scale(self.scale_time, 0.0, max(float(snap.t[-1]), 1e-6))
             # room at the top for the legend
@@ -334,26 +376,25 @@ class TimeFigure(_TimeBase):
             set_scale(self.scale_force, min(lo, 0.0), hi + LEGEND_ROOM * (hi - min(lo, 0.0)))
             lo, hi = padded(snap.muscle_length, snap.tendon_stretch, include=[0.0])
             set_scale(self.scale_length, lo, hi + LEGEND_ROOM * (hi - lo))
-            set_xy(self.tendon_force, snap.t, snap.tendon_force)
-            set_xy(self.available_force, snap.t, snap.available_force)
-            set_xy(self.muscle_length, snap.t, snap.muscle_length)
-            set_xy(self.tendon_stretch, snap.t, snap.tendon_stretch)
+            t2 = _rows(snap.t, snap.t)
+            set_xy(self.forces, t2, _rows(snap.tendon_force, snap.available_force))
+            set_xy(self.lengths, t2, _rows(snap.muscle_length, snap.tendon_stretch))
             self._draw_events(snap)
-            if title:
-                self.title = title
 
     def show_state(self, snap, index: int) -> None:
         t = self._move_cursor(snap, index)
-        set_xy(self.force_dots, [t, t],
-               [snap.tendon_force[index], snap.available_force[index]])
-        set_xy(self.length_dots, [t, t],
-               [snap.muscle_length[index], snap.tendon_stretch[index]])
+        forces = fraction_of(self.scale_force,
+                             [snap.tendon_force[index], snap.available_force[index]])
+        lengths = fraction_of(self.scale_length,
+                              [snap.muscle_length[index], snap.tendon_stretch[index]])
+        set_xy(self.state_dots, [t] * 4, np.concatenate([forces, lengths]))
 
 
 class SpeedFigure(_TimeBase):
     """Contraction speed and tendon speed [m/s] against time, with -vmax and FCE = 0 shaded."""
 
-    def __init__(self, height: str = "340px"):
+    def __init__(self, height: str = "340px",
+                 title: str = "Speeds (the muscle saturates at −vmax)"):
         st, sv = bq.LinearScale(), bq.LinearScale()
         s01 = bq.LinearScale(min=0.0, max=1.0, allow_padding=False)
         self.scale_time, self.scale_speed = st, sv
@@ -368,12 +409,11 @@ class SpeedFigure(_TimeBase):
                                    interpolation="step-after",
                                    labels=["FCE ≈ 0 (v at −vmax)"],
                                    display_legend=True)
-        self.contraction_speed = bq.Lines(x=[0, 1], y=[0, 0], scales=tv, colors=[BLUE],
-                                          labels=["contraction speed v"],
-                                          display_legend=True)
-        self.tendon_speed = bq.Lines(x=[0, 1], y=[0, 0], scales=tv, colors=[ORANGE],
-                                     stroke_width=1.5, labels=["tendon speed vT"],
-                                     display_legend=True)
+        # row 0: contraction speed v, row 1: tendon speed vT
+        self.speeds = bq.Lines(x=[[0, 1], [0, 1]], y=[[0, 0], [0, 0]], scales=tv,
+                               colors=[BLUE, ORANGE], stroke_width=1.75,
+                               labels=["contraction speed v", "tendon speed vT"],
+                               display_legend=True)
         self.limit_points = bq.Scatter(x=[], y=[], scales=tv, colors=["#9467bd"],
                                        default_size=50, labels=["v reaches −vmax"],
                                        display_legend=True)
@@ -381,13 +421,13 @@ class SpeedFigure(_TimeBase):
                                      colors=[BLUE, ORANGE], default_size=36,
                                      enable_hover=False)
         marks = [self.zero_force, self.limit_band, *self._time_marks(st),
-                 self.tendon_speed, self.contraction_speed, self.limit_points, self.speed_dots]
+                 self.speeds, self.limit_points, self.speed_dots]
         axes = [bq.Axis(scale=st, label="time t [s]", grid_lines="none", label_offset="36px"),
                 bq.Axis(scale=sv, label="speed [m/s]", side="left",
                         grid_lines="dashed", tick_format=".2f")]
-        _figure_init(self, "ml-fig-speed", "Speeds", marks, axes, height, legend_location="top")
+        _figure_init(self, "ml-fig-speed", title, marks, axes, height, legend_location="top")
 
-    def draw(self, snap, title: str = "") -> None:
+    def draw(self, snap) -> None:
         vmax = snap.speed_limit
         t_end = max(float(snap.t[-1]), 1e-6)
         with self.hold_sync():
@@ -400,13 +440,11 @@ class SpeedFigure(_TimeBase):
             shaded = bool(snap.at_speed_limit.any())
             set_xy(self.zero_force, snap.t, snap.at_speed_limit.astype(float),
                    visible=shaded, display_legend=shaded)
-            set_xy(self.contraction_speed, snap.t, snap.contraction_speed)
-            set_xy(self.tendon_speed, snap.t, snap.tendon_speed)
+            set_xy(self.speeds, _rows(snap.t, snap.t),
+                   _rows(snap.contraction_speed, snap.tendon_speed))
             hits = [e[1] for e in snap.events if e[0] == "speed_limit_reached"]
             set_xy(self.limit_points, hits, [-vmax] * len(hits), display_legend=bool(hits))
             self._draw_events(snap, names=("speed_limit_reached", "domain_reached"))
-            if title:
-                self.title = title
 
     def show_state(self, snap, index: int) -> None:
         t = self._move_cursor(snap, index)

@@ -109,6 +109,9 @@ class StatusLine:
                                                                     min_height="4.8em"))
         self.widget.add_class("ml-status")
         self.status = Status("info", "")
+        #: first line, e.g. "Isometric: L = 407.0 mm, LM0 = 52.0 mm, φ = 1.00": the setting the
+        #: plots show (the lab sets it with each valid run; it shows with the next message)
+        self.caption = ""
 
     @property
     def text(self) -> str:
@@ -122,10 +125,12 @@ class StatusLine:
         self.status = status
         details = (f"<br><span style='color:#444'>{html.escape(status.details)}</span>"
                    if status.details else "")
+        caption = (f"<span class='ml-setting' style='color:#222;font-weight:600'>"
+                   f"{html.escape(self.caption)}</span><br>" if self.caption else "")
         self.widget.value = (
             f"<div style='padding:4px 10px;border-radius:4px;line-height:1.35;"
             f"color:{COLOURS[status.level]};background:{BACKGROUNDS[status.level]}'>"
-            f"{html.escape(status.text)}{details}</div>"
+            f"{caption}{html.escape(status.text)}{details}</div>"
         )
 
     def show_error(self, exc: BaseException) -> None:
