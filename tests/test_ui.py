@@ -9,6 +9,7 @@ from __future__ import annotations
 import asyncio
 import base64
 import re
+import threading
 
 import bqplot as bq
 import ipywidgets as widgets
@@ -506,6 +507,25 @@ def test_an_unchanged_setting_sends_nothing_to_the_figures(isometric, sent):
 # --- the time and speed figures follow a moment later inside a kernel ----------------------
 
 
+def in_fresh_thread(fn):
+    """Run ``fn()`` in a new thread, which has no event loop of its own (a browser driver that
+    ran earlier in this process may have left one registered in the main thread)."""
+    outcome = []
+
+    def target():
+        try:
+            fn()
+        except BaseException as exc:  # noqa: BLE001 - re-raised in the test's thread
+            outcome.append(exc)
+
+    worker = threading.Thread(target=target)
+    worker.start()
+    worker.join(timeout=60)
+    assert not worker.is_alive()
+    if outcome:
+        raise outcome[0]
+
+
 def run_in_event_loop(scenario):
     """Run ``scenario()`` in an event loop, as a kernel runs the callbacks; fail on any
     exception the loop reports (one raised by a deferred redraw would end up there)."""
@@ -515,7 +535,7 @@ def run_in_event_loop(scenario):
         asyncio.get_running_loop().set_exception_handler(lambda loop, ctx: reported.append(ctx))
         await scenario()
 
-    asyncio.run(main())
+    in_fresh_thread(lambda: asyncio.run(main()))
     assert reported == []
 
 
@@ -523,7 +543,7 @@ def test_time_and_speed_figures_follow_the_force_length_plane():
     delay = labs_module.SECONDARY_DELAY_S
 
     async def scenario():
-        lab = mui.IsometricLab()  # in a running loop: the time and speed figures are deferred
+        lab = mui.IsometricLab(defer=delay)  # as in a kernel: time and speed figures deferred
         assert lab.defer_seconds() == delay
         assert not lab.redraw_pending  # the first picture is complete at once
         draws = []
@@ -547,7 +567,7 @@ def test_time_and_speed_figures_follow_the_force_length_plane():
 
 def test_flush_draws_a_deferred_redraw_at_once():
     async def scenario():
-        lab = mui.IsometricLab()
+        lab = mui.IsometricLab(defer=labs_module.SECONDARY_DELAY_S)
         lab.total_length.value = 423.0
         lab.time_index.value = 40  # while the redraw waits: it will show the state at 40
         assert lab.redraw_pending
@@ -564,9 +584,18 @@ def test_flush_draws_a_deferred_redraw_at_once():
 
 
 def test_no_deferral_when_asked_or_outside_an_event_loop(isometric):
-    assert isometric.defer_seconds() == 0.0  # no running loop here: drawn at once
+    assert isometric.defer_seconds() == 0.0  # no running kernel here: drawn at once
+
+    def asked_without_loop():
+        isometric.defer = 0.02  # asked to defer, but no event loop runs: drawn at once anyway
+        isometric.total_length.value = 425.0
+        assert not isometric.redraw_pending
+
+    in_fresh_thread(asked_without_loop)
 
     async def scenario():
+        plain = mui.IsometricLab()  # an event loop, but no kernel (a test runner's, say)
+        assert plain.defer_seconds() == 0.0
         lab = mui.IsometricLab(defer=0)
         assert lab.defer_seconds() == 0.0
         lab.total_length.value = 423.0
@@ -578,13 +607,14 @@ def test_no_deferral_when_asked_or_outside_an_event_loop(isometric):
 
 def test_a_failing_deferred_redraw_becomes_a_message():
     async def scenario():
-        lab = mui.IsometricLab()
+        lab = mui.IsometricLab(defer=labs_module.SECONDARY_DELAY_S)
 
         def broken(snap):
             raise RuntimeError("time plot exploded")
 
         lab.fig_time.draw = broken
         lab.total_length.value = 423.0
+        assert lab.redraw_pending  # the failure happens later, in the event loop's callback
         await asyncio.sleep(5 * labs_module.SECONDARY_DELAY_S)
         assert lab.status_line.text.startswith("Something went wrong: RuntimeError: time plot "
                                                "exploded")

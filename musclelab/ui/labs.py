@@ -60,6 +60,25 @@ gives no force at all (shaded).
 SECONDARY_DELAY_S = 0.02
 
 
+def _in_running_kernel() -> bool:
+    """True inside an IPython kernel whose event loop is running (Voila, JupyterLab).
+
+    Other event loops (a test runner's, a browser driver's) do not count: there the redraw is
+    done at once, so scripts and tests see a complete picture after every change.
+    """
+    try:
+        from ipykernel.kernelbase import Kernel
+    except ImportError:
+        return False
+    if not Kernel.initialized():
+        return False
+    try:
+        asyncio.get_running_loop()
+    except RuntimeError:
+        return False
+    return True
+
+
 class Lab(widgets.VBox):
     """Base of the three labs: controls, figures, status, scrubber, export.
 
@@ -321,11 +340,7 @@ class Lab(widgets.VBox):
         SECONDARY_DELAY_S inside a running event loop (a kernel) and 0 outside one."""
         if self.defer is not None:
             return max(float(self.defer), 0.0)
-        try:
-            asyncio.get_running_loop()
-        except RuntimeError:
-            return 0.0
-        return SECONDARY_DELAY_S
+        return SECONDARY_DELAY_S if _in_running_kernel() else 0.0
 
     def _schedule_secondary(self) -> None:
         """Redraw the time and speed figures now, or schedule one redraw with the latest run.
@@ -334,11 +349,15 @@ class Lab(widgets.VBox):
         fast drag redraws them at most once per ``defer_seconds()`` (and never later than
         that after the last change)."""
         delay = self.defer_seconds()
-        if delay <= 0.0:
+        try:
+            loop = asyncio.get_running_loop() if delay > 0.0 else None
+        except RuntimeError:  # no event loop to wait in: draw now
+            loop = None
+        if loop is None:
             self.flush()
             return
         if self._timer is None:
-            self._timer = asyncio.get_running_loop().call_later(delay, self._on_timer)
+            self._timer = loop.call_later(delay, self._on_timer)
 
     def _on_timer(self) -> None:
         self._timer = None
