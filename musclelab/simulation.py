@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 from numbers import Integral
 
 import numpy as np
@@ -109,6 +110,7 @@ def simulate(experiment, parameters: MuscleParameters, duration: float = 1.0,
                   stats={"steps": int(traj.t0.size), "rhs_evaluations": traj.n_rhs})
 
 
+@functools.lru_cache(maxsize=64)
 def limits(p: MuscleParameters) -> dict:
     """Largest inputs the model is meant for, for parameter set ``p`` (SI units).
 
@@ -119,7 +121,7 @@ def limits(p: MuscleParameters) -> dict:
     from .curves import curves_for
 
     max_force = MAX_FORCE_FACTOR * p.max_isometric_force
-    return {
+    return {  # cached per parameter set: treat as read-only
         "load": max_force,
         "total_length": 2.0 * p.max_muscle_length + float(curves_for(p).tendon.length(max_force)),
         "initial_muscle_length": 2.0 * p.max_muscle_length,
