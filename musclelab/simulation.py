@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import functools
 from numbers import Integral
+from types import MappingProxyType
 
 import numpy as np
 
@@ -111,7 +112,7 @@ def simulate(experiment, parameters: MuscleParameters, duration: float = 1.0,
 
 
 @functools.lru_cache(maxsize=64)
-def limits(p: MuscleParameters) -> dict:
+def limits(p: MuscleParameters) -> MappingProxyType:
     """Largest inputs the model is meant for, for parameter set ``p`` (SI units).
 
     ``load``: 10 F0M. ``total_length``: 2 LM_max plus the tendon length at 10 F0M.
@@ -121,11 +122,11 @@ def limits(p: MuscleParameters) -> dict:
     from .curves import curves_for
 
     max_force = MAX_FORCE_FACTOR * p.max_isometric_force
-    return {  # cached per parameter set: treat as read-only
+    return MappingProxyType({  # cached per parameter set, so read-only
         "load": max_force,
         "total_length": 2.0 * p.max_muscle_length + float(curves_for(p).tendon.length(max_force)),
         "initial_muscle_length": 2.0 * p.max_muscle_length,
-    }
+    })
 
 
 def setup(experiment, p: MuscleParameters):
