@@ -106,16 +106,17 @@ def _dense_coefficients(k):
             for j in range(4)]
 
 
-def _dense(y0, h, k, x):
-    q = _dense_coefficients(k)
+def _dense(y0, h, q, x):
+    """Dense output at fraction ``x`` of a step, from its coefficients ``q``."""
     return y0 + h * x * (q[0] + x * (q[1] + x * (q[2] + x * q[3])))
 
 
 def _locate(g, t0, y0, h, k, s_old, x_hi=1.0):
     """Fraction x in (0, x_hi] of the step where ``g`` crosses zero (Illinois regula falsi)."""
+    q = _dense_coefficients(k)
     lo, hi = 0.0, x_hi
     g_lo = g(t0, y0)
-    g_hi = g(t0 + hi * h, _dense(y0, h, k, hi))
+    g_hi = g(t0 + hi * h, _dense(y0, h, q, hi))
     if g_lo == 0.0:
         return 0.0
     side = 0
@@ -123,7 +124,7 @@ def _locate(g, t0, y0, h, k, s_old, x_hi=1.0):
         x = (lo * g_hi - hi * g_lo) / (g_hi - g_lo) if g_hi != g_lo else 0.5 * (lo + hi)
         if not lo < x < hi:
             x = 0.5 * (lo + hi)
-        gx = g(t0 + x * h, _dense(y0, h, k, x))
+        gx = g(t0 + x * h, _dense(y0, h, q, x))
         if (gx > 0) == (s_old > 0) and gx != 0.0:
             lo, g_lo = x, gx
             if side == -1:
