@@ -98,4 +98,5 @@ def activation_profile(experiment) -> Profile:
     return as_activation(experiment.activation)
 
 
+#: Any of the three experiments (the type ``simulate`` and ``equilibria`` take).
 Experiment = Isometric | Isotonic | Generic

@@ -11,6 +11,7 @@ import numpy as np
 from .equilibria import passive_equilibrium
 from .evolution_law import EvolutionLaw
 from .experiments import (
+    Experiment,
     Isometric,
     Isotonic,
     activation_profile,
@@ -37,7 +38,7 @@ MAX_DURATION = 1e4  # s; a bound against typos (a day of muscle time is not a te
 MAX_SAMPLES = 10_000_000
 
 
-def simulate(experiment, parameters: MuscleParameters, duration: float = 1.0,
+def simulate(experiment: Experiment, parameters: MuscleParameters, duration: float = 1.0,
              samples: int = 1001, *, model=EvolutionLaw) -> Result:
     """Simulate ``experiment`` for ``duration`` seconds, sampled at ``samples`` equal steps.
 
@@ -129,7 +130,7 @@ def limits(p: MuscleParameters) -> MappingProxyType:
     })
 
 
-def setup(experiment, p: MuscleParameters):
+def setup(experiment: Experiment, p: MuscleParameters):
     """The loading of ``experiment`` and its initial muscle length, checked against ``p``."""
     from .curves import curves_for
 
