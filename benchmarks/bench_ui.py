@@ -18,12 +18,13 @@ through Playwright. For each case it measures
   key -> all figs   the same, to the last DOM mutation of ANY of the case's figures (for the
                     app: force-length, time and speed; the floor has only its one figure): when
                     the whole app has answered the key, not only the force-length plane.
-                    The app draws the force-length plane first and, inside a kernel, the time
-                    and speed figures SECONDARY_DELAY_S later (musclelab/ui/labs.py): the two
-                    columns differ by design, and only this one is the whole app's latency.
+  driver -> F-L     end to end, as a test driver sees it: from the Playwright press() call in
+                    Python (time.time()) to the same last mutation of the force-length figure
+                    (performance.timeOrigin + performance.now() in the page; one machine, one
+                    clock). It adds the driver's and the browser's input path to key -> F-L.
 
-and prints a table with the app/floor ratios (targets: first render and key -> F-L redraw
-within 1.5x the floor; key -> all figures is compared with the same floor and target).
+and prints a table with the app/floor ratios (targets: first render and the redraw within 1.5x
+the floor; every redraw column is compared with the same floor and target).
 
     .venv/bin/python benchmarks/bench_ui.py           # full run, ~2 minutes
     .venv/bin/python benchmarks/bench_ui.py --quick   # fewer repetitions, ~1 minute
@@ -37,6 +38,7 @@ Awesome CSS from a CDN fails fast instead of loading, identically for both cases
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import os
 import statistics
 import sys
@@ -141,7 +143,9 @@ ARM_JS = """([selector, allSelectors, quietMs, timeoutMs]) => {
       if (tLast === null) return;  // only the other figures changed so far: keep waiting
       observer.disconnect();
       clearTimeout(giveUp);
-      resolve({first: tFirst - tKey, last: tLast - tKey, all: tAll - tKey});
+      // epoch ms of the last change of the measured figure, for the driver-side figure
+      resolve({first: tFirst - tKey, last: tLast - tKey, all: tAll - tKey,
+               lastEpoch: performance.timeOrigin + tLast});
     }
     for (const f of new Set([figure, ...all])) {
       observer.observe(f, {subtree: true, childList: true, attributes: true,
@@ -190,8 +194,8 @@ def first_render_ms(browser, url: str, case: Case, settle_s: float) -> float:
 
 
 def key_to_redraw_ms(browser, url: str, case: Case, presses: int, warmup: int, settle_s: float):
-    """(first-mutation, last-mutation, last-mutation-of-all-figures times) of ``presses`` key
-    presses, in ms."""
+    """(first-mutation, last-mutation, last-mutation-of-all-figures, driver-to-last-mutation
+    times) of ``presses`` key presses, in ms."""
     context, page = fresh_page(browser)
     try:
         load_and_wait(page, url, case)
@@ -206,16 +210,18 @@ def key_to_redraw_ms(browser, url: str, case: Case, presses: int, warmup: int, s
         # towards the farther end.
         keys = ("ArrowRight", "ArrowLeft") if hi - now >= now - lo else ("ArrowLeft", "ArrowRight")
         handle.focus()
-        first, last, whole = [], [], []
+        first, last, whole, driver = [], [], [], []
         for i in range(warmup + presses):
             page.evaluate(ARM_JS, [figure, every, QUIET_MS, REDRAW_TIMEOUT_MS])
+            pressed_ms = time.time() * 1e3  # the same machine's clock as the page's timeOrigin
             handle.press(keys[i % 2])
             times = page.evaluate("() => window.__mlPending")
             if i >= warmup:
                 first.append(times["first"])
                 last.append(times["last"])
                 whole.append(times["all"])
-        return first, last, whole
+                driver.append(times["lastEpoch"] - pressed_ms)
+        return first, last, whole, driver
     finally:
         close(context, page, settle_s)
 
@@ -223,6 +229,9 @@ def key_to_redraw_ms(browser, url: str, case: Case, presses: int, warmup: int, s
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--quick", action="store_true", help="fewer repetitions")
+    parser.add_argument("--app", type=Path, default=APP.notebook, metavar="NOTEBOOK",
+                        help="measure this notebook instead of notebooks/app.ipynb (it must "
+                             "show an isometric lab; for experiments)")
     parser.add_argument("--preheat", action="store_true",
                         help="both Voila servers keep one pre-heated kernel (as `make app`)")
     args = parser.parse_args(argv)
@@ -234,7 +243,7 @@ def main(argv: list[str] | None = None) -> int:
     if missing:
         print(f"bench_ui: {missing}", file=sys.stderr)
         return 2
-    cases = (FLOOR, APP)
+    cases = (FLOOR, dataclasses.replace(APP, notebook=args.app.resolve()))
     try:
         results, version = measure(cases, loads=loads, presses=presses, warmup=warmup,
                                    preheat=args.preheat)
@@ -250,6 +259,7 @@ def main(argv: list[str] | None = None) -> int:
 def measure(cases, *, loads: int, presses: int, warmup: int, preheat: bool):
     from playwright.sync_api import sync_playwright
 
+    floor, app = cases
     extra = harness.VOILA_PREHEAT_ARGS if preheat else ()
     settle_s = PREHEAT_REFILL_S if preheat else SETTLE_S
 
@@ -258,16 +268,16 @@ def measure(cases, *, loads: int, presses: int, warmup: int, preheat: bool):
         env = harness.isolated_jupyter_env(Path(tmp))
         with (
             harness.voila_server(
-                FLOOR.notebook, env=env, log_path=harness.ARTIFACTS / "bench-voila-floor.log",
+                floor.notebook, env=env, log_path=harness.ARTIFACTS / "bench-voila-floor.log",
                 extra_args=extra,
             ) as floor_url,
             harness.voila_server(
-                APP.notebook, env=env, log_path=harness.ARTIFACTS / "bench-voila-app.log",
+                app.notebook, env=env, log_path=harness.ARTIFACTS / "bench-voila-app.log",
                 extra_args=extra,
             ) as app_url,
             sync_playwright() as playwright,
         ):
-            urls = {FLOOR.name: floor_url, APP.name: app_url}
+            urls = {floor.name: floor_url, app.name: app_url}
             browser = harness.launch_chromium(playwright)
             try:
                 # Interleaved loads, so that a slow phase of the machine hits both cases alike.
@@ -278,7 +288,7 @@ def measure(cases, *, loads: int, presses: int, warmup: int, preheat: bool):
                             first_render_ms(browser, urls[case.name], case, settle_s)
                         )
                 for case in cases:
-                    first, last, whole = key_to_redraw_ms(
+                    first, last, whole, driver = key_to_redraw_ms(
                         browser, urls[case.name], case, presses, warmup, settle_s
                     )
                     results[case.name] = {
@@ -288,6 +298,7 @@ def measure(cases, *, loads: int, presses: int, warmup: int, preheat: bool):
                         "last_min": min(last),
                         "last_max": max(last),
                         "all": statistics.median(whole),
+                        "driver": statistics.median(driver),
                     }
                 version = browser.version
             finally:
@@ -303,22 +314,26 @@ def print_table(
     print(f"bench_ui: Chromium {version}, {os.cpu_count()} CPUs, {kernels}; medians of {loads} "
           f"fresh page loads and {presses} key presses (after warm-up); quiet window "
           f"{QUIET_MS} ms")
-    header = (f"{'case':<28} {'first render [ms]':>18} {'key->1st change [ms]':>21} "
-              f"{'key->F-L redraw [ms]':>21} {'(min..max)':>11} {'key->all figures [ms]':>22}")
-    print(header)
+    header = (f"{'case':<28} {'first render':>13} {'key->1st change':>16} "
+              f"{'key->F-L redraw':>16} {'(min..max)':>11} {'key->all figures':>17} "
+              f"{'driver->F-L redraw':>19}")
+    print(header + "\n" + f"{'':<28} {'[ms]':>13} {'[ms]':>16} {'[ms]':>16} {'':>11} "
+          f"{'[ms]':>17} {'[ms]':>19}")
     print("-" * len(header))
     for case in cases:
         r = results[case.name]
         spread = f"{r['last_min']:.0f}..{r['last_max']:.0f}"
-        print(f"{case.name:<28} {r['render']:>18.0f} {r['first']:>21.1f} {r['last']:>21.1f} "
-              f"{spread:>11} {r['all']:>22.1f}")
-    ratios = {key: app[key] / floor[key] for key in ("render", "first", "last", "all")}
-    print(f"{'ratio app/floor':<28} {ratios['render']:>18.2f} {ratios['first']:>21.2f} "
-          f"{ratios['last']:>21.2f} {'':>11} {ratios['all']:>22.2f}")
-    print("F-L redraw: last change of the force-length figure; all figures: last change of any "
-          "of the app's three figures (the floor has one)")
+        print(f"{case.name:<28} {r['render']:>13.0f} {r['first']:>16.1f} {r['last']:>16.1f} "
+              f"{spread:>11} {r['all']:>17.1f} {r['driver']:>19.1f}")
+    keys = ("render", "first", "last", "all", "driver")
+    ratios = {key: app[key] / floor[key] for key in keys}
+    print(f"{'ratio app/floor':<28} {ratios['render']:>13.2f} {ratios['first']:>16.2f} "
+          f"{ratios['last']:>16.2f} {'':>11} {ratios['all']:>17.2f} {ratios['driver']:>19.2f}")
+    print("key->: from the keydown in the page; driver->: from the Playwright press() call in "
+          "Python (end to end)\nF-L redraw: last change of the force-length figure; all "
+          "figures: last change of any of the app's three figures (the floor has one)")
     for what, key in (("first render", "render"), ("key->F-L redraw", "last"),
-                      ("key->all figures", "all")):
+                      ("key->all figures", "all"), ("driver->F-L redraw", "driver")):
         verdict = "met" if ratios[key] <= TARGET_RATIO else "MISSED"
         print(f"target {what} <= {TARGET_RATIO}x floor: {verdict} ({ratios[key]:.2f}x)")
 
