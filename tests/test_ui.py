@@ -6,10 +6,9 @@ from Python as a front end would, and the marks' data read back.
 
 from __future__ import annotations
 
-import asyncio
 import base64
+import html as html_module
 import re
-import threading
 
 import bqplot as bq
 import ipywidgets as widgets
@@ -19,6 +18,7 @@ import pytest
 import musclelab as ml
 import musclelab.ui as mui
 from musclelab.result import COLUMNS
+from musclelab.ui import figures as figures_module
 from musclelab.ui import labs as labs_module
 from musclelab.ui.figures import GREEN, GREY
 from musclelab.ui.status import Status, describe
@@ -55,7 +55,7 @@ KIND_SEPARATOR = " · "
 
 def label_parts(lab):
     return [str(t).split(KIND_SEPARATOR, 1)
-            for t in np.atleast_1d(lab.fig_force_length.eq_labels.text)]
+            for t in lab.fig_force_length.equilibrium_texts()]
 
 
 def label_texts(lab):
@@ -73,12 +73,16 @@ def marker_styles(lab):
 
     One Scatter holds them all: each point's colour fills and outlines it (stroke None), and
     the unstable points are its selection, which the selected style paints white inside."""
-    eq = lab.fig_force_length.equilibria
-    assert eq.stroke is None and eq.selected_style == {"fill": "white"}
-    hollow = set() if eq.selected is None else {int(i) for i in np.atleast_1d(eq.selected)}
-    n = np.asarray(eq.x).size
-    colours = [eq.colors[i % len(eq.colors)] for i in range(n)]
-    return [("hollow" if i in hollow else "filled", c) for i, c in enumerate(colours)]
+    points = lab.fig_force_length.points
+    assert points.stroke is None and points.selected_style == {"fill": "white"}
+    return [("hollow" if hollow else "filled", colour)
+            for _, _, colour, hollow in lab.fig_force_length.equilibrium_points()]
+
+
+def equilibrium_xy(lab):
+    """(LM in mm, force in N) of every equilibrium marker, in label order."""
+    points = lab.fig_force_length.equilibrium_points()
+    return np.array([p[0] for p in points]), np.array([p[1] for p in points])
 
 
 def expected_labels(experiment, p=None):
@@ -158,8 +162,9 @@ def test_isotonic_points_abc_match_the_api(isotonic):
                                                             "C 63.0 mm"]
     fl = isotonic.fig_force_length
     eqs = ml.equilibria(exp, ml.soleus())
-    assert np.allclose(fl.equilibria.x, [e.muscle_length * MM for e in eqs], atol=EXACT)
-    assert np.allclose(fl.equilibria.y, [1300.0] * 3)
+    x, y = equilibrium_xy(isotonic)
+    assert np.allclose(x, [e.muscle_length * MM for e in eqs], atol=EXACT)
+    assert np.allclose(y, [1300.0] * 3)
     # A stable: filled green; B unstable: hollow green; C beyond LM_max: grey
     assert marker_styles(isotonic) == [("filled", GREEN), ("hollow", GREEN), ("filled", GREY)]
     assert label_kinds(isotonic) == ["stable", "unstable", "stable, beyond LM_max"]
@@ -185,13 +190,24 @@ def test_trajectory_and_time_series_are_the_simulation(isometric):
     exp = ml.Isometric(0.4349, 0.035, activation=1.0)
     res = ml.simulate(exp, ml.soleus(), duration=1.0, samples=isometric.samples)
     fl, tf, sf = isometric.figures()
-    assert np.allclose(fl.trajectory.x, res.muscle_length * MM, atol=EXACT)
-    assert np.allclose(fl.trajectory.y, res.tendon_force, rtol=1e-12)
-    # multi-line marks, one row per line: forces (FT, FM), lengths (LM, LT - LsT), speeds (v, vT)
-    assert np.allclose(tf.forces.x[0], res.t)
-    assert np.allclose(tf.forces.y[0], res.tendon_force, rtol=1e-12)
-    assert np.allclose(tf.forces.y[1], res.available_force, rtol=1e-12)
-    assert np.allclose(tf.lengths.y[0], res.muscle_length * MM, atol=EXACT)
+    # the trajectory is dotted: its dots lie on the simulated path (LM(t), FT(t)), evenly
+    # spaced along it, from the first sample to the last
+    dx, dy = fl.trajectory_dots()
+    assert 20 <= dx.size <= figures_module.MAX_DOTS
+    lm, ft = res.muscle_length * MM, res.tendon_force
+    assert np.allclose([dx[0], dy[0], dx[-1], dy[-1]], [lm[0], ft[0], lm[-1], ft[-1]])
+    span_x, span_y = np.ptp(isometric.snapshot.x_range), np.ptp(isometric.snapshot.force_range)
+    on_path = [np.min(np.hypot((lm - x) / span_x, (ft - y) / span_y)) for x, y in zip(dx, dy)]
+    assert max(on_path) < 0.01
+    assert np.ptp(np.hypot(np.diff(dx) / span_x, np.diff(dy) / span_y)) < 1e-3  # even steps
+    # time figure: one Lines mark of four lines (FT, FM, LM, LT - LsT), read back in N and mm;
+    # speeds: one row per line (v, vT)
+    assert np.allclose(tf.traces.x[0], res.t)
+    assert np.allclose(tf.series("tendon force FT"), res.tendon_force, rtol=1e-9)
+    assert np.allclose(tf.series("available FM = FPE + FCE"), res.available_force, rtol=1e-9)
+    assert np.allclose(tf.series("muscle length LM"), res.muscle_length * MM, atol=1e-9)
+    stretch = (res.tendon_length - ml.soleus().tendon_slack_length) * MM
+    assert np.allclose(tf.series("tendon stretch LT − LsT"), stretch, atol=1e-9)
     assert np.allclose(sf.speeds.y[0], res.contraction_speed, rtol=1e-12)
     assert np.allclose(sf.speeds.y[1], res.tendon_speed, rtol=1e-12, atol=1e-15)
     assert label_texts(isometric) == expected_labels(exp)
@@ -216,35 +232,40 @@ def test_speed_plot_draws_minus_vmax(isometric):
     assert isometric.snapshot.events  # the default run reaches -vmax at 0.054 s
     hits = ml.simulate(ml.Isometric(0.407, 0.052), ml.soleus()).event_times(
         "speed_limit_reached")
-    assert np.allclose(sf.limit_points.x, hits, atol=1e-9)
+    assert np.allclose([t for t, _ in sf.limit_points()], hits, atol=1e-9)
+    assert np.allclose([v for _, v in sf.limit_points()], -0.4)
+    # the stretch where FCE is about zero is shaded: it holds the moment v reaches -vmax
+    stretches = sf.shaded_stretches()
+    assert stretches and any(a <= hits[0] <= b for a, b in stretches)
 
 
 def test_events_are_marked_on_the_time_plot(isometric):
     res = ml.simulate(ml.Isometric(0.407, 0.052), ml.soleus(), samples=isometric.samples)
     taut = res.event_times("tendon_taut")
     assert taut
-    lines = np.asarray(isometric.fig_time.event_lines.x)
-    assert any(np.allclose(row, [taut[0], taut[0]]) for row in lines)
-    assert any(str(t).startswith("tendon taut") for t in isometric.fig_time.event_labels.text)
+    times = isometric.fig_time.vertical_times()  # the events, then the cursor
+    assert np.isclose(times[:-1], taut[0]).any()
+    assert f"tendon taut {taut[0]:.3f} s" in isometric.fig_time.event_texts()
 
 
 def test_scrubber_moves_the_state_point_on_every_figure(isometric):
     snap = isometric.snapshot
     isometric.time_index.value = 40
     fl, tf, sf = isometric.figures()
-    assert np.allclose(fl.state.x, [snap.muscle_length[40]])
-    assert np.allclose(fl.state.y, [snap.tendon_force[40]])
-    assert np.allclose(tf.cursor.x, [snap.t[40]] * 2)
-    assert np.allclose(sf.speed_dots.y, [snap.contraction_speed[40], snap.tendon_speed[40]])
+    assert np.allclose(fl.state_point(), [snap.muscle_length[40], snap.tendon_force[40]])
+    assert np.isclose(tf.cursor_time(), snap.t[40]) and np.isclose(sf.cursor_time(), snap.t[40])
+    # the last points of the speed figure: v and vT at time t
+    assert np.allclose(np.asarray(sf.points.y)[-2:],
+                       [snap.contraction_speed[40], snap.tendon_speed[40]])
     # the time figure's four dots sit on a [0, 1] scale: fractions of the force / length axes
     f0, f1 = tf.scale_force.min, tf.scale_force.max
     l0, l1 = tf.scale_length.min, tf.scale_length.max
-    dots = np.asarray(tf.state_dots.y)
+    dots = np.asarray(tf.points.y)[-4:]
     assert np.allclose(f0 + dots[:2] * (f1 - f0), [snap.tendon_force[40],
                                                    snap.available_force[40]])
     assert np.allclose(l0 + dots[2:] * (l1 - l0), [snap.muscle_length[40],
                                                    snap.tendon_stretch[40]])
-    assert np.allclose(tf.state_dots.x, [snap.t[40]] * 4)
+    assert np.allclose(np.asarray(tf.points.x)[-4:], [snap.t[40]] * 4)
     assert isometric.scrubber.label.value == f"t = {snap.t[40]:.3f} s"
     # the state point keeps its time when the setting changes
     isometric.total_length.value = 410.0
@@ -435,6 +456,46 @@ def test_png_and_svg_buttons_ask_the_figure_to_save(isometric, monkeypatch):
                     {"type": "save_svg", "filename": "musclelab-isometric-speed.svg"}]
 
 
+def test_a_saved_figure_has_its_legend_and_the_screen_keeps_the_html_one(isometric, sent):
+    fig = isometric.fig_speed
+    isometric.export.figure_choice.value = "speed"
+    isometric.export.svg_button.click()
+    # in order: bqplot's legend on, the save, the legend off again
+    legend_marks = {id(m) for m in fig.legend.marks}
+    steps = []
+    for widget, msg in sent:
+        state = msg.get("state", {})
+        if id(widget) in legend_marks and "display_legend" in state:
+            steps.append(("legend", state["display_legend"]))
+        elif widget is fig and msg.get("method") == "custom":
+            steps.append(("save", msg["content"]["type"]))
+    on = [s for s in steps if s == ("legend", True)]
+    assert on and steps.index(("save", "save_svg")) > max(
+        i for i, s in enumerate(steps) if s == ("legend", True))
+    assert steps[-1] == ("legend", False)
+    assert not any(m.display_legend for m in fig.legend.marks)
+
+
+def test_legends_are_html_above_the_figures(isometric, isotonic):
+    fl, tf, sf = (fig.legend.labels() for fig in isometric.figures())
+    assert fl[:4] == ["passive FPE(LM)", "active φ·F0M·fL(LM), φ = 1.00",
+                      "muscle at v = 0: FPE + φ·F0M·fL", "tendon FT(L − LM)"]
+    assert "equilibrium, unstable (hollow)" in fl and "state at time t" in fl
+    assert tf == list(figures_module.TimeFigure.LABELS)
+    assert sf == ["−vmax = −0.40 m/s", "FCE ≈ 0 (v at −vmax), shaded", "contraction speed v",
+                  "tendon speed vT", "v reaches −vmax"]
+    for fig in isometric.figures():
+        assert "ml-legend" in fig.legend.widget._dom_classes
+        assert not any(m.display_legend for m in fig.marks)  # bqplot's legend is off
+        html = fig.legend.widget.value
+        assert all(html_module.escape(label) in html for label in fig.legend.labels())
+    isometric.activation.value = 0.5
+    assert "active φ·F0M·fL(LM), φ = 0.50" in isometric.fig_force_length.legend.labels()
+    # an entry only while its mark is shown: no -vmax hit at a light load
+    isotonic.load.value = 2700.0
+    assert "v reaches −vmax" not in isotonic.fig_speed.legend.labels()
+
+
 def test_an_exported_force_length_figure_names_the_setting(isometric, monkeypatch):
     fl = isometric.fig_force_length
     monkeypatch.setattr(fl, "send", lambda msg, buffers=None: None)
@@ -490,9 +551,12 @@ def touched(lab, messages):
 def test_a_change_touches_few_marks(isometric, sent):
     isometric.total_length.value = 410.0
     fl, tf, sf = touched(isometric, sent)
-    # load line, trajectory, state point, the equilibria and their labels; never the title
-    assert len(fl) <= 5 and id(isometric.fig_force_length) not in fl
-    assert len(tf) <= 5 and len(sf) <= 5
+    # the load line, and one Scatter for the equilibria, their labels, the trajectory and the
+    # state point; per time / speed figure the lines, the vertical lines and the points; never
+    # a title or a legend
+    assert fl == {id(isometric.fig_force_length.load), id(isometric.fig_force_length.points)}
+    assert len(tf) <= 3 and len(sf) <= 3
+    assert id(isometric.fig_time) not in tf and id(isometric.fig_speed) not in sf
     status = [msg for w, msg in sent if w is isometric.status]
     assert len(status) == 1  # the status line and the setting it names: one message
 
@@ -502,125 +566,6 @@ def test_an_unchanged_setting_sends_nothing_to_the_figures(isometric, sent):
     assert touched(isometric, sent) == [set(), set(), set()]
     isometric.time_index.value = isometric.time_index.value  # no change: nothing either
     assert touched(isometric, sent) == [set(), set(), set()]
-
-
-# --- the time and speed figures follow a moment later inside a kernel ----------------------
-
-
-def in_fresh_thread(fn):
-    """Run ``fn()`` in a new thread, which has no event loop of its own (a browser driver that
-    ran earlier in this process may have left one registered in the main thread)."""
-    outcome = []
-
-    def target():
-        try:
-            fn()
-        except BaseException as exc:  # noqa: BLE001 - re-raised in the test's thread
-            outcome.append(exc)
-
-    worker = threading.Thread(target=target)
-    worker.start()
-    worker.join(timeout=60)
-    assert not worker.is_alive()
-    if outcome:
-        raise outcome[0]
-
-
-def run_in_event_loop(scenario):
-    """Run ``scenario()`` in an event loop, as a kernel runs the callbacks; fail on any
-    exception the loop reports (one raised by a deferred redraw would end up there)."""
-    reported = []
-
-    async def main():
-        asyncio.get_running_loop().set_exception_handler(lambda loop, ctx: reported.append(ctx))
-        await scenario()
-
-    in_fresh_thread(lambda: asyncio.run(main()))
-    assert reported == []
-
-
-def test_time_and_speed_figures_follow_the_force_length_plane():
-    delay = labs_module.SECONDARY_DELAY_S
-
-    async def scenario():
-        lab = mui.IsometricLab(defer=delay)  # as in a kernel: time and speed figures deferred
-        assert lab.defer_seconds() == delay
-        assert not lab.redraw_pending  # the first picture is complete at once
-        draws = []
-        draw = lab.fig_time.draw
-        lab.fig_time.draw = lambda snap: draws.append(snap) or draw(snap)
-        before = np.array(lab.fig_time.forces.y)
-        lab.total_length.value = 423.0
-        # the force-length plane answered at once; the time figure waits
-        assert label_texts(lab) == expected_labels(ml.Isometric(0.423, 0.052))
-        assert lab.redraw_pending and np.array_equal(lab.fig_time.forces.y, before)
-        lab.total_length.value = 424.0  # before the redraw: it will show this run only
-        await asyncio.sleep(5 * delay)
-        assert not lab.redraw_pending and len(draws) == 1
-        res = ml.simulate(ml.Isometric(0.424, 0.052), ml.soleus(), samples=lab.samples)
-        assert np.allclose(lab.fig_time.forces.y[0], res.tendon_force, rtol=1e-12)
-        assert np.allclose(lab.fig_speed.speeds.y[0], res.contraction_speed, rtol=1e-12)
-        assert_figures_finite(lab)
-
-    run_in_event_loop(scenario)
-
-
-def test_flush_draws_a_deferred_redraw_at_once():
-    async def scenario():
-        lab = mui.IsometricLab(defer=labs_module.SECONDARY_DELAY_S)
-        lab.total_length.value = 423.0
-        lab.time_index.value = 40  # while the redraw waits: it will show the state at 40
-        assert lab.redraw_pending
-        lab.flush()
-        assert not lab.redraw_pending
-        snap = lab.snapshot
-        assert np.allclose(lab.fig_time.forces.y[0], snap.tendon_force)
-        assert np.allclose(lab.fig_time.cursor.x, [snap.t[40]] * 2)
-        assert np.allclose(lab.fig_speed.speed_dots.y,
-                           [snap.contraction_speed[40], snap.tendon_speed[40]])
-        lab.flush()  # nothing pending: nothing happens
-
-    run_in_event_loop(scenario)
-
-
-def test_no_deferral_when_asked_or_outside_an_event_loop(isometric):
-    assert isometric.defer_seconds() == 0.0  # no running kernel here: drawn at once
-
-    def asked_without_loop():
-        isometric.defer = 0.02  # asked to defer, but no event loop runs: drawn at once anyway
-        isometric.total_length.value = 425.0
-        assert not isometric.redraw_pending
-
-    in_fresh_thread(asked_without_loop)
-
-    async def scenario():
-        plain = mui.IsometricLab()  # an event loop, but no kernel (a test runner's, say)
-        assert plain.defer_seconds() == 0.0
-        lab = mui.IsometricLab(defer=0)
-        assert lab.defer_seconds() == 0.0
-        lab.total_length.value = 423.0
-        assert not lab.redraw_pending
-        assert np.allclose(lab.fig_time.forces.y[0], lab.snapshot.tendon_force)
-
-    run_in_event_loop(scenario)
-
-
-def test_a_failing_deferred_redraw_becomes_a_message():
-    async def scenario():
-        lab = mui.IsometricLab(defer=labs_module.SECONDARY_DELAY_S)
-
-        def broken(snap):
-            raise RuntimeError("time plot exploded")
-
-        lab.fig_time.draw = broken
-        lab.total_length.value = 423.0
-        assert lab.redraw_pending  # the failure happens later, in the event loop's callback
-        await asyncio.sleep(5 * labs_module.SECONDARY_DELAY_S)
-        assert lab.status_line.text.startswith("Something went wrong: RuntimeError: time plot "
-                                               "exploded")
-        assert "Traceback" not in lab.status.value
-
-    run_in_event_loop(scenario)  # and nothing reached the event loop
 
 
 def test_status_widget_shows_the_text(isometric):

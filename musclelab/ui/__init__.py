@@ -6,8 +6,8 @@ package is cheap: the widget libraries are imported on first use of one of these
 
 Modules: ``controls`` (sliders, activation, parameters, scrubber), ``snapshot`` (everything a
 figure shows, computed by the core, before anything is drawn), ``status`` (the words of the
-status line), ``figures`` (the three bqplot figures), ``export`` (CSV, PNG, SVG), ``labs`` (one
-widget class per experiment) and ``app`` (the tabs).
+status line), ``figures`` (the three bqplot figures), ``legend`` (their HTML legends),
+``export`` (CSV, PNG, SVG), ``labs`` (one widget class per experiment) and ``app`` (the tabs).
 """
 
 from __future__ import annotations

@@ -107,17 +107,25 @@ class ExportPanel:
         """The chosen figure, up to date; the force-length plane gets the setting in its title
         (on screen the status line names it and the title stays fixed; the next update puts
         the fixed title back)."""
-        flush = getattr(self.lab, "flush", None)
-        if flush is not None:  # a deferred redraw of the time and speed figures goes first
-            flush()
         fig = self.figure()
         words = getattr(self.lab, "settings_text", "")
         if fig is self.lab.fig_force_length and words:
             set_attrs(fig, title=words)
         return fig
 
+    def _save(self, kind: str) -> None:
+        """Save the chosen figure as ``kind`` ("png" or "svg") in the browser. The on-screen
+        legend is HTML outside the figure: bqplot's own legend is on for the saved image
+        (the browser copies the figure when it gets the save message, after the legend)."""
+        fig = self.titled_figure()
+        fig.legend.show_in_figure(True)
+        try:
+            getattr(fig, f"save_{kind}")(self.filename(f"-{self.figure_choice.value}.{kind}"))
+        finally:
+            fig.legend.show_in_figure(False)
+
     def save_png(self) -> None:
-        self.titled_figure().save_png(self.filename(f"-{self.figure_choice.value}.png"))
+        self._save("png")
 
     def save_svg(self) -> None:
-        self.titled_figure().save_svg(self.filename(f"-{self.figure_choice.value}.svg"))
+        self._save("svg")

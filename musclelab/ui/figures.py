@@ -9,13 +9,19 @@
   where the contractile force is zero.
 
 Every figure has ``draw(snapshot)`` (a new run) and ``show_state(snapshot, index)`` (the
-scrubber). Arrays reach a mark only through :func:`set_xy`, which drops non-finite points and
-sends nothing that has not changed; other traits go through :func:`set_attrs`.
+scrubber). Arrays reach a mark only through :func:`set_xy`, which sends nothing that has not
+changed; other traits go through :func:`set_attrs`.
 
-Few marks change per update, because each changed mark costs a message from the kernel through
-the server to the browser (about a millisecond each here), a redraw of the mark, and a rebuild
-of the figure's whole legend: lines that share scales are one multi-line Lines mark, all the
-equilibria are one Scatter, their texts one Label, and the titles are fixed.
+A slider move changes two or three marks per figure, no more. Each changed mark is one message
+from the kernel through the server to the browser, where bqplot redraws the mark and rebuilds the
+figure's whole legend (about a millisecond each here), and a message that comes after the
+browser's next animation frame is drawn one frame (~17 ms) later. So what a run changes goes into
+few marks: per figure one multi-line Lines mark (:class:`LineSet`), one Scatter for every point
+with its label (:class:`PointSet`: equilibria, trajectory, state, event pins), and one Lines mark
+of vertical lines (events, the time cursor, the shaded stretch). What only a parameter or the
+activation changes (the muscle curves, landmarks, -vmax) has marks of its own. bqplot would
+rebuild a figure's legend on every mark update, so each figure's legend is HTML above it
+(``fig.legend``, see :mod:`.legend`), drawn from its marks.
 """
 
 from __future__ import annotations
@@ -24,12 +30,19 @@ import bqplot as bq
 import ipywidgets as widgets
 import numpy as np
 
+from .legend import Legend
+
 BLUE, ORANGE, GREEN, RED = "#1f77b4", "#ff7f0e", "#2ca02c", "#d62728"
 BLACK, GREY, LIGHT_GREY, DARK = "#111111", "#9e9e9e", "#c8c8c8", "#333333"
+PURPLE = "#9467bd"
 EVENT_COLOURS = {"tendon_taut": RED, "tendon_slack": "#8c564b",
-                 "speed_limit_reached": "#9467bd", "domain_reached": BLACK}
+                 "speed_limit_reached": PURPLE, "domain_reached": BLACK}
+#: The trajectory on the force-length plane is dotted: one dot per this fraction of the axes'
+#: spans along the path, at most MAX_DOTS dots.
+DOT_SPACING, MAX_DOTS = 0.012, 220
 MARGIN = {"top": 40, "bottom": 56, "left": 64, "right": 24}
-#: Fraction of the data's span left empty above it in the time and speed plots (their legend).
+#: Fraction of the data's span left empty above it in the time and speed plots (the event
+#: labels, and bqplot's legend in an export).
 LEGEND_ROOM = 0.55
 
 
@@ -125,18 +138,172 @@ def padded(*arrays, pad: float = 0.05, include=()) -> tuple[float, float]:
     return lo - pad * span, hi + pad * span
 
 
+
+#: Where the legend-only lines lie: far outside every axis range (which the figures set).
+OFF_PLOT = -1e12
+#: Equilibrium markers: size, outline width, and (colour, filled, legend text) of each style.
+EQ_SIZE, EQ_STROKE = 110, 2.5
+#: Sizes relative to EQ_SIZE: the state point, the dots of the trajectory, the points where v
+#: reaches -vmax, the dots that mark the state on the time and speed plots, the event pins.
+STATE_SIZE, DOT_SIZE, LIMIT_SIZE, TIME_DOT_SIZE, PIN_SIZE = 0.6, 0.02, 0.45, 0.3, 0.08
+LABEL_GREY = "#757575"
+EQUILIBRIUM_STYLES = ((GREEN, True, "equilibrium, stable (filled)"),
+                      (GREEN, False, "equilibrium, unstable (hollow)"),
+                      (GREY, True, "outside [LM_min, LM_max] (grey)"))
+
+
+
+class LineSet:
+    """The lines of one multi-line Lines mark, gathered in drawing order, each with its style.
+
+    Non-finite points are dropped line by line (a line left empty is dropped with its style),
+    and shorter lines are padded by repeating their last point, so that every line keeps its
+    own colour, opacity and fill however the others fare."""
+
+    def __init__(self):
+        self.lines: list[tuple[np.ndarray, np.ndarray]] = []
+        self.colours: list[str] = []
+        self.opacities: list[float] = []
+        self.fill_opacities: list[float] = []
+        self.labels: list[str] = []
+
+    def add(self, x, y, colour: str, *, label: str = "", opacity: float = 1.0,
+            fill_opacity: float = 0.0) -> None:
+        x = np.asarray(x, dtype=float).ravel()
+        y = np.asarray(y, dtype=float).ravel()
+        keep = np.isfinite(x) & np.isfinite(y)
+        if not keep.any():
+            return
+        self.lines.append((x[keep], y[keep]))
+        self.colours.append(colour)
+        self.opacities.append(float(opacity))
+        self.fill_opacities.append(float(fill_opacity))
+        self.labels.append(label)
+
+    def arrays(self) -> tuple[np.ndarray, np.ndarray]:
+        """(x, y), one row per line, padded to the longest line."""
+        n = max(len(x) for x, _ in self.lines)
+        xs = np.empty((len(self.lines), n))
+        ys = np.empty((len(self.lines), n))
+        for row, (x, y) in enumerate(self.lines):
+            xs[row, :len(x)], xs[row, len(x):] = x, x[-1]
+            ys[row, :len(y)], ys[row, len(y):] = y, y[-1]
+        return xs, ys
+
+    def send(self, mark, *, fill: bool = False) -> None:
+        """Give ``mark`` these lines and their styles in one message (hidden when empty)."""
+        if not self.lines:
+            set_attrs(mark, visible=False)
+            return
+        x, y = self.arrays()
+        style = {"colors": self.colours, "opacities": self.opacities}
+        if fill:
+            style.update(fill_colors=self.colours, fill_opacities=self.fill_opacities)
+        if any(self.labels):
+            style["labels"] = self.labels
+        set_xy(mark, x, y, visible=True, **style)
+
+
+class PointSet:
+    """The points of one Scatter, gathered in drawing order (later points on top), each with
+    its colour, relative size (0..1 of the mark's ``default_size``), name and outline style.
+
+    Hollow points are the Scatter's selection, which its ``selected_style`` paints white
+    inside; a point with a non-finite coordinate is left out."""
+
+    def __init__(self):
+        self.x: list[float] = []
+        self.y: list[float] = []
+        self.colours: list[str] = []
+        self.sizes: list[float] = []
+        self.names: list[str] = []
+        self.hollow: list[int] = []
+
+    def add(self, x, y, colour: str, size: float, name: str = "", *,
+            hollow: bool = False) -> None:
+        x, y = float(x), float(y)
+        if not (np.isfinite(x) and np.isfinite(y)):
+            return
+        if hollow:
+            self.hollow.append(len(self.x))
+        self.x.append(x)
+        self.y.append(y)
+        self.colours.append(colour)
+        self.sizes.append(float(size))
+        self.names.append(name)
+
+    def send(self, mark) -> None:
+        """Give ``mark`` these points, styles and names in one message."""
+        set_xy(mark, self.x, self.y, colors=self.colours or [DARK],
+               size=np.asarray(self.sizes, dtype=float), names=np.asarray(self.names, dtype=str),
+               selected=np.asarray(self.hollow, dtype=np.int32) if self.hollow else None)
+
+
+def point_scatter(scales: dict, *, tooltip=None) -> bq.Scatter:
+    """The Scatter a :class:`PointSet` is drawn into: sizes relative to ``EQ_SIZE``, each
+    point filled and outlined in its own colour, names written next to the points."""
+    size = bq.LinearScale(min=0.0, max=1.0, allow_padding=False)
+    return bq.Scatter(x=[], y=[], scales=dict(scales, size=size), colors=[DARK], stroke=None,
+                      default_size=EQ_SIZE, stroke_width=EQ_STROKE, names=[],
+                      names_unique=False, display_names=True, selected_style={"fill": "white"},
+                      label_display_horizontal_offset=9, label_display_vertical_offset=11,
+                      enable_hover=tooltip is not None, tooltip=tooltip)
+
+
+def dotted_path(x, y, x_span: float, y_span: float, *, spacing: float = DOT_SPACING,
+                max_dots: int = MAX_DOTS) -> tuple[np.ndarray, np.ndarray]:
+    """Points evenly spaced along the path ``(x, y)``, ``spacing`` apart as fractions of the
+    axes' spans: the path drawn as a dotted line (the first and last points included)."""
+    x = np.asarray(x, dtype=float)
+    y = np.asarray(y, dtype=float)
+    keep = np.isfinite(x) & np.isfinite(y)
+    x, y = x[keep], y[keep]
+    if x.size < 2 or not (x_span > 0 and y_span > 0):
+        return x[:1], y[:1]
+    step = np.hypot(np.diff(x) / x_span, np.diff(y) / y_span)
+    along = np.concatenate([[0.0], np.cumsum(step)])
+    total = float(along[-1])
+    n = int(min(max_dots, max(2, np.ceil(total / spacing) + 1)))
+    at = np.linspace(0.0, total, n)
+    return np.interp(at, along, x), np.interp(at, along, y)
+
+
 def _vertical_lines(xs):
     xs = np.asarray(xs, dtype=float)
     return np.column_stack([xs, xs]), np.tile([0.0, 1.0], (xs.size, 1))
 
 
+def _legend_line(scales, colour, label, **style):
+    """A Lines mark whose only line lies far off the plot (bqplot leaves a mark without data
+    out of its legend): one legend entry, which only its visibility turns on and off."""
+    return bq.Lines(x=[OFF_PLOT, OFF_PLOT], y=[OFF_PLOT, OFF_PLOT], scales=scales,
+                    colors=[colour], labels=[label], enable_hover=False, **style)
+
+
+def _legend_dot(scales, colour, label, *, fill=True, size=EQ_SIZE):
+    """A Scatter mark without data: one legend entry, which only its visibility turns on and
+    off."""
+    return bq.Scatter(x=[], y=[], scales=scales, colors=[colour], fill=fill, stroke=colour,
+                      default_size=round(size), stroke_width=EQ_STROKE, labels=[label],
+                      enable_hover=False)
+
+
+def _colour(mk) -> str:
+    """Green for a point inside [LM_min, LM_max] (or a rest interval), grey outside."""
+    return GREEN if mk.physical or mk.interval_mm is not None else GREY
+
+
+def _hollow(mk) -> bool:
+    """Unstable points are drawn hollow (a rest interval counts as stable)."""
+    return mk.interval_mm is None and not mk.stable
+
+
 class ForceLengthFigure(bq.Figure):
     """Force–length plane (muscle length in mm, force in N).
 
-    What changes on a slider move touches few marks (every mark update makes bqplot redraw
-    the mark and rebuild the figure's whole legend): the load line, the trajectory, the state
-    point, one Scatter for every equilibrium and one Label for their texts. The title is
-    fixed; the lab writes the setting in the status line (and in the title of an export).
+    A slider move changes the load line and ``points``, one Scatter holding the equilibria
+    (with their labels, "A 31.8 mm · stable"), the trajectory as a dotted line and the state
+    point; the muscle curves change only with the activation or the parameters.
     """
 
     def __init__(self, height: str = "470px", title: str = "Force–length plane"):
@@ -152,55 +319,44 @@ class ForceLengthFigure(bq.Figure):
                                         font_weight="normal", enable_hover=False,
                                         y_offset=-12, apply_clip=False)
         self.passive = bq.Lines(x=[0, 1], y=[0, 0], scales=xy, colors=[BLUE], stroke_width=1.5,
-                                labels=["passive FPE(LM)"], display_legend=True)
+                                labels=["passive FPE(LM)"])
         self.active = bq.Lines(x=[0, 1], y=[0, 0], scales=xy, colors=[ORANGE],
-                               stroke_width=1.5, labels=["active φ·F0M·fL(LM)"],
-                               display_legend=True)
+                               stroke_width=1.5, labels=["active φ·F0M·fL(LM)"])
         self.muscle = bq.Lines(x=[0, 1], y=[0, 0], scales=xy, colors=[BLACK], stroke_width=2.5,
-                               labels=["muscle at v = 0: FPE + φ·F0M·fL"], display_legend=True)
+                               labels=["muscle at v = 0: FPE + φ·F0M·fL"])
         self.load = bq.Lines(x=[0, 1], y=[0, 0], scales=xy, colors=[RED], stroke_width=2,
-                             labels=["load line"], display_legend=True)
+                             labels=["load line"])
         self.final_load = bq.Lines(x=[0, 1], y=[0, 0], scales=xy, colors=[RED], stroke_width=1.5,
                                    line_style="dashed", labels=["long-run load line"],
-                                   display_legend=False, visible=False)
+                                   visible=False)
         self.rest_interval = bq.Lines(x=[0, 1], y=[0, 0], scales=xy, colors=[GREEN],
                                       stroke_width=7, opacities=[0.6], visible=False)
-        self.trajectory = bq.Lines(x=[0, 1], y=[0, 0], scales=xy, colors=[DARK],
-                                   stroke_width=1.5, line_style="dotted",
-                                   labels=["trajectory (LM(t), FT(t))"], display_legend=True)
-        self.state = bq.Scatter(x=[0.0], y=[0.0], scales=xy, marker="square", colors=[DARK],
-                                default_size=70, labels=["state at time t"],
-                                display_legend=True)
-        # Every equilibrium in one Scatter: the fill and the outline take the point's colour
-        # (green inside [LM_min, LM_max], grey outside); the unstable points are "selected"
-        # and the selected style paints them white inside, i.e. hollow.
-        self.equilibria = bq.Scatter(
-            x=[], y=[], scales=xy, colors=[GREEN], stroke=None, default_size=EQ_SIZE,
-            stroke_width=EQ_STROKE, selected_style={"fill": "white"},
-            tooltip=bq.Tooltip(fields=["x", "y"], labels=["LM [mm]", "force [N]"],
-                               formats=[".1f", ".0f"]))
-        # what the marker styles mean, in the legend: marks without data that never change
-        self.equilibrium_legend = [
-            bq.Scatter(x=[], y=[], scales=xy, colors=[colour], fill=fill, stroke=colour,
-                       default_size=EQ_SIZE, stroke_width=EQ_STROKE, labels=[label],
-                       display_legend=True, enable_hover=False)
-            for colour, fill, label in EQUILIBRIUM_STYLES]
-        # "A 31.8 mm · stable": the letter and the length (the prefix the tests read), then
-        # the kind of the point; grey for a point outside [LM_min, LM_max]
-        self.eq_labels = bq.Label(x=[], y=[], text=[], scales=xy, colors=[BLACK],
-                                  default_size=12.5, align="middle", y_offset=-15,
-                                  font_weight="bold", enable_hover=False)
+        self.points = point_scatter(xy, tooltip=bq.Tooltip(
+            fields=["x", "y"], labels=["LM [mm]", "force [N]"], formats=[".1f", ".0f"]))
+        # what the lines and markers mean, in the legend: marks without data that never change
+        self.legend_only = [
+            _legend_dot(xy, DARK, "trajectory LM(t), FT(t): dotted",
+                        size=4 * DOT_SIZE * EQ_SIZE),
+            *(_legend_dot(xy, colour, label, fill=fill)
+              for colour, fill, label in EQUILIBRIUM_STYLES),
+            _legend_dot(xy, DARK, "state at time t", size=STATE_SIZE * EQ_SIZE),
+        ]
         marks = [self.landmark_lines, self.landmark_labels, self.passive, self.active,
-                 self.muscle, self.final_load, self.load, self.rest_interval, self.trajectory,
-                 *self.equilibrium_legend, self.equilibria, self.state, self.eq_labels]
+                 self.muscle, self.final_load, self.load, self.rest_interval,
+                 *self.legend_only, self.points]
         axes = [bq.Axis(scale=sx, label="muscle length LM [mm]", grid_lines="none",
                         label_offset="36px"),
                 bq.Axis(scale=sy, label="force [N]", side="left",
                         grid_lines="dashed", tick_format=".0f")]
         _figure_init(self, "ml-fig-force-length", title, marks, axes, height,
-                     margin={"top": 84})
+                     margin={"top": 60})
+        self.legend = Legend([self.passive, self.active, self.muscle, self.load,
+                              self.final_load, *self.legend_only])
+        self._trail = (np.zeros(0), np.zeros(0))
+        self._marks = []
 
     def draw(self, snap) -> None:
+        """Show the run ``snap``; the state point is placed by :meth:`show_state`."""
         with self.hold_sync():
             set_scale(self.scale_length, *snap.x_range)
             set_scale(self.scale_force, *snap.force_range)
@@ -216,54 +372,62 @@ class ForceLengthFigure(bq.Figure):
             set_xy(self.load, snap.load_x, snap.load_y, labels=[snap.load_label])
             if snap.final_load_x is not None:
                 set_xy(self.final_load, snap.final_load_x, snap.final_load_y,
-                       labels=[snap.final_load_label], visible=True, display_legend=True)
+                       labels=[snap.final_load_label], visible=True)
             else:
-                set_attrs(self.final_load, visible=False, display_legend=False)
-            self._draw_equilibria(snap)
-            set_xy(self.trajectory, snap.muscle_length, snap.tendon_force)
+                set_attrs(self.final_load, visible=False)
+            self._marks = [mk for mk in snap.marks
+                           if np.isfinite(mk.length_mm) and np.isfinite(mk.force)]
+            intervals = [mk.interval_mm for mk in self._marks if mk.interval_mm is not None]
+            if intervals:
+                lo, hi = intervals[0]
+                set_xy(self.rest_interval, [lo, hi], [0.0, 0.0], visible=True)
+            else:
+                set_attrs(self.rest_interval, visible=False)
+            self._trail = dotted_path(snap.muscle_length, snap.tendon_force,
+                                      np.ptp(snap.x_range), np.ptp(snap.force_range))
             set_attrs(self, title=self.static_title)
-
-    def _draw_equilibria(self, snap) -> None:
-        marks = [mk for mk in snap.marks if np.isfinite(mk.length_mm) and np.isfinite(mk.force)]
-        x = [mk.length_mm for mk in marks]
-        y = [mk.force for mk in marks]
-        colours = [_colour(mk) for mk in marks]
-        hollow = np.array([i for i, mk in enumerate(marks) if _hollow(mk)], dtype=np.int32)
-        set_xy(self.equilibria, x, y, colors=colours or [GREEN],
-               selected=hollow if hollow.size else None)
-        text = np.array([f"{mk.text} · {mk.kind}" for mk in marks], dtype=str)
-        set_xy(self.eq_labels, x, y, text=text,
-               colors=[DARK if c == GREEN else LABEL_GREY for c in colours] or [BLACK],
-               visible=bool(marks))
-        intervals = [mk.interval_mm for mk in marks if mk.interval_mm is not None]
-        if intervals:
-            lo, hi = intervals[0]
-            set_xy(self.rest_interval, [lo, hi], [0.0, 0.0], visible=True)
-        else:
-            set_attrs(self.rest_interval, visible=False)
+        self.legend.refresh()
+        self.legend.show_in_figure(False)
 
     def show_state(self, snap, index: int) -> None:
-        set_xy(self.state, [snap.muscle_length[index]], [snap.tendon_force[index]])
+        """The points (equilibria, trajectory, state at sample ``index``) in one message."""
+        points = PointSet()
+        for x, y in zip(*self._trail):
+            points.add(x, y, DARK, DOT_SIZE)
+        for mk in self._marks:
+            points.add(mk.length_mm, mk.force, _colour(mk), 1.0, f"{mk.text} · {mk.kind}",
+                       hollow=_hollow(mk))
+        points.add(snap.muscle_length[index], snap.tendon_force[index], DARK, STATE_SIZE)
+        points.send(self.points)
         if snap.total_length_at is not None:
             set_xy(self.load, *snap.load_line_at(index))
 
+    # --- what is on screen, for tests and exports ----------------------------------------
+    def _named(self):
+        names = np.atleast_1d(np.asarray(self.points.names, dtype=str))
+        return [i for i, n in enumerate(names) if n]
 
-#: Equilibrium markers: size, outline width, and (colour, filled, legend text) of each style.
-EQ_SIZE, EQ_STROKE = 110, 2.5
-LABEL_GREY = "#757575"
-EQUILIBRIUM_STYLES = ((GREEN, True, "equilibrium, stable (filled)"),
-                      (GREEN, False, "equilibrium, unstable (hollow)"),
-                      (GREY, True, "outside [LM_min, LM_max] (grey)"))
+    def equilibrium_texts(self) -> list[str]:
+        """The labels of the equilibria, in drawing order: "A 31.8 mm · stable", ..."""
+        names = np.atleast_1d(np.asarray(self.points.names, dtype=str))
+        return [str(names[i]) for i in self._named()]
 
+    def equilibrium_points(self) -> list[tuple[float, float, str, bool]]:
+        """(LM in mm, force in N, colour, hollow) of every equilibrium marker."""
+        hollow = set() if self.points.selected is None else {
+            int(i) for i in np.atleast_1d(self.points.selected)}
+        colours = list(self.points.colors)
+        return [(float(self.points.x[i]), float(self.points.y[i]),
+                 colours[i % len(colours)], i in hollow) for i in self._named()]
 
-def _colour(mk) -> str:
-    """Green for a point inside [LM_min, LM_max] (or a rest interval), grey outside."""
-    return GREEN if mk.physical or mk.interval_mm is not None else GREY
+    def state_point(self) -> tuple[float, float]:
+        """(LM in mm, force in N) of the state point."""
+        return float(self.points.x[-1]), float(self.points.y[-1])
 
-
-def _hollow(mk) -> bool:
-    """Unstable points are drawn hollow (a rest interval counts as stable)."""
-    return mk.interval_mm is None and not mk.stable
+    def trajectory_dots(self) -> tuple[np.ndarray, np.ndarray]:
+        """The dots of the dotted trajectory (LM in mm, force in N)."""
+        n = len(self._trail[0])
+        return np.asarray(self.points.x[:n]), np.asarray(self.points.y[:n])
 
 
 def _figure_init(fig, css, title, marks, axes, height, **kw):
@@ -282,48 +446,6 @@ def _figure_init(fig, css, title, marks, axes, height, **kw):
     fig.add_class(css)
 
 
-class _TimeBase(bq.Figure):
-    """Shared time axis, event lines and cursor of the time and speed figures."""
-
-    def _time_marks(self, st):
-        self.scale_01 = s01 = bq.LinearScale(min=0.0, max=1.0, allow_padding=False)
-        t01 = {"x": st, "y": s01}
-        self.event_lines = bq.Lines(x=[[0, 0]], y=[[0, 1]], scales=t01, colors=[RED],
-                                    stroke_width=1.2, line_style="dashed", visible=False,
-                                    enable_hover=False)
-        self.event_labels = bq.Label(x=[0.0], y=[0.95], text=[""], scales=t01, colors=[RED],
-                                     default_size=11, font_weight="normal", x_offset=4,
-                                     visible=False, enable_hover=False)
-        self.cursor = bq.Lines(x=[0, 0], y=[0, 1], scales=t01, colors=[DARK], stroke_width=1,
-                               opacities=[0.6], enable_hover=False)
-        return [self.event_lines, self.event_labels, self.cursor]
-
-    def _draw_events(self, snap, names=None) -> None:
-        events = [e for e in snap.events if names is None or e[0] in names]
-        if not events:
-            set_attrs(self.event_lines, visible=False)
-            set_attrs(self.event_labels, visible=False)
-            return
-        times = [e[1] for e in events]
-        colours = [EVENT_COLOURS.get(e[0], RED) for e in events]
-        lx, ly = _vertical_lines(times)
-        set_xy(self.event_lines, lx, ly, colors=colours, visible=True)
-        heights = [0.95 - 0.075 * (i % 4) for i in range(len(events))]
-        set_xy(self.event_labels, times, heights,
-               text=np.array([f"{e[2]} {e[1]:.3f} s" for e in events], dtype=str),
-               colors=colours, visible=True)
-
-    def _move_cursor(self, snap, index):
-        t = float(snap.t[index])
-        set_xy(self.cursor, [t, t], [0.0, 1.0])
-        return t
-
-
-def _rows(*series):
-    """Several lines of one Lines mark: a 2-D array, one row per line."""
-    return np.vstack([np.asarray(s, dtype=float) for s in series])
-
-
 def fraction_of(scale, values) -> np.ndarray:
     """``values`` as fractions of ``scale``'s domain (0 at its min, 1 at its max): where they
     sit on a [0, 1] scale that spans the same pixels (neither scale padded)."""
@@ -334,32 +456,102 @@ def fraction_of(scale, values) -> np.ndarray:
     return (values - lo) / (hi - lo)
 
 
+def value_of(scale, fractions) -> np.ndarray:
+    """The inverse of :func:`fraction_of`: values on ``scale`` of fractions of its domain."""
+    return scale.min + np.asarray(fractions, dtype=float) * (scale.max - scale.min)
+
+
+#: Heights of the event pins on the time and speed plots, as fractions of the plot height,
+#: taken in turn so that the labels of close events do not overlap.
+PIN_HEIGHTS = (0.9, 0.82, 0.74, 0.66)
+
+
+class _TimeBase(bq.Figure):
+    """Shared time axis, vertical lines (events, cursor) and points of the time and speed
+    figures: ``verticals`` on a [0, 1] y scale, ``points`` with the event pins' labels."""
+
+    def _time_marks(self, st, points_y_scale=None):
+        self.scale_01 = s01 = bq.LinearScale(min=0.0, max=1.0, allow_padding=False)
+        self.verticals = bq.Lines(x=[[0, 0]], y=[[0, 1]], scales={"x": st, "y": s01},
+                                  colors=[DARK], stroke_width=1.2, line_style="dashed",
+                                  fill="bottom", fill_colors=[DARK], fill_opacities=[0.0],
+                                  enable_hover=False)
+        self.points = point_scatter({"x": st, "y": points_y_scale or s01})
+        self._events = []
+        return [self.verticals]
+
+    def _set_events(self, snap, names=None) -> None:
+        self._events = [e for e in snap.events if names is None or e[0] in names]
+
+    def _send_verticals(self, snap, index, band=None) -> None:
+        lines = LineSet()
+        if band is not None:
+            bx, by = band
+            lines.add(bx, by, PURPLE, opacity=0.0, fill_opacity=0.18)
+        for name, time, *_ in self._events:
+            lines.add([time, time], [0.0, 1.0], EVENT_COLOURS.get(name, RED))
+        t = float(snap.t[index])
+        lines.add([t, t], [0.0, 1.0], DARK, opacity=0.6)
+        lines.send(self.verticals, fill=True)
+
+    def _add_pins(self, points, to_y) -> None:
+        """One small dot per event at the top of its line, named "tendon taut 0.080 s"."""
+        for i, (name, time, text, *_) in enumerate(self._events):
+            points.add(time, to_y(PIN_HEIGHTS[i % len(PIN_HEIGHTS)]),
+                       EVENT_COLOURS.get(name, RED), PIN_SIZE, f"{text} {time:.3f} s")
+
+    # --- what is on screen, for tests ------------------------------------------------------
+    def event_texts(self) -> list[str]:
+        names = np.atleast_1d(np.asarray(self.points.names, dtype=str))
+        return [str(n) for n in names if n]
+
+    def vertical_times(self) -> list[float]:
+        """The times of the vertical lines: the events, then the cursor (the last one)."""
+        rows = np.atleast_2d(np.asarray(self.verticals.x, dtype=float))
+        lines = [row for row in rows if np.ptp(row) == 0.0]
+        return [float(row[0]) for row in lines]
+
+    def cursor_time(self) -> float:
+        return self.vertical_times()[-1]
+
+
+def _band(t, mask) -> tuple[np.ndarray, np.ndarray]:
+    """Outline of the stretches where ``mask`` holds, as a step line from 0 to 1 (filled
+    below it, it shades them): four points per stretch."""
+    mask = np.asarray(mask, dtype=bool)
+    t = np.asarray(t, dtype=float)
+    if not mask.any():
+        return np.zeros(0), np.zeros(0)
+    edges = np.diff(np.concatenate([[0], mask.astype(np.int8), [0]]))
+    starts = np.flatnonzero(edges == 1)
+    ends = np.minimum(np.flatnonzero(edges == -1), t.size - 1)
+    x = np.column_stack([t[starts], t[starts], t[ends], t[ends]]).ravel()
+    y = np.tile([0.0, 1.0, 1.0, 0.0], starts.size)
+    return x, y
+
+
 class TimeFigure(_TimeBase):
     """Forces [N] on the left axis and lengths [mm] on the right axis, against time [s].
 
-    Two Lines marks of two lines each (forces, lengths) and one Scatter for the four state
-    dots, placed on a [0, 1] scale (as fractions of the force and length axes) so that one mark
-    serves both axes.
+    ``traces`` is one Lines mark of four lines (FT, FM, LM, LT − LsT) on a [0, 1] y scale:
+    each is drawn as fractions of its own axis (force or length), whose pixels it spans, so
+    one mark serves both axes. ``points`` holds the four state dots and the event pins.
     """
+
+    LABELS = ("tendon force FT", "available FM = FPE + FCE", "muscle length LM",
+              "tendon stretch LT − LsT")
+    COLOURS = (RED, BLACK, BLUE, ORANGE)
 
     def __init__(self, height: str = "340px", title: str = "Lengths and forces against time"):
         st, sf, sl = bq.LinearScale(), bq.LinearScale(), bq.LinearScale()
         self.scale_time, self.scale_force, self.scale_length = st, sf, sl
-        # no Scatter on sf or sl: their pixel range is not padded, like that of the dots' scale
-        self.forces = bq.Lines(x=[[0, 1], [0, 1]], y=[[0, 0], [0, 0]],
-                               scales={"x": st, "y": sf}, colors=[RED, BLACK],
-                               labels=["tendon force FT", "available FM = FPE + FCE"],
-                               display_legend=True)
-        self.lengths = bq.Lines(x=[[0, 1], [0, 1]], y=[[0, 0], [0, 0]],
-                                scales={"x": st, "y": sl}, colors=[BLUE, ORANGE],
-                                labels=["muscle length LM", "tendon stretch LT − LsT"],
-                                display_legend=True)
+        # no mark on sf or sl: their pixel range is not padded, like that of the [0, 1] scale
         marks = self._time_marks(st)
-        self.state_dots = bq.Scatter(x=[0.0] * 4, y=[0.0] * 4,
-                                     scales={"x": st, "y": self.scale_01},
-                                     colors=[RED, BLACK, BLUE, ORANGE], default_size=36,
-                                     enable_hover=False)
-        marks = [*marks, self.forces, self.lengths, self.state_dots]
+        self.traces = bq.Lines(x=[[0, 1]] * 4, y=[[0, 0]] * 4,
+                               scales={"x": st, "y": self.scale_01},
+                               colors=list(self.COLOURS), labels=list(self.LABELS),
+                               enable_hover=False)
+        marks = [*marks, self.traces, self.points]
         axes = [bq.Axis(scale=st, label="time t [s]", grid_lines="none", label_offset="36px"),
                 bq.Axis(scale=sf, label="force [N]: FT, FM", side="left",
                         grid_lines="dashed", tick_format=".0f"),
@@ -367,6 +559,8 @@ class TimeFigure(_TimeBase):
                         grid_lines="none", label_offset="40px")]
         _figure_init(self, "ml-fig-time", title, marks, axes, height,
                      margin={"right": 60}, legend_location="top")
+        self.legend = Legend([self.traces])
+        self._series = None
 
     def draw(self, snap) -> None:
         with self.hold_sync():
@@ -376,18 +570,29 @@ class TimeFigure(_TimeBase):
             set_scale(self.scale_force, min(lo, 0.0), hi + LEGEND_ROOM * (hi - min(lo, 0.0)))
             lo, hi = padded(snap.muscle_length, snap.tendon_stretch, include=[0.0])
             set_scale(self.scale_length, lo, hi + LEGEND_ROOM * (hi - lo))
-            t2 = _rows(snap.t, snap.t)
-            set_xy(self.forces, t2, _rows(snap.tendon_force, snap.available_force))
-            set_xy(self.lengths, t2, _rows(snap.muscle_length, snap.tendon_stretch))
-            self._draw_events(snap)
+            self._series = np.vstack([
+                fraction_of(self.scale_force, snap.tendon_force),
+                fraction_of(self.scale_force, snap.available_force),
+                fraction_of(self.scale_length, snap.muscle_length),
+                fraction_of(self.scale_length, snap.tendon_stretch)])
+            set_xy(self.traces, np.vstack([snap.t] * 4), self._series)
+            self._set_events(snap)
+        self.legend.show_in_figure(False)
 
     def show_state(self, snap, index: int) -> None:
-        t = self._move_cursor(snap, index)
-        forces = fraction_of(self.scale_force,
-                             [snap.tendon_force[index], snap.available_force[index]])
-        lengths = fraction_of(self.scale_length,
-                              [snap.muscle_length[index], snap.tendon_stretch[index]])
-        set_xy(self.state_dots, [t] * 4, np.concatenate([forces, lengths]))
+        self._send_verticals(snap, index)
+        points = PointSet()
+        self._add_pins(points, lambda h: h)
+        t = float(snap.t[index])
+        for row, colour in enumerate(self.COLOURS):
+            points.add(t, self._series[row, index], colour, TIME_DOT_SIZE)
+        points.send(self.points)
+
+    def series(self, label: str) -> np.ndarray:
+        """The plotted values of the line ``label`` (one of LABELS), in N or mm."""
+        row = self.LABELS.index(label)
+        scale = self.scale_force if row < 2 else self.scale_length
+        return value_of(scale, np.asarray(self.traces.y)[row])
 
 
 class SpeedFigure(_TimeBase):
@@ -396,36 +601,30 @@ class SpeedFigure(_TimeBase):
     def __init__(self, height: str = "340px",
                  title: str = "Speeds (the muscle saturates at −vmax)"):
         st, sv = bq.LinearScale(), bq.LinearScale()
-        s01 = bq.LinearScale(min=0.0, max=1.0, allow_padding=False)
         self.scale_time, self.scale_speed = st, sv
         tv = {"x": st, "y": sv}
         self.limit_band = bq.Lines(x=[0, 1], y=[-1, -1], scales=tv, colors=[RED],
                                    line_style="dashed", stroke_width=1.5, fill="bottom",
                                    fill_colors=[RED], fill_opacities=[0.08],
-                                   labels=["−vmax"], display_legend=True)
-        self.zero_force = bq.Lines(x=[0, 1], y=[0, 0], scales={"x": st, "y": s01},
-                                   colors=["#9467bd"], stroke_width=0, fill="bottom",
-                                   fill_colors=["#9467bd"], fill_opacities=[0.18],
-                                   interpolation="step-after",
-                                   labels=["FCE ≈ 0 (v at −vmax)"],
-                                   display_legend=True)
+                                   labels=["−vmax"])
         # row 0: contraction speed v, row 1: tendon speed vT
         self.speeds = bq.Lines(x=[[0, 1], [0, 1]], y=[[0, 0], [0, 0]], scales=tv,
                                colors=[BLUE, ORANGE], stroke_width=1.75,
-                               labels=["contraction speed v", "tendon speed vT"],
-                               display_legend=True)
-        self.limit_points = bq.Scatter(x=[], y=[], scales=tv, colors=["#9467bd"],
-                                       default_size=50, labels=["v reaches −vmax"],
-                                       display_legend=True)
-        self.speed_dots = bq.Scatter(x=[0.0, 0.0], y=[0.0, 0.0], scales=tv,
-                                     colors=[BLUE, ORANGE], default_size=36,
-                                     enable_hover=False)
-        marks = [self.zero_force, self.limit_band, *self._time_marks(st),
-                 self.speeds, self.limit_points, self.speed_dots]
+                               labels=["contraction speed v", "tendon speed vT"])
+        verticals = self._time_marks(st, sv)
+        self.band_legend = _legend_line(tv, PURPLE, "FCE ≈ 0 (v at −vmax), shaded",
+                                        stroke_width=6, opacities=[0.35])
+        self.limit_legend = _legend_dot(tv, PURPLE, "v reaches −vmax", size=LIMIT_SIZE * EQ_SIZE)
+        marks = [*verticals, self.limit_band, self.band_legend, self.speeds, self.limit_legend,
+                 self.points]
         axes = [bq.Axis(scale=st, label="time t [s]", grid_lines="none", label_offset="36px"),
                 bq.Axis(scale=sv, label="speed [m/s]", side="left",
                         grid_lines="dashed", tick_format=".2f")]
         _figure_init(self, "ml-fig-speed", title, marks, axes, height, legend_location="top")
+        self.legend = Legend([self.limit_band, self.band_legend, self.speeds,
+                              self.limit_legend])
+        self._band = None
+        self._hits = []
 
     def draw(self, snap) -> None:
         vmax = snap.speed_limit
@@ -437,16 +636,36 @@ class SpeedFigure(_TimeBase):
             set_scale(self.scale_speed, lo, hi + LEGEND_ROOM * (hi - lo))
             set_xy(self.limit_band, [0.0, t_end], [-vmax, -vmax],
                    labels=[f"−vmax = −{vmax:.2f} m/s"])
-            shaded = bool(snap.at_speed_limit.any())
-            set_xy(self.zero_force, snap.t, snap.at_speed_limit.astype(float),
-                   visible=shaded, display_legend=shaded)
-            set_xy(self.speeds, _rows(snap.t, snap.t),
-                   _rows(snap.contraction_speed, snap.tendon_speed))
-            hits = [e[1] for e in snap.events if e[0] == "speed_limit_reached"]
-            set_xy(self.limit_points, hits, [-vmax] * len(hits), display_legend=bool(hits))
-            self._draw_events(snap, names=("speed_limit_reached", "domain_reached"))
+            self._band = _band(snap.t, snap.at_speed_limit)
+            set_attrs(self.band_legend, visible=bool(self._band[0].size))
+            set_xy(self.speeds, np.vstack([snap.t, snap.t]),
+                   np.vstack([snap.contraction_speed, snap.tendon_speed]))
+            self._hits = [(e[1], -vmax) for e in snap.events if e[0] == "speed_limit_reached"]
+            set_attrs(self.limit_legend, visible=bool(self._hits))
+            self._set_events(snap, names=("speed_limit_reached", "domain_reached"))
+        self.legend.refresh()
+        self.legend.show_in_figure(False)
 
     def show_state(self, snap, index: int) -> None:
-        t = self._move_cursor(snap, index)
-        set_xy(self.speed_dots, [t, t],
-               [snap.contraction_speed[index], snap.tendon_speed[index]])
+        self._send_verticals(snap, index, band=self._band)
+        points = PointSet()
+        self._add_pins(points, lambda h: value_of(self.scale_speed, h))
+        for t, v in self._hits:
+            points.add(t, v, PURPLE, LIMIT_SIZE)
+        t = float(snap.t[index])
+        points.add(t, snap.contraction_speed[index], BLUE, TIME_DOT_SIZE)
+        points.add(t, snap.tendon_speed[index], ORANGE, TIME_DOT_SIZE)
+        points.send(self.points)
+
+    def limit_points(self) -> list[tuple[float, float]]:
+        """(t, v) of the markers where the contraction speed reaches -vmax."""
+        colours = list(self.points.colors)
+        sizes = np.atleast_1d(np.asarray(self.points.size, dtype=float))
+        return [(float(self.points.x[i]), float(self.points.y[i]))
+                for i in range(len(self.points.x))
+                if colours[i % len(colours)] == PURPLE and sizes[i] == LIMIT_SIZE]
+
+    def shaded_stretches(self) -> list[tuple[float, float]]:
+        """(start, end) times of the shaded stretches where FCE is about zero."""
+        x = self._band[0] if self._band is not None else np.zeros(0)
+        return [(float(x[i]), float(x[i + 2])) for i in range(0, x.size, 4)]

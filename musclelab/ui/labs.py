@@ -4,17 +4,13 @@ A lab is an ``ipywidgets.VBox`` (CSS class ``ml-lab-<kind>``) holding its contro
 figures, the status line, the time scrubber and the export buttons, all reachable as attributes
 (``lab.total_length``, ``lab.fig_force_length``, ``lab.status``, ...). Any control change calls
 :meth:`Lab.update`: one ``ml.simulate`` + ``ml.equilibria`` (see :mod:`.snapshot`), then the
-marks are updated in place, the force-length plane first. Inside a kernel the time and speed
-figures follow SECONDARY_DELAY_S later (one redraw with the latest run, however many changes came
-meanwhile); :meth:`Lab.flush` draws them at once, and without a running event loop (headless
-tests, scripts) they are drawn at once anyway. Every callback is guarded, the deferred redraw
-too: an exception never reaches the notebook, it becomes a sentence in the status line and the
-last valid plot stays.
+marks are updated in place, the force-length plane first (its messages reach the browser
+first). Every callback is guarded: an exception never reaches the notebook, it becomes a
+sentence in the status line and the last valid plot stays.
 """
 
 from __future__ import annotations
 
-import asyncio
 import time
 from collections import deque
 from contextlib import contextmanager
@@ -54,31 +50,6 @@ gives no force at all (shaded).
 """
 
 
-#: Inside a kernel the time and speed figures are redrawn this long after a change [s], so that
-#: the force-length plane's messages go first and the browser can draw it before it handles
-#: the others; a fast drag then redraws them about every SECONDARY_DELAY_S.
-SECONDARY_DELAY_S = 0.02
-
-
-def _in_running_kernel() -> bool:
-    """True inside an IPython kernel whose event loop is running (Voila, JupyterLab).
-
-    Other event loops (a test runner's, a browser driver's) do not count: there the redraw is
-    done at once, so scripts and tests see a complete picture after every change.
-    """
-    try:
-        from ipykernel.kernelbase import Kernel
-    except ImportError:
-        return False
-    if not Kernel.initialized():
-        return False
-    try:
-        asyncio.get_running_loop()
-    except RuntimeError:
-        return False
-    return True
-
-
 class Lab(widgets.VBox):
     """Base of the three labs: controls, figures, status, scrubber, export.
 
@@ -90,15 +61,9 @@ class Lab(widgets.VBox):
     title = ""
     intro = ""
 
-    def __init__(self, preset: str = "soleus", *, samples: int = d.LIVE_SAMPLES,
-                 defer: float | None = None):
+    def __init__(self, preset: str = "soleus", *, samples: int = d.LIVE_SAMPLES):
         super().__init__()
         self._quiet_depth = 0
-        #: seconds the time and speed figures wait after a change (see :meth:`flush`); None:
-        #: SECONDARY_DELAY_S when an event loop runs (a kernel), else 0; 0: never deferred
-        self.defer = defer
-        self._pending = None  # (snapshot, index) the time and speed figures have yet to show
-        self._timer = None
         self.initial_preset = preset
         self.samples = int(samples)
         self.snapshot = None
@@ -139,7 +104,6 @@ class Lab(widgets.VBox):
             self._apply_preset(p)
         self._connect()
         self.update()
-        self.flush()  # the first picture is complete at once
 
     # --- subclass hooks -----------------------------------------------------------------
     def _make_controls(self, p) -> list:
@@ -171,13 +135,16 @@ class Lab(widgets.VBox):
             layout=widgets.Layout(width="410px", min_width="340px", padding="0 12px 0 0"),
         )
         controls.add_class("ml-controls")
-        self.fig_time.layout.width = "auto"
-        self.fig_speed.layout.width = "auto"
-        self.fig_time.layout.flex = "1 1 380px"
-        self.fig_speed.layout.flex = "1 1 380px"
+        def with_legend(fig, flex=None):
+            # the figure's legend is HTML above it (see .legend)
+            return widgets.VBox([fig.legend.widget, fig],
+                                layout=widgets.Layout(width="100%" if flex is None else "auto",
+                                                      flex=flex))
+
         figures = widgets.VBox(
-            [self.status, self.scrubber.box, self.fig_force_length,
-             widgets.HBox([self.fig_time, self.fig_speed],
+            [self.status, self.scrubber.box, with_legend(self.fig_force_length),
+             widgets.HBox([with_legend(self.fig_time, "1 1 380px"),
+                           with_legend(self.fig_speed, "1 1 380px")],
                           layout=widgets.Layout(width="100%", flex_flow="row wrap"))],
             layout=widgets.Layout(flex="1 1 600px", min_width="340px"),
         )
@@ -294,8 +261,7 @@ class Lab(widgets.VBox):
 
         Returns True if the setting was valid. A setting outside the model leaves the last
         valid plot and says why in the status line. The kernel-side time is stored in
-        ``last_update_seconds`` (and ``update_times``); when the time and speed figures are
-        deferred (see ``defer_seconds``) it does not include their redraw.
+        ``last_update_seconds`` (and ``update_times``).
         """
         start = time.perf_counter()
         ok = False
@@ -321,69 +287,16 @@ class Lab(widgets.VBox):
         self.snapshot = snap
         index = self._index_for(snap)
         # The force-length plane first, with its state point: it is what the student watches
-        # while dragging. Every mark update is one message through the kernel and the server,
-        # which pass ~1 ms each: the time and speed figures follow (see _schedule_secondary).
-        self.fig_force_length.draw(snap)
-        self.fig_force_length.show_state(snap, index)
+        # while dragging, and its two messages then reach the browser first.
+        for fig in self.figures():
+            fig.draw(snap)
+            fig.show_state(snap, index)
         self._show_settings(self.settings_words())
         with self._quiet():
             self.scrubber.set_samples(len(snap.t), index)
         self.scrubber.label.value = f"t = {snap.t[index]:.3f} s"
         self.export.invalidate(snap)
         self._after_draw(snap)
-        self._pending = (snap, index)
-        self._schedule_secondary()
-
-    # --- the time and speed figures: drawn at once, or a moment later ----------------------
-    def defer_seconds(self) -> float:
-        """How long the time and speed figures wait after a change: ``defer`` if set, else
-        SECONDARY_DELAY_S inside a running event loop (a kernel) and 0 outside one."""
-        if self.defer is not None:
-            return max(float(self.defer), 0.0)
-        return SECONDARY_DELAY_S if _in_running_kernel() else 0.0
-
-    def _schedule_secondary(self) -> None:
-        """Redraw the time and speed figures now, or schedule one redraw with the latest run.
-
-        While a redraw is scheduled, further changes only replace the run it will show, so a
-        fast drag redraws them at most once per ``defer_seconds()`` (and never later than
-        that after the last change)."""
-        delay = self.defer_seconds()
-        try:
-            loop = asyncio.get_running_loop() if delay > 0.0 else None
-        except RuntimeError:  # no event loop to wait in: draw now
-            loop = None
-        if loop is None:
-            self.flush()
-            return
-        if self._timer is None:
-            self._timer = loop.call_later(delay, self._on_timer)
-
-    def _on_timer(self) -> None:
-        self._timer = None
-        self._guarded(self._draw_secondary)  # an exception here would reach the event loop
-
-    @property
-    def redraw_pending(self) -> bool:
-        """True while the time and speed figures wait for a deferred redraw."""
-        return self._pending is not None
-
-    def flush(self) -> None:
-        """Draw a deferred redraw of the time and speed figures now (tests, exports)."""
-        if self._timer is not None:
-            self._timer.cancel()
-            self._timer = None
-        self._draw_secondary()
-
-    def _draw_secondary(self) -> None:
-        if self._pending is None:
-            return
-        snap, index = self._pending
-        self._pending = None
-        self.fig_time.draw(snap)
-        self.fig_speed.draw(snap)
-        self.fig_time.show_state(snap, index)
-        self.fig_speed.show_state(snap, index)
 
     def _show_settings(self, words: str) -> None:
         """The setting plotted, in words: first line of the status line (sent with its next
@@ -411,12 +324,8 @@ class Lab(widgets.VBox):
         self._show_index(snap, index)
 
     def _show_index(self, snap, index: int) -> None:
-        self.fig_force_length.show_state(snap, index)
-        if self._pending is not None:  # the time and speed figures are drawn with it soon
-            self._pending = (self._pending[0], index)
-        else:
-            self.fig_time.show_state(snap, index)
-            self.fig_speed.show_state(snap, index)
+        for fig in self.figures():
+            fig.show_state(snap, index)
         self.scrubber.label.value = f"t = {snap.t[index]:.3f} s"
 
     def time_update(self, repeats: int = 20) -> list:

@@ -10,7 +10,7 @@ The DOM facts used below were checked against bqplot 0.13.1 and ipywidgets 8.1.9
     ``.noUi-handle`` (role="slider", with aria-valuenow / aria-valuemin / aria-valuemax);
   * a bqplot Figure root div (classes on it) holds ``svg.svg-background`` (axes) and
     ``svg.svg-figure`` (marks): a Lines mark draws ``path.line`` elements, a Label mark draws
-    ``text.label`` elements.
+    ``text.label`` elements and a Scatter writes its points' names in ``text.dot_text``.
 """
 
 from __future__ import annotations
@@ -333,11 +333,13 @@ def is_benign_console_error(text: str, url: str) -> bool:
 LINE_PATHS_JS = "fig => [...fig.querySelectorAll('svg.svg-figure path.line')]" \
     ".map(p => p.getAttribute('d') || '')"
 
-# The texts of every Label mark of a bqplot figure.
-LABEL_TEXTS_JS = "fig => [...fig.querySelectorAll('svg.svg-figure text.label')]" \
+# The texts of every Label mark and every Scatter point's name in a bqplot figure (a hidden
+# name is not a text on screen).
+LABEL_TEXTS_JS = "fig => [...fig.querySelectorAll('svg.svg-figure text.label, " \
+    "svg.svg-figure text.dot_text')].filter(t => t.getAttribute('display') !== 'none')" \
     ".map(t => t.textContent.trim())"
 
-# Equilibrium markers are Label texts that start with one capital letter followed by a colon or
+# Equilibrium markers are texts that start with one capital letter followed by a colon or
 # a space: "A 25.5 mm", "B: 31.8 mm" (not axis labels, not bqplot's hidden curve names "C1").
 EQUILIBRIUM_LABEL = re.compile(r"^[A-Z](:|\s)")
 
