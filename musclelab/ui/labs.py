@@ -40,8 +40,8 @@ element (blue) plus the active element at the current activation (orange). Red: 
 tendon puts on the muscle. Where they cross the muscle can rest: the points A, B, C.
 A <b>filled</b> point is stable (a small push dies out), a <b>hollow</b> one unstable (the muscle
 runs away from it), a <b>grey</b> one lies outside [LM_min, LM_max], where the contractile
-element makes almost no force. The dotted line is the run, the square the state at the time of
-the scrubber.<br>
+element makes almost no force. The dotted line is the run (LM(t), FT(t)), the dark dot the
+state at the time of the scrubber.<br>
 <b>Time plot.</b> Tendon force and the force the muscle can deliver (left axis), muscle length
 and tendon stretch (right axis). Dashed lines mark events.<br>
 <b>Speeds.</b> The muscle cannot shorten faster than vmax: at −vmax the contractile element
