@@ -354,6 +354,7 @@ class ForceLengthFigure(bq.Figure):
                               self.final_load, *self.legend_only])
         self._trail = (np.zeros(0), np.zeros(0))
         self._marks = []
+        self._load = (np.zeros(2), np.zeros(2))
 
     def draw(self, snap) -> None:
         """Show the run ``snap``; the state point is placed by :meth:`show_state`."""
@@ -369,7 +370,8 @@ class ForceLengthFigure(bq.Figure):
             set_xy(self.active, snap.curve_x, snap.active,
                    labels=[f"active φ·F0M·fL(LM), φ = {snap.level:.2f}"])
             set_xy(self.muscle, snap.curve_x, snap.muscle)
-            set_xy(self.load, snap.load_x, snap.load_y, labels=[snap.load_label])
+            set_attrs(self.load, labels=[snap.load_label])
+            self._load = (snap.load_x, snap.load_y)  # sent by show_state, with the points
             if snap.final_load_x is not None:
                 set_xy(self.final_load, snap.final_load_x, snap.final_load_y,
                        labels=[snap.final_load_label], visible=True)
@@ -390,7 +392,9 @@ class ForceLengthFigure(bq.Figure):
         self.legend.show_in_figure(False)
 
     def show_state(self, snap, index: int) -> None:
-        """The points (equilibria, trajectory, state at sample ``index``) in one message."""
+        """The load line and the points (equilibria, trajectory, state at sample ``index``):
+        the two messages of a slider move, sent back to back once both are computed, so that
+        the browser mostly draws them in the same animation frame."""
         points = PointSet()
         for x, y in zip(*self._trail):
             points.add(x, y, DARK, DOT_SIZE)
@@ -398,9 +402,11 @@ class ForceLengthFigure(bq.Figure):
             points.add(mk.length_mm, mk.force, _colour(mk), 1.0, f"{mk.text} · {mk.kind}",
                        hollow=_hollow(mk))
         points.add(snap.muscle_length[index], snap.tendon_force[index], DARK, STATE_SIZE)
+        load_x, load_y = self._load
+        if snap.total_length_at is not None:  # the load line at time t (generic)
+            load_x, load_y = snap.load_line_at(index)
+        set_xy(self.load, load_x, load_y)
         points.send(self.points)
-        if snap.total_length_at is not None:
-            set_xy(self.load, *snap.load_line_at(index))
 
     # --- what is on screen, for tests and exports ----------------------------------------
     def _named(self):
