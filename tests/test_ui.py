@@ -6,9 +6,12 @@ from Python as a front end would, and the marks' data read back.
 
 from __future__ import annotations
 
+import asyncio
 import base64
+import dataclasses
 import html as html_module
 import re
+import threading
 
 import bqplot as bq
 import ipywidgets as widgets
@@ -363,9 +366,9 @@ def test_a_callback_error_never_escapes(isometric, monkeypatch):
 
 
 def test_run_stopped_midway_is_reported(isometric):
-    snap = isometric.snapshot
-    snap.result = snap.result.replace(ok=False, message="Stopped at t = 0.500 s: singular.")
-    status = describe(snap)
+    snap = isometric.snapshot  # a kept run (musclelab.ui.cache): changed on a copy only
+    stopped = snap.result.replace(ok=False, message="Stopped at t = 0.500 s: singular.")
+    status = describe(dataclasses.replace(snap, result=stopped))
     assert status.level == "warning"
     assert "Stopped at t = 0.500 s" in status.text and "up to that point" in status.text
 
@@ -566,6 +569,125 @@ def test_an_unchanged_setting_sends_nothing_to_the_figures(isometric, sent):
     assert touched(isometric, sent) == [set(), set(), set()]
     isometric.time_index.value = isometric.time_index.value  # no change: nothing either
     assert touched(isometric, sent) == [set(), set(), set()]
+
+
+# --- the time and speed figures follow a moment later inside a kernel ----------------------
+
+
+def in_fresh_thread(fn):
+    """Run ``fn()`` in a new thread, which has no event loop of its own (a browser driver that
+    ran earlier in this process may have left one registered in the main thread)."""
+    outcome = []
+
+    def target():
+        try:
+            fn()
+        except BaseException as exc:  # noqa: BLE001 - re-raised in the test's thread
+            outcome.append(exc)
+
+    worker = threading.Thread(target=target)
+    worker.start()
+    worker.join(timeout=60)
+    assert not worker.is_alive()
+    if outcome:
+        raise outcome[0]
+
+
+def run_in_event_loop(scenario):
+    """Run ``scenario()`` in an event loop, as a kernel runs the callbacks; fail on any
+    exception the loop reports (one raised by a deferred redraw would end up there)."""
+    reported = []
+
+    async def main():
+        asyncio.get_running_loop().set_exception_handler(lambda loop, ctx: reported.append(ctx))
+        await scenario()
+
+    in_fresh_thread(lambda: asyncio.run(main()))
+    assert reported == []
+
+
+def test_time_and_speed_figures_follow_the_force_length_plane():
+    delay = labs_module.SECONDARY_DELAY_S
+
+    async def scenario():
+        lab = mui.IsometricLab(defer=delay)  # as in a kernel: time and speed figures deferred
+        assert lab.defer_seconds() == delay
+        assert not lab.redraw_pending  # the first picture is complete at once
+        draws = []
+        draw = lab.fig_time.draw
+        lab.fig_time.draw = lambda snap: draws.append(snap) or draw(snap)
+        before = np.array(lab.fig_time.traces.y)
+        lab.total_length.value = 423.0
+        # the force-length plane answered at once; the time figure waits
+        assert label_texts(lab) == expected_labels(ml.Isometric(0.423, 0.052))
+        assert lab.redraw_pending and np.array_equal(lab.fig_time.traces.y, before)
+        lab.total_length.value = 424.0  # before the redraw: it will show this run only
+        await asyncio.sleep(5 * delay)
+        assert not lab.redraw_pending and len(draws) == 1
+        res = ml.simulate(ml.Isometric(0.424, 0.052), ml.soleus(), samples=lab.samples)
+        assert np.allclose(lab.fig_time.series("tendon force FT"), res.tendon_force, rtol=1e-9)
+        assert np.allclose(lab.fig_speed.speeds.y[0], res.contraction_speed, rtol=1e-12)
+        assert_figures_finite(lab)
+
+    run_in_event_loop(scenario)
+
+
+def test_flush_draws_a_deferred_redraw_at_once():
+    async def scenario():
+        lab = mui.IsometricLab(defer=labs_module.SECONDARY_DELAY_S)
+        lab.total_length.value = 423.0
+        lab.time_index.value = 40  # while the redraw waits: it will show the state at 40
+        assert lab.redraw_pending
+        lab.flush()
+        assert not lab.redraw_pending
+        snap = lab.snapshot
+        assert np.allclose(lab.fig_time.series("tendon force FT"), snap.tendon_force)
+        assert np.isclose(lab.fig_time.cursor_time(), snap.t[40])
+        assert np.allclose(np.asarray(lab.fig_speed.points.y)[-2:],
+                           [snap.contraction_speed[40], snap.tendon_speed[40]])
+        lab.flush()  # nothing pending: nothing happens
+
+    run_in_event_loop(scenario)
+
+
+def test_no_deferral_when_asked_or_outside_an_event_loop(isometric):
+    assert isometric.defer_seconds() == 0.0  # no running kernel here: drawn at once
+
+    def asked_without_loop():
+        isometric.defer = 0.02  # asked to defer, but no event loop runs: drawn at once anyway
+        isometric.total_length.value = 425.0
+        assert not isometric.redraw_pending
+
+    in_fresh_thread(asked_without_loop)
+
+    async def scenario():
+        plain = mui.IsometricLab()  # an event loop, but no kernel (a test runner's, say)
+        assert plain.defer_seconds() == 0.0
+        lab = mui.IsometricLab(defer=0)
+        assert lab.defer_seconds() == 0.0
+        lab.total_length.value = 423.0
+        assert not lab.redraw_pending
+        assert np.allclose(lab.fig_time.series("tendon force FT"), lab.snapshot.tendon_force)
+
+    run_in_event_loop(scenario)
+
+
+def test_a_failing_deferred_redraw_becomes_a_message():
+    async def scenario():
+        lab = mui.IsometricLab(defer=labs_module.SECONDARY_DELAY_S)
+
+        def broken(snap):
+            raise RuntimeError("time plot exploded")
+
+        lab.fig_time.draw = broken
+        lab.total_length.value = 423.0
+        assert lab.redraw_pending  # the failure happens later, in the event loop's callback
+        await asyncio.sleep(5 * labs_module.SECONDARY_DELAY_S)
+        assert lab.status_line.text.startswith("Something went wrong: RuntimeError: time plot "
+                                               "exploded")
+        assert "Traceback" not in lab.status.value
+
+    run_in_event_loop(scenario)  # and nothing reached the event loop
 
 
 def test_status_widget_shows_the_text(isometric):

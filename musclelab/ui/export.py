@@ -107,6 +107,9 @@ class ExportPanel:
         """The chosen figure, up to date; the force-length plane gets the setting in its title
         (on screen the status line names it and the title stays fixed; the next update puts
         the fixed title back)."""
+        flush = getattr(self.lab, "flush", None)
+        if flush is not None:  # a deferred redraw of the time and speed figures goes first
+            flush()
         fig = self.figure()
         words = getattr(self.lab, "settings_text", "")
         if fig is self.lab.fig_force_length and words:

@@ -218,6 +218,7 @@ class PointSet:
         self.sizes: list[float] = []
         self.names: list[str] = []
         self.hollow: list[int] = []
+        self._arrays = None
 
     def add(self, x, y, colour: str, size: float, name: str = "", *,
             hollow: bool = False) -> None:
@@ -232,11 +233,21 @@ class PointSet:
         self.sizes.append(float(size))
         self.names.append(name)
 
+    def freeze(self) -> None:
+        """Turn the lists into the arrays :meth:`send` gives the mark (done once)."""
+        self._arrays = dict(
+            x=np.asarray(self.x, dtype=float), y=np.asarray(self.y, dtype=float),
+            colors=self.colours or [DARK], size=np.asarray(self.sizes, dtype=float),
+            names=np.asarray(self.names, dtype=str),
+            selected=np.asarray(self.hollow, dtype=np.int32) if self.hollow else None)
+
     def send(self, mark) -> None:
         """Give ``mark`` these points, styles and names in one message."""
-        set_xy(mark, self.x, self.y, colors=self.colours or [DARK],
-               size=np.asarray(self.sizes, dtype=float), names=np.asarray(self.names, dtype=str),
-               selected=np.asarray(self.hollow, dtype=np.int32) if self.hollow else None)
+        if self._arrays is None:
+            self.freeze()
+        a = self._arrays
+        set_xy(mark, a["x"], a["y"], colors=a["colors"], size=a["size"], names=a["names"],
+               selected=a["selected"])
 
 
 def point_scatter(scales: dict, *, tooltip=None) -> bq.Scatter:
@@ -352,9 +363,7 @@ class ForceLengthFigure(bq.Figure):
                      margin={"top": 60})
         self.legend = Legend([self.passive, self.active, self.muscle, self.load,
                               self.final_load, *self.legend_only])
-        self._trail = (np.zeros(0), np.zeros(0))
-        self._marks = []
-        self._load = (np.zeros(2), np.zeros(2))
+        self._trail_size = 0
 
     def draw(self, snap) -> None:
         """Show the run ``snap``; the state point is placed by :meth:`show_state`."""
@@ -370,43 +379,56 @@ class ForceLengthFigure(bq.Figure):
             set_xy(self.active, snap.curve_x, snap.active,
                    labels=[f"active φ·F0M·fL(LM), φ = {snap.level:.2f}"])
             set_xy(self.muscle, snap.curve_x, snap.muscle)
-            set_attrs(self.load, labels=[snap.load_label])
-            self._load = (snap.load_x, snap.load_y)  # sent by show_state, with the points
+            set_attrs(self.load, labels=[snap.load_label])  # its data: show_state
             if snap.final_load_x is not None:
                 set_xy(self.final_load, snap.final_load_x, snap.final_load_y,
                        labels=[snap.final_load_label], visible=True)
             else:
                 set_attrs(self.final_load, visible=False)
-            self._marks = [mk for mk in snap.marks
-                           if np.isfinite(mk.length_mm) and np.isfinite(mk.force)]
-            intervals = [mk.interval_mm for mk in self._marks if mk.interval_mm is not None]
+            intervals = [mk.interval_mm for mk in snap.marks if mk.interval_mm is not None]
             if intervals:
                 lo, hi = intervals[0]
                 set_xy(self.rest_interval, [lo, hi], [0.0, 0.0], visible=True)
             else:
                 set_attrs(self.rest_interval, visible=False)
-            self._trail = dotted_path(snap.muscle_length, snap.tendon_force,
-                                      np.ptp(snap.x_range), np.ptp(snap.force_range))
             set_attrs(self, title=self.static_title)
         self.legend.refresh()
         self.legend.show_in_figure(False)
 
+    @staticmethod
+    def payload(snap, index: int):
+        """(load x, load y, PointSet) at sample ``index``: what :meth:`show_state` sends,
+        kept in ``snap.prepared`` for the last sample (where the state point sits after a
+        slider move), so that a run computed ahead (see :mod:`.cache`) is sent with no work
+        left; the scrubber's other samples are computed when shown."""
+        key = ("force-length", int(index))
+        if key not in snap.prepared:
+            if "trail" not in snap.prepared:
+                snap.prepared["trail"] = dotted_path(
+                    snap.muscle_length, snap.tendon_force, np.ptp(snap.x_range),
+                    np.ptp(snap.force_range))
+            points = PointSet()
+            for x, y in zip(*snap.prepared["trail"]):
+                points.add(x, y, DARK, DOT_SIZE)
+            for mk in snap.marks:
+                points.add(mk.length_mm, mk.force, _colour(mk), 1.0, f"{mk.text} · {mk.kind}",
+                           hollow=_hollow(mk))
+            points.add(snap.muscle_length[index], snap.tendon_force[index], DARK, STATE_SIZE)
+            points.freeze()
+            payload = (*snap.load_line_at(index), points)
+            if index != len(snap.t) - 1:
+                return payload
+            snap.prepared[key] = payload
+        return snap.prepared[key]
+
     def show_state(self, snap, index: int) -> None:
         """The load line and the points (equilibria, trajectory, state at sample ``index``):
-        the two messages of a slider move, sent back to back once both are computed, so that
-        the browser mostly draws them in the same animation frame."""
-        points = PointSet()
-        for x, y in zip(*self._trail):
-            points.add(x, y, DARK, DOT_SIZE)
-        for mk in self._marks:
-            points.add(mk.length_mm, mk.force, _colour(mk), 1.0, f"{mk.text} · {mk.kind}",
-                       hollow=_hollow(mk))
-        points.add(snap.muscle_length[index], snap.tendon_force[index], DARK, STATE_SIZE)
-        load_x, load_y = self._load
-        if snap.total_length_at is not None:  # the load line at time t (generic)
-            load_x, load_y = snap.load_line_at(index)
+        the two messages of a slider move, sent back to back before anything else of the
+        figure, so that the browser mostly draws them in the same animation frame."""
+        load_x, load_y, points = self.payload(snap, index)
         set_xy(self.load, load_x, load_y)
         points.send(self.points)
+        self._trail_size = len(snap.prepared["trail"][0])
 
     # --- what is on screen, for tests and exports ----------------------------------------
     def _named(self):
@@ -432,7 +454,7 @@ class ForceLengthFigure(bq.Figure):
 
     def trajectory_dots(self) -> tuple[np.ndarray, np.ndarray]:
         """The dots of the dotted trajectory (LM in mm, force in N)."""
-        n = len(self._trail[0])
+        n = self._trail_size
         return np.asarray(self.points.x[:n]), np.asarray(self.points.y[:n])
 
 

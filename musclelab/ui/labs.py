@@ -4,13 +4,18 @@ A lab is an ``ipywidgets.VBox`` (CSS class ``ml-lab-<kind>``) holding its contro
 figures, the status line, the time scrubber and the export buttons, all reachable as attributes
 (``lab.total_length``, ``lab.fig_force_length``, ``lab.status``, ...). Any control change calls
 :meth:`Lab.update`: one ``ml.simulate`` + ``ml.equilibria`` (see :mod:`.snapshot`), then the
-marks are updated in place, the force-length plane first (its messages reach the browser
-first). Every callback is guarded: an exception never reaches the notebook, it becomes a
-sentence in the status line and the last valid plot stays.
+marks are updated in place, the force-length plane first. Inside a kernel the time and speed
+figures follow SECONDARY_DELAY_S later (one redraw with the latest run, however many changes came
+meanwhile), so that the browser draws the force-length plane in its next frame; :meth:`Lab.flush`
+draws them at once, and without a running event loop (headless tests, scripts) they are drawn at
+once anyway. The runs one slider step either side are computed ahead (:mod:`.cache`). Every
+callback is guarded, the deferred redraw too: an exception never reaches the notebook, it becomes
+a sentence in the status line and the last valid plot stays.
 """
 
 from __future__ import annotations
 
+import asyncio
 import time
 from collections import deque
 from contextlib import contextmanager
@@ -20,6 +25,7 @@ import ipywidgets as widgets
 import musclelab as ml
 
 from . import defaults as d
+from .cache import SnapshotCache, neighbours, snapshot_key
 from .controls import (
     DESCRIPTION_WIDTH,
     ActivationControls,
@@ -50,6 +56,33 @@ gives no force at all (shaded).
 """
 
 
+#: Inside a kernel the time and speed figures are redrawn this long after a change [s]: the
+#: force-length plane's two messages then have the browser to themselves and are drawn in its
+#: next animation frame (with the others right behind them, a frame later; README); a fast drag
+#: redraws the time and speed figures about every SECONDARY_DELAY_S.
+SECONDARY_DELAY_S = 0.01
+#: Inside a kernel, the runs one step either side of the slider just moved are computed this
+#: long after the move [s] (when the browser has drawn it), so that an arrow key finds its run
+#: ready (see .cache).
+PREFETCH_DELAY_S = 0.03
+
+
+def _in_running_kernel() -> bool:
+    """True inside an IPython kernel whose event loop is running (Voila, JupyterLab); not in
+    scripts and tests, whose runs are never computed ahead."""
+    try:
+        from ipykernel.kernelbase import Kernel
+    except ImportError:
+        return False
+    if not Kernel.initialized():
+        return False
+    try:
+        asyncio.get_running_loop()
+    except RuntimeError:
+        return False
+    return True
+
+
 class Lab(widgets.VBox):
     """Base of the three labs: controls, figures, status, scrubber, export.
 
@@ -61,9 +94,18 @@ class Lab(widgets.VBox):
     title = ""
     intro = ""
 
-    def __init__(self, preset: str = "soleus", *, samples: int = d.LIVE_SAMPLES):
+    def __init__(self, preset: str = "soleus", *, samples: int = d.LIVE_SAMPLES,
+                 defer: float | None = None):
         super().__init__()
         self._quiet_depth = 0
+        #: seconds the time and speed figures wait after a change (see :meth:`flush`); None:
+        #: SECONDARY_DELAY_S when an event loop runs (a kernel), else 0; 0: never deferred
+        self.defer = defer
+        self._pending = None  # (snapshot, index) the time and speed figures have yet to show
+        self._timer = None
+        #: runs computed so far, by their inputs (see :mod:`.cache`)
+        self.cache = SnapshotCache()
+        self._prefetch_timer = None
         self.initial_preset = preset
         self.samples = int(samples)
         self.snapshot = None
@@ -104,6 +146,7 @@ class Lab(widgets.VBox):
             self._apply_preset(p)
         self._connect()
         self.update()
+        self.flush()  # the first picture is complete at once
 
     # --- subclass hooks -----------------------------------------------------------------
     def _make_controls(self, p) -> list:
@@ -115,9 +158,16 @@ class Lab(widgets.VBox):
     def _defaults(self, p) -> dict:
         raise NotImplementedError
 
-    def experiment(self):
-        """The experiment the controls describe (SI units); raises ValueError if invalid."""
+    def experiment(self, values=None):
+        """The experiment the controls describe (SI units); raises ValueError if invalid.
+
+        ``values`` maps controls to values to use instead of theirs (a run computed ahead)."""
         raise NotImplementedError
+
+    @staticmethod
+    def _value(control, values):
+        """``control``'s value, or the one ``values`` gives it."""
+        return values[control] if values and control in values else control.value
 
     def settings_words(self) -> str:
         raise NotImplementedError
@@ -188,6 +238,7 @@ class Lab(widgets.VBox):
     def _on_setting(self, change) -> None:
         if self._quiet_depth == 0:
             self._guarded(self.update)
+            self._schedule_prefetch(change.get("owner"))
 
     def _on_preset(self, change) -> None:
         if self._quiet_depth == 0:
@@ -261,14 +312,13 @@ class Lab(widgets.VBox):
 
         Returns True if the setting was valid. A setting outside the model leaves the last
         valid plot and says why in the status line. The kernel-side time is stored in
-        ``last_update_seconds`` (and ``update_times``).
+        ``last_update_seconds`` (and ``update_times``); when the time and speed figures are
+        deferred (see ``defer_seconds``) it does not include their redraw.
         """
         start = time.perf_counter()
         ok = False
         try:
-            snap = take_snapshot(self.kind, self.experiment(), self.parameter_panel.parameters(),
-                                 float(self.duration.value), self.samples,
-                                 float(self.activation.value))
+            snap = self.run()
             status = describe(snap)
         except Exception as exc:  # noqa: BLE001
             self.status_line.show_error(exc)
@@ -283,20 +333,127 @@ class Lab(widgets.VBox):
         self.update_times.append(self.last_update_seconds)
         return ok
 
+    def run(self, values=None):
+        """The snapshot of the current setting (``values``: see :meth:`experiment`), taken
+        from the runs kept (:mod:`.cache`) or computed and kept."""
+        experiment = self.experiment(values)
+        p = self.parameter_panel.parameters()
+        duration, level = float(self.duration.value), float(self.activation.value)
+        key = snapshot_key(self.kind, experiment, p, duration, self.samples, level)
+        snap = self.cache.get(key)
+        if snap is None:
+            snap = take_snapshot(self.kind, experiment, p, duration, self.samples, level)
+            self.cache.put(key, snap)
+        return snap
+
+    # --- runs computed ahead --------------------------------------------------------------
+    def prefetch(self, control) -> int:
+        """Compute and keep the runs one step either side of slider ``control`` (and what the
+        force-length plane sends for them), unless kept already; returns how many were
+        computed. A neighbour outside the model is left out."""
+        done = 0
+        for value in neighbours(control):
+            values = {control: value}
+            try:
+                key = snapshot_key(self.kind, self.experiment(values),
+                                   self.parameter_panel.parameters(),
+                                   float(self.duration.value), self.samples,
+                                   float(self.activation.value))
+                if key is None or key in self.cache:
+                    continue
+                snap = self.run(values)
+                ForceLengthFigure.payload(snap, len(snap.t) - 1)
+                done += 1
+            except Exception:  # noqa: BLE001 - a setting outside the model: nothing to keep
+                continue
+        return done
+
+    def _schedule_prefetch(self, control) -> None:
+        """Inside a running kernel, prefetch ``control``'s neighbours PREFETCH_DELAY_S from
+        now (after the browser has drawn this update); a newer change reschedules it."""
+        if self._prefetch_timer is not None:
+            self._prefetch_timer.cancel()
+            self._prefetch_timer = None
+        if not isinstance(control, (widgets.FloatSlider, widgets.IntSlider)) or \
+                control not in self.experiment_controls or not _in_running_kernel():
+            return
+        loop = asyncio.get_running_loop()
+        self._prefetch_timer = loop.call_later(PREFETCH_DELAY_S, self._on_prefetch, control)
+
+    def _on_prefetch(self, control) -> None:
+        self._prefetch_timer = None
+        try:
+            self.prefetch(control)
+        except Exception:  # noqa: BLE001 - never reaches the event loop; nothing was shown
+            pass
+
     def _draw(self, snap) -> None:
         self.snapshot = snap
         index = self._index_for(snap)
-        # The force-length plane first, with its state point: it is what the student watches
-        # while dragging, and its two messages then reach the browser first.
-        for fig in self.figures():
-            fig.draw(snap)
-            fig.show_state(snap, index)
+        # The force-length plane's load line and points first: they are what the student
+        # watches while dragging, and what a slider move changes (two messages, sent before
+        # anything else so that the browser draws them in one frame). The rest of the plane
+        # (scales, curves, legend) rarely changes.
+        self.fig_force_length.show_state(snap, index)
+        self.fig_force_length.draw(snap)
         self._show_settings(self.settings_words())
         with self._quiet():
             self.scrubber.set_samples(len(snap.t), index)
         self.scrubber.label.value = f"t = {snap.t[index]:.3f} s"
         self.export.invalidate(snap)
         self._after_draw(snap)
+        self._pending = (snap, index)
+        self._schedule_secondary()
+
+    # --- the time and speed figures: drawn at once, or a moment later ----------------------
+    def defer_seconds(self) -> float:
+        """How long the time and speed figures wait after a change: ``defer`` if set, else
+        SECONDARY_DELAY_S inside a running event loop (a kernel) and 0 outside one."""
+        if self.defer is not None:
+            return max(float(self.defer), 0.0)
+        return SECONDARY_DELAY_S if _in_running_kernel() else 0.0
+
+    def _schedule_secondary(self) -> None:
+        """Redraw the time and speed figures now, or schedule one redraw with the latest run.
+
+        While a redraw is scheduled, further changes only replace the run it will show, so a
+        fast drag redraws them at most once per ``defer_seconds()`` (and never later than
+        that after the last change)."""
+        delay = self.defer_seconds()
+        try:
+            loop = asyncio.get_running_loop() if delay > 0.0 else None
+        except RuntimeError:  # no event loop to wait in: draw now
+            loop = None
+        if loop is None:
+            self.flush()
+            return
+        if self._timer is None:
+            self._timer = loop.call_later(delay, self._on_timer)
+
+    def _on_timer(self) -> None:
+        self._timer = None
+        self._guarded(self._draw_secondary)  # an exception here would reach the event loop
+
+    @property
+    def redraw_pending(self) -> bool:
+        """True while the time and speed figures wait for a deferred redraw."""
+        return self._pending is not None
+
+    def flush(self) -> None:
+        """Draw a deferred redraw of the time and speed figures now (tests, exports)."""
+        if self._timer is not None:
+            self._timer.cancel()
+            self._timer = None
+        self._draw_secondary()
+
+    def _draw_secondary(self) -> None:
+        if self._pending is None:
+            return
+        snap, index = self._pending
+        self._pending = None
+        for fig in (self.fig_time, self.fig_speed):
+            fig.draw(snap)
+            fig.show_state(snap, index)
 
     def _show_settings(self, words: str) -> None:
         """The setting plotted, in words: first line of the status line (sent with its next
@@ -324,8 +481,12 @@ class Lab(widgets.VBox):
         self._show_index(snap, index)
 
     def _show_index(self, snap, index: int) -> None:
-        for fig in self.figures():
-            fig.show_state(snap, index)
+        self.fig_force_length.show_state(snap, index)
+        if self._pending is not None:  # the time and speed figures are drawn with it soon
+            self._pending = (self._pending[0], index)
+        else:
+            self.fig_time.show_state(snap, index)
+            self.fig_speed.show_state(snap, index)
         self.scrubber.label.value = f"t = {snap.t[index]:.3f} s"
 
     def time_update(self, repeats: int = 20) -> list:
@@ -370,9 +531,10 @@ class IsometricLab(Lab):
     def _defaults(self, p):
         return d.isometric_defaults(p)
 
-    def experiment(self):
-        return ml.Isometric(total_length=d.m(self.total_length.value),
-                            initial_muscle_length=d.m(self.initial_length.value),
+    def experiment(self, values=None):
+        v = self._value
+        return ml.Isometric(total_length=d.m(v(self.total_length, values)),
+                            initial_muscle_length=d.m(v(self.initial_length, values)),
                             activation=self.activation_panel.profile())
 
     def settings_words(self):
@@ -403,9 +565,10 @@ class IsotonicLab(Lab):
     def _defaults(self, p):
         return d.isotonic_defaults(p)
 
-    def experiment(self):
-        return ml.Isotonic(load=float(self.load.value),
-                           initial_muscle_length=d.m(self.initial_length.value),
+    def experiment(self, values=None):
+        v = self._value
+        return ml.Isotonic(load=float(v(self.load, values)),
+                           initial_muscle_length=d.m(v(self.initial_length, values)),
                            activation=self.activation_panel.profile())
 
     def settings_words(self):
@@ -454,10 +617,12 @@ class GenericLab(Lab):
             self.initial_length.disabled = bool(self.passive_start.value)
         super()._on_setting(change)
 
-    def experiment(self):
-        length = ml.exponential_length(d.m(self.total_length.value),
-                                       d.m(self.final_length.value), rate=float(self.rate.value))
-        initial = None if self.passive_start.value else d.m(self.initial_length.value)
+    def experiment(self, values=None):
+        v = self._value
+        length = ml.exponential_length(d.m(v(self.total_length, values)),
+                                       d.m(v(self.final_length, values)),
+                                       rate=float(v(self.rate, values)))
+        initial = None if self.passive_start.value else d.m(v(self.initial_length, values))
         return ml.Generic(total_length=length, activation=self.activation_panel.profile(),
                           initial_muscle_length=initial)
 

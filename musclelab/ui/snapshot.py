@@ -9,7 +9,7 @@ No physics is done here beyond unit conversion and choosing what to show.
 from __future__ import annotations
 
 import warnings
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -103,6 +103,8 @@ class Snapshot:
     at_speed_limit: np.ndarray  # bool per sample: FCE ~ 0 because v ~ -vmax
     events: list  # (name, time, label, description)
     total_length_at: object = None  # callable t -> L in mm (generic), else None
+    #: what the figures derive from the run, computed once (see ForceLengthFigure.payload)
+    prepared: dict = field(default_factory=dict, repr=False, compare=False)
 
     def load_line_at(self, index: int):
         """Load line at sample ``index`` (the generic tendon line follows L(t)); x, y."""
