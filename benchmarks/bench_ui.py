@@ -38,6 +38,7 @@ Awesome CSS from a CDN fails fast instead of loading, identically for both cases
 from __future__ import annotations
 
 import argparse
+import contextlib
 import dataclasses
 import os
 import statistics
@@ -96,6 +97,10 @@ APP = Case(
     ".ml-lab-isometric",
     ("ml-fig-force-length", "ml-fig-time", "ml-fig-speed"),
 )
+# The same app with no run kept or computed ahead: each key press computes its run, as a mouse
+# drag to a value not seen before does (benchmarks/app_without_cache.ipynb).
+APP_COLD = dataclasses.replace(APP, name="app, no run computed ahead",
+                               notebook=REPO / "benchmarks" / "app_without_cache.ipynb")
 
 # performance.now() once every figure in the scope shows at least one drawn line, else false;
 # the text of an error output if the notebook failed (Voila renders it as stderr output).
@@ -206,15 +211,15 @@ def key_to_redraw_ms(browser, url: str, case: Case, presses: int, warmup: int, s
         every = [f"{case.scope} .{cls}" for cls in case.figures]
         lo, hi, now = (float(handle.get_attribute(a))
                        for a in ("aria-valuemin", "aria-valuemax", "aria-valuenow"))
-        # Alternate right and left so the handle never reaches an end of its range; start
-        # towards the farther end.
-        keys = ("ArrowRight", "ArrowLeft") if hi - now >= now - lo else ("ArrowLeft", "ArrowRight")
+        # Always towards the farther end: every press brings a value not shown before (the
+        # sliders have room for far more than warmup + presses steps).
+        key = "ArrowRight" if hi - now >= now - lo else "ArrowLeft"
         handle.focus()
         first, last, whole, driver = [], [], [], []
         for i in range(warmup + presses):
             page.evaluate(ARM_JS, [figure, every, QUIET_MS, REDRAW_TIMEOUT_MS])
             pressed_ms = time.time() * 1e3  # the same machine's clock as the page's timeOrigin
-            handle.press(keys[i % 2])
+            handle.press(key)
             times = page.evaluate("() => window.__mlPending")
             if i >= warmup:
                 first.append(times["first"])
@@ -229,11 +234,11 @@ def key_to_redraw_ms(browser, url: str, case: Case, presses: int, warmup: int, s
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--quick", action="store_true", help="fewer repetitions")
-    parser.add_argument("--app", type=Path, default=APP.notebook, metavar="NOTEBOOK",
-                        help="measure this notebook instead of notebooks/app.ipynb (it must "
-                             "show an isometric lab; for experiments)")
+    parser.add_argument("--app", type=Path, metavar="NOTEBOOK",
+                        help="measure only this notebook beside the floor (it must show an "
+                             "isometric lab; for experiments)")
     parser.add_argument("--preheat", action="store_true",
-                        help="both Voila servers keep one pre-heated kernel (as `make app`)")
+                        help="every Voila server keeps one pre-heated kernel (as `make app`)")
     args = parser.parse_args(argv)
     loads = QUICK_LOADS if args.quick else LOADS
     presses = QUICK_PRESSES if args.quick else PRESSES
@@ -243,7 +248,11 @@ def main(argv: list[str] | None = None) -> int:
     if missing:
         print(f"bench_ui: {missing}", file=sys.stderr)
         return 2
-    cases = (FLOOR, dataclasses.replace(APP, notebook=args.app.resolve()))
+    if args.app:
+        cases = (FLOOR, dataclasses.replace(APP, name=args.app.stem[:28],
+                                            notebook=args.app.resolve()))
+    else:
+        cases = (FLOOR, APP, APP_COLD)
     try:
         results, version = measure(cases, loads=loads, presses=presses, warmup=warmup,
                                    preheat=args.preheat)
@@ -259,57 +268,51 @@ def main(argv: list[str] | None = None) -> int:
 def measure(cases, *, loads: int, presses: int, warmup: int, preheat: bool):
     from playwright.sync_api import sync_playwright
 
-    floor, app = cases
     extra = harness.VOILA_PREHEAT_ARGS if preheat else ()
     settle_s = PREHEAT_REFILL_S if preheat else SETTLE_S
 
     results: dict[str, dict[str, float]] = {c.name: {} for c in cases}
-    with tempfile.TemporaryDirectory(prefix="bench_ui-") as tmp:
+    with tempfile.TemporaryDirectory(prefix="bench_ui-") as tmp, contextlib.ExitStack() as stack:
         env = harness.isolated_jupyter_env(Path(tmp))
-        with (
-            harness.voila_server(
-                floor.notebook, env=env, log_path=harness.ARTIFACTS / "bench-voila-floor.log",
-                extra_args=extra,
-            ) as floor_url,
-            harness.voila_server(
-                app.notebook, env=env, log_path=harness.ARTIFACTS / "bench-voila-app.log",
-                extra_args=extra,
-            ) as app_url,
-            sync_playwright() as playwright,
-        ):
-            urls = {floor.name: floor_url, app.name: app_url}
-            browser = harness.launch_chromium(playwright)
-            try:
-                # Interleaved loads, so that a slow phase of the machine hits both cases alike.
-                renders: dict[str, list[float]] = {c.name: [] for c in cases}
-                for _ in range(loads):
-                    for case in cases:
-                        renders[case.name].append(
-                            first_render_ms(browser, urls[case.name], case, settle_s)
-                        )
+        urls = {
+            case.name: stack.enter_context(harness.voila_server(
+                case.notebook, env=env, extra_args=extra,
+                log_path=harness.ARTIFACTS / f"bench-voila-{i}-{case.notebook.stem}.log"))
+            for i, case in enumerate(cases)
+        }
+        playwright = stack.enter_context(sync_playwright())
+        browser = harness.launch_chromium(playwright)
+        try:
+            # Interleaved loads, so that a slow phase of the machine hits every case alike.
+            renders: dict[str, list[float]] = {c.name: [] for c in cases}
+            for _ in range(loads):
                 for case in cases:
-                    first, last, whole, driver = key_to_redraw_ms(
-                        browser, urls[case.name], case, presses, warmup, settle_s
+                    renders[case.name].append(
+                        first_render_ms(browser, urls[case.name], case, settle_s)
                     )
-                    results[case.name] = {
-                        "render": statistics.median(renders[case.name]),
-                        "first": statistics.median(first),
-                        "last": statistics.median(last),
-                        "last_min": min(last),
-                        "last_max": max(last),
-                        "all": statistics.median(whole),
-                        "driver": statistics.median(driver),
-                    }
-                version = browser.version
-            finally:
-                browser.close()
+            for case in cases:
+                first, last, whole, driver = key_to_redraw_ms(
+                    browser, urls[case.name], case, presses, warmup, settle_s
+                )
+                results[case.name] = {
+                    "render": statistics.median(renders[case.name]),
+                    "first": statistics.median(first),
+                    "last": statistics.median(last),
+                    "last_min": min(last),
+                    "last_max": max(last),
+                    "all": statistics.median(whole),
+                    "driver": statistics.median(driver),
+                }
+            version = browser.version
+        finally:
+            browser.close()
     return results, version
 
 
 def print_table(
     results, cases, *, loads: int, presses: int, version: str, preheat: bool
 ) -> None:
-    floor, app = (results[c.name] for c in cases)
+    floor = results[cases[0].name]
     kernels = "pre-heated kernels" if preheat else "a new kernel per load"
     print(f"bench_ui: Chromium {version}, {os.cpu_count()} CPUs, {kernels}; medians of {loads} "
           f"fresh page loads and {presses} key presses (after warm-up); quiet window "
@@ -320,22 +323,28 @@ def print_table(
     print(header + "\n" + f"{'':<28} {'[ms]':>13} {'[ms]':>16} {'[ms]':>16} {'':>11} "
           f"{'[ms]':>17} {'[ms]':>19}")
     print("-" * len(header))
+    keys = ("render", "first", "last", "all", "driver")
     for case in cases:
         r = results[case.name]
         spread = f"{r['last_min']:.0f}..{r['last_max']:.0f}"
         print(f"{case.name:<28} {r['render']:>13.0f} {r['first']:>16.1f} {r['last']:>16.1f} "
               f"{spread:>11} {r['all']:>17.1f} {r['driver']:>19.1f}")
-    keys = ("render", "first", "last", "all", "driver")
-    ratios = {key: app[key] / floor[key] for key in keys}
-    print(f"{'ratio app/floor':<28} {ratios['render']:>13.2f} {ratios['first']:>16.2f} "
-          f"{ratios['last']:>16.2f} {'':>11} {ratios['all']:>17.2f} {ratios['driver']:>19.2f}")
+    print("ratio to the floor:")
+    for case in cases[1:]:
+        ratios = {key: results[case.name][key] / floor[key] for key in keys}
+        print(f"  {case.name:<26} {ratios['render']:>13.2f} {ratios['first']:>16.2f} "
+              f"{ratios['last']:>16.2f} {'':>11} {ratios['all']:>17.2f} "
+              f"{ratios['driver']:>19.2f}")
     print("key->: from the keydown in the page; driver->: from the Playwright press() call in "
           "Python (end to end)\nF-L redraw: last change of the force-length figure; all "
           "figures: last change of any of the app's three figures (the floor has one)")
+    app = results[cases[1].name]
+    ratios = {key: app[key] / floor[key] for key in keys}
     for what, key in (("first render", "render"), ("key->F-L redraw", "last"),
                       ("key->all figures", "all"), ("driver->F-L redraw", "driver")):
         verdict = "met" if ratios[key] <= TARGET_RATIO else "MISSED"
-        print(f"target {what} <= {TARGET_RATIO}x floor: {verdict} ({ratios[key]:.2f}x)")
+        print(f"target {what} <= {TARGET_RATIO}x floor ({cases[1].name}): {verdict} "
+              f"({ratios[key]:.2f}x)")
 
 
 if __name__ == "__main__":
