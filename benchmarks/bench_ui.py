@@ -1,15 +1,25 @@
 """How fast the dashboard reacts in a real browser, against the floor of the stack.
 
-One run starts two real Voila servers, one for benchmarks/trivial_bqplot.ipynb (one FloatSlider
-whose observer sets one bqplot Lines mark's y: Voila + ipywidgets + bqplot and nothing else) and
-one for the app, notebooks/app.ipynb, and drives headless Debian Chromium (/usr/bin/chromium)
-through Playwright. For each case it measures
+One run starts a real Voila server per case and drives headless Debian Chromium
+(/usr/bin/chromium) through Playwright. The cases:
+
+  floor             benchmarks/trivial_bqplot.ipynb: one FloatSlider whose observer sets one
+                    bqplot Lines mark's y (Voila + ipywidgets + bqplot and nothing else);
+  app               notebooks/app.ipynb, its isometric lab;
+  app, no run ...   benchmarks/app_without_cache.ipynb: the same app keeping no run and
+                    computing none ahead (musclelab/ui/cache.py), so that every press computes
+                    its run, as a mouse drag to a new value does.
+
+``--app NOTEBOOK`` measures one notebook beside the floor instead, e.g. the control
+benchmarks/app_without_model.ipynb (the app's page with its two force-length marks moved
+without running the model). For each case it measures
 
   first render      page.goto to every figure drawn (for the app: the isometric lab's three
                     figures), read from performance.now() in the page, i.e. from the start of
                     the navigation; median of N fresh loads (each one a new browser context,
                     so a cold HTTP cache, and a new kernel);
-  key -> redraw     ArrowRight / ArrowLeft on the slider's noUi-handle (for the app: the
+  key -> redraw     ArrowRight (or ArrowLeft, towards the farther end of the range: every
+                    press brings a new value) on the slider's noUi-handle (for the app: the
                     isometric total length) to the redrawn force-length figure, measured in the
                     page with performance.now(): from the keydown (a capturing listener on
                     window, the first page-side sight of the key) to the figure's last DOM
@@ -23,16 +33,16 @@ through Playwright. For each case it measures
                     (performance.timeOrigin + performance.now() in the page; one machine, one
                     clock). It adds the driver's and the browser's input path to key -> F-L.
 
-and prints a table with the app/floor ratios (targets: first render and the redraw within 1.5x
-the floor; every redraw column is compared with the same floor and target).
+and prints a table with the ratios to the floor (targets: first render and the redraw within
+1.5x the floor; every redraw column is compared with the same floor and target).
 
-    .venv/bin/python benchmarks/bench_ui.py           # full run, ~2 minutes
-    .venv/bin/python benchmarks/bench_ui.py --quick   # fewer repetitions, ~1 minute
-    .venv/bin/python benchmarks/bench_ui.py --preheat # both servers pre-heat a kernel, as
+    .venv/bin/python benchmarks/bench_ui.py           # full run, ~5 minutes
+    .venv/bin/python benchmarks/bench_ui.py --quick   # fewer repetitions, ~2 minutes
+    .venv/bin/python benchmarks/bench_ui.py --preheat # every server pre-heats a kernel, as
                                                       # `make app` does for the app
 
 The pages are offline (see CHROMIUM_ARGS in tests/browser/browser_harness.py): Voila's Font
-Awesome CSS from a CDN fails fast instead of loading, identically for both cases.
+Awesome CSS from a CDN fails fast instead of loading, identically for every case.
 """
 
 from __future__ import annotations

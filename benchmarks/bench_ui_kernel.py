@@ -2,8 +2,11 @@
 
 Drags the main slider of each lab across its range, as a student would, and prints the median
 and 90th percentile of ``lab.last_update_seconds`` (the target is under 10 ms), plus the time
-of one scrubber step. Widget messages are JSON-encoded as a kernel would send them (their
-binary buffers counted), so the serialisation cost is included; no front end is needed.
+of one scrubber step. Those updates keep no run (musclelab/ui/cache.py), so each one solves;
+"kept ms" is the median of the same drag repeated with the runs kept, as a slider that comes
+back to a value, or steps onto one computed ahead, finds them. Widget messages are JSON-encoded
+as a kernel would send them (their binary buffers counted), so the serialisation cost is
+included; no front end is needed.
 
     .venv/bin/python benchmarks/bench_ui_kernel.py [--steps 200]
 """
@@ -40,7 +43,23 @@ def _drag_values(s, steps):
     return np.round(np.concatenate([ramp, ramp[::-1]]) / s.step) * s.step
 
 
+def kept_run_ms(lab, control, steps) -> float:
+    """Median update time of a drag over values whose runs are kept already."""
+    from musclelab.ui.cache import SnapshotCache
+
+    lab.cache = SnapshotCache()
+    for value in _drag_values(control, steps):  # computes and keeps the runs
+        control.value = float(value)
+    lab.update_times.clear()
+    for value in _drag_values(control, steps):
+        control.value = float(value)
+    return statistics.median(np.array(lab.update_times) * 1e3)
+
+
 def bench_lab(lab, control, steps):
+    from musclelab.ui.cache import SnapshotCache
+
+    lab.cache = SnapshotCache(size=0)  # every update solves
     lab.update_times.clear()
     EncodingComm.messages = EncodingComm.sent_bytes = 0
     for value in _drag_values(control, steps):
@@ -70,17 +89,18 @@ def main():
     print(f"App() built and first-drawn in {(time.perf_counter() - t0) * 1e3:.0f} ms "
           f"(imports, three labs, three first runs)")
     print(f"{'lab':10s} {'control':16s} {'updates':>7s} {'median ms':>10s} {'p90 ms':>8s} "
-          f"{'max ms':>8s} {'kB/update':>10s} {'scrub ms':>9s}")
+          f"{'max ms':>8s} {'kB/update':>10s} {'scrub ms':>9s} {'kept ms':>8s}")
     worst = 0.0
     for lab, control in ((app.isometric, app.isometric.total_length),
                          (app.isotonic, app.isotonic.load),
                          (app.generic, app.generic.total_length)):
         times, kb, scrub = bench_lab(lab, control, args.steps)
+        kept = kept_run_ms(lab, control, args.steps)
         median = statistics.median(times)
         worst = max(worst, median)
         print(f"{lab.kind:10s} {control._dom_classes[0]:16s} {len(times):7d} "
               f"{median:10.2f} {np.percentile(times, 90):8.2f} {times.max():8.2f} {kb:10.1f} "
-              f"{statistics.median(scrub):9.2f}")
+              f"{statistics.median(scrub):9.2f} {kept:8.2f}")
     verdict = "within" if worst < BUDGET_MS else "OVER"
     print(f"worst median {worst:.2f} ms: {verdict} the {BUDGET_MS:.0f} ms budget")
 

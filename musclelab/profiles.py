@@ -17,10 +17,29 @@ from .validation import check_positive, check_range, check_real, check_samples
 
 
 class Profile:
-    """Base class: a function of time with a scalar fast path and its breakpoints."""
+    """Base class: a function of time with a scalar fast path and its breakpoints.
+
+    A profile defined by a few numbers (constant, step, ramp, exponential) is a value: two
+    with the same numbers are equal and hash alike, so that a run can be looked up by its
+    inputs (``musclelab.ui.cache``). Sampled and callable profiles compare by identity.
+    """
 
     breakpoints: tuple[float, ...] = ()
     final: float | None = None
+
+    def _key(self) -> tuple | None:
+        """The numbers that define the profile, or None (compared by identity)."""
+        return None
+
+    def __eq__(self, other):
+        if type(other) is not type(self):
+            return NotImplemented
+        key = self._key()
+        return self is other if key is None else key == other._key()
+
+    def __hash__(self):
+        key = self._key()
+        return object.__hash__(self) if key is None else hash((type(self).__name__, key))
 
     def __call__(self, t):
         raise NotImplementedError
@@ -50,6 +69,9 @@ class ConstantActivation(Profile):
 
     def scalar(self, t: float) -> float:
         return self.level
+
+    def _key(self):
+        return (self.level,)
 
     def __repr__(self):
         return f"ConstantActivation({self.level:g})"
@@ -84,6 +106,9 @@ class RampActivation(Profile):
         return self.initial + (self.level - self.initial) * (t - self.start) / (
             self.end - self.start
         )
+
+    def _key(self):
+        return (self.start, self.end, self.level, self.initial)
 
     def __repr__(self):
         return (f"RampActivation(start={self.start:g}, end={self.end:g}, level={self.level:g}, "
@@ -204,6 +229,9 @@ class ExponentialLength(Profile):
         return -self.rate * (self.initial - self.final) * np.exp(
             -self.rate * np.asarray(t, dtype=float)
         )
+
+    def _key(self):
+        return (self.initial, self.final, self.rate)
 
     def __repr__(self):
         return f"exponential_length({self.initial:g}, {self.final:g}, rate={self.rate:g})"

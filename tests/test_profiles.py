@@ -82,3 +82,25 @@ def test_activation_level_validated(bad):
 def test_profile_constructors_validate(maker, args, match):
     with pytest.raises(ValueError, match=match):
         maker(*args)
+
+
+def test_profiles_of_a_few_numbers_are_values():
+    import musclelab as ml
+
+    pairs = [(ml.constant_activation(0.5), ml.constant_activation(0.5)),
+             (ml.step_activation(0.1), ml.step_activation(0.1)),
+             (ml.ramp_activation(0.1, 0.3, 0.8), ml.ramp_activation(0.1, 0.3, 0.8)),
+             (ml.exponential_length(0.415, 0.405, rate=8.0),
+              ml.exponential_length(0.415, 0.405, rate=8.0))]
+    for a, b in pairs:
+        assert a == b and hash(a) == hash(b) and a is not b
+    assert ml.exponential_length(0.415, 0.405) != ml.exponential_length(0.415, 0.406)
+    assert ml.ramp_activation(0.1, 0.3, 0.8) != ml.ramp_activation(0.1, 0.3, 0.7)
+    assert ml.constant_activation(0.5) != ml.ramp_activation(0.0, 0.0, 0.5)  # other kind
+    # experiments built from equal profiles are equal: a run can be found by its inputs
+    assert ml.Generic(total_length=pairs[3][0], activation=pairs[2][0]) == \
+        ml.Generic(total_length=pairs[3][1], activation=pairs[2][1])
+    # sampled profiles hold arrays: compared by identity
+    s1 = ml.sampled_activation([0.0, 1.0], [0.0, 1.0])
+    s2 = ml.sampled_activation([0.0, 1.0], [0.0, 1.0])
+    assert s1 == s1 and s1 != s2 and len({s1, s2}) == 2

@@ -185,3 +185,15 @@ def test_outside_a_kernel_nothing_is_computed_ahead(counted):
     lab = mui.IsometricLab()
     lab.total_length.value = 410.0
     assert lab._prefetch_timer is None and len(counted) == 2  # 407 and 410 mm, no neighbour
+
+
+@pytest.mark.parametrize("make", [mui.GenericLab, mui.IsotonicLab])
+def test_runs_are_kept_in_every_lab_and_activation_mode(counted, make):
+    lab = make()
+    lab.activation_panel.mode.value = "ramp"
+    slider = lab.experiment_controls[0]
+    first = slider.value
+    slider.value = neighbours(slider)[0]
+    before = len(counted)
+    slider.value = first  # ramp activation, generic L(t): the kept run is found again
+    assert len(counted) == before
