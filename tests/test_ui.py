@@ -21,6 +21,7 @@ import pytest
 import musclelab as ml
 import musclelab.ui as mui
 from musclelab.result import COLUMNS
+from musclelab.ui import app as app_module
 from musclelab.ui import figures as figures_module
 from musclelab.ui import labs as labs_module
 from musclelab.ui.figures import GREEN, GREY
@@ -118,9 +119,41 @@ def test_app_is_a_widget_with_three_tabs(app):
     assert isinstance(app.tabs, widgets.Tab)
     assert app.tabs in app.children
     assert tuple(app.tabs.titles) == ("Isometric", "Isotonic", "Generic")
+    app.labs  # noqa: B018 - builds every lab (the module's App may have built them already)
     assert list(app.tabs.children) == [app.isometric, app.isotonic, app.generic]
     for lab, kind in zip(app.labs, ("isometric", "isotonic", "generic"), strict=True):
         assert f"ml-lab-{kind}" in lab._dom_classes
+
+
+def test_only_the_first_lab_is_built_until_its_tab_is_chosen():
+    app = mui.App()
+    assert app.built() == ("isometric",)
+    placeholder = app.tabs.children[1]
+    assert "ml-lab-placeholder" in placeholder._dom_classes
+    app.tabs.selected_index = 1  # as a click on the tab does
+    assert app.built() == ("isometric", "isotonic")
+    assert app.tabs.children[1] is app.isotonic and app.tabs.selected_index == 1
+    assert tuple(app.tabs.titles) == ("Isometric", "Isotonic", "Generic")
+    assert app.isotonic.status_line.level == "ok"
+    app.tabs.selected_index = 0
+    assert app.tabs.children[0] is app.isometric
+    assert app.generic is app.lab("generic") and app.built() == ("isometric", "isotonic",
+                                                                   "generic")
+    with pytest.raises(ValueError, match="kind must be one of"):
+        app.lab("eccentric")
+
+
+def test_a_lab_that_cannot_be_built_says_so_in_its_tab(monkeypatch):
+    app = mui.App()
+
+    def broken(preset):
+        raise RuntimeError("no such preset")
+
+    monkeypatch.setitem(app_module.LAB_CLASSES, "generic", broken)
+    app.tabs.selected_index = 2
+    text = app.tabs.children[2].value
+    assert "could not be built" in text and "RuntimeError: no such preset" in text
+    assert app.built() == ("isometric",)
 
 
 def test_controls_and_figures_carry_their_css_classes(app):

@@ -1,30 +1,87 @@
-"""The whole teaching app: the three labs as tabs."""
+"""The whole teaching app: the three labs as tabs, each built when it is first wanted."""
 
 from __future__ import annotations
+
+import html
 
 import ipywidgets as widgets
 
 from .labs import GenericLab, IsometricLab, IsotonicLab
 
 TAB_TITLES = ("Isometric", "Isotonic", "Generic")
+KINDS = ("isometric", "isotonic", "generic")
+LAB_CLASSES = {"isometric": IsometricLab, "isotonic": IsotonicLab, "generic": GenericLab}
 
 
 class App(widgets.VBox):
     """``ml.ui.App()``: a VBox holding a Tab with the isometric, isotonic and generic labs.
 
     The labs are ``app.isometric``, ``app.isotonic`` and ``app.generic``; the Tab is
-    ``app.tabs``.
+    ``app.tabs``. Only the isometric lab is built at once: a lab's widgets are a third of the
+    page, and the browser draws every tab's widgets when the page opens. The others are built
+    when their tab is first selected (a line of text holds their place until then) or when
+    Python first asks for them.
     """
 
     def __init__(self, preset: str = "soleus"):
-        self.isometric = IsometricLab(preset)
-        self.isotonic = IsotonicLab(preset)
-        self.generic = GenericLab(preset)
-        self.tabs = widgets.Tab(children=list(self.labs), titles=TAB_TITLES)
+        self.preset = preset
+        self._labs: dict = {}
+        self._placeholders = [_placeholder(title) for title in TAB_TITLES]
+        self.tabs = widgets.Tab(children=list(self._placeholders), titles=TAB_TITLES)
         self.tabs.add_class("ml-tabs")
+        self.lab("isometric")
+        self.tabs.observe(self._on_tab, "selected_index")
         super().__init__(children=[self.tabs], layout=widgets.Layout(width="100%"))
         self.add_class("ml-app")
 
+    def lab(self, kind: str):
+        """The lab of ``kind`` ("isometric", "isotonic" or "generic"), built and put in its
+        tab on first use."""
+        if kind not in LAB_CLASSES:
+            raise ValueError(f"kind must be one of {', '.join(KINDS)}; got {kind!r}")
+        if kind not in self._labs:
+            lab = LAB_CLASSES[kind](self.preset)
+            self._labs[kind] = lab
+            children = list(self.tabs.children)
+            children[KINDS.index(kind)] = lab
+            self.tabs.children = children
+        return self._labs[kind]
+
+    @property
+    def isometric(self):
+        return self.lab("isometric")
+
+    @property
+    def isotonic(self):
+        return self.lab("isotonic")
+
+    @property
+    def generic(self):
+        return self.lab("generic")
+
     @property
     def labs(self) -> tuple:
-        return (self.isometric, self.isotonic, self.generic)
+        """All three labs (built if they were not yet)."""
+        return tuple(self.lab(kind) for kind in KINDS)
+
+    def built(self) -> tuple:
+        """The kinds of the labs built so far."""
+        return tuple(kind for kind in KINDS if kind in self._labs)
+
+    def _on_tab(self, change) -> None:
+        index = change["new"]
+        if index is None or not 0 <= index < len(KINDS):
+            return
+        try:
+            self.lab(KINDS[index])
+        except Exception as exc:  # noqa: BLE001 - a callback: never a traceback on the page
+            self._placeholders[index].value = (
+                f"<p class='ml-lab-error'>This lab could not be built: "
+                f"{html.escape(type(exc).__name__)}: {html.escape(str(exc))}</p>")
+
+
+def _placeholder(title: str) -> widgets.HTML:
+    box = widgets.HTML(f"<p style='color:#555;padding:12px'>Building the {title.lower()} "
+                       f"lab…</p>")
+    box.add_class("ml-lab-placeholder")
+    return box

@@ -33,6 +33,9 @@ EVENT_LABELS = {
     "speed_limit_reached": "v = −vmax",
     "domain_reached": "singular region",
 }
+#: Room right of the rightmost equilibrium on the force-length plane, as a fraction of
+#: LM_max - LM_min: its label ("C 63.1 mm · stable, beyond LM_max") is written there.
+LABEL_ROOM = 0.45
 #: Within this fraction of vmax of -vmax the contractile force is (almost) zero: FCE is then
 #: at most 2 % of its isometric value k vmax (model.md §5, eq. 2.9).
 SPEED_LIMIT_BAND = 0.02
@@ -173,6 +176,10 @@ def _collect(kind, experiment, p, duration, res, eqs, level) -> Snapshot:
     if seen.size:
         lo = max(min(lo, float(seen.min()) - 0.03 * span), 0.25 * lmin)
         hi = min(max(hi, float(seen.max()) + 0.03 * span), 2.0 * lmax)
+    # an equilibrium's label is written to the right of its point: room for it
+    right = [e.muscle_length * MM_PER_M for e in eqs if np.isfinite(e.muscle_length)]
+    if right:
+        hi = min(max(hi, max(right) + LABEL_ROOM * span), 2.0 * lmax)
     load = experiment.load if kind == "isotonic" else 0.0
     top = max(F0M, load, *(e.force for e in eqs if np.isfinite(e.force)), 1.0)
     forces = FT[np.isfinite(FT)]
