@@ -33,7 +33,8 @@ without running the model). For each case it measures
                     (performance.timeOrigin + performance.now() in the page; one machine, one
                     clock). It adds the driver's and the browser's input path to key -> F-L.
 
-and prints a table with the ratios to the floor (targets: first render and the redraw within
+Each press waits a random part of a display frame first (--no-jitter: it does not). Then it
+prints a table with the ratios to the floor (targets: first render and the redraw within
 1.5x the floor; every redraw column is compared with the same floor and target).
 
     .venv/bin/python benchmarks/bench_ui.py           # full run, ~5 minutes
@@ -51,6 +52,7 @@ import argparse
 import contextlib
 import dataclasses
 import os
+import random
 import statistics
 import sys
 import tempfile
@@ -72,6 +74,12 @@ WARMUP, QUICK_WARMUP = 3, 2
 # A redraw is over when the figure has not changed for this long. The app may update its marks
 # in several comm messages; they arrive within a few ms of each other, far less than this.
 QUIET_MS = 200
+# Before each press, a random delay of up to one display frame (60 Hz), so that presses fall at
+# random moments of the browser's frame clock, as a person's do. Without it (--no-jitter) each
+# press follows the driver's round trip at a nearly fixed moment of the frame, and a redraw
+# lands in the first or the second frame after the key for every press at once.
+FRAME_S = 1.0 / 60.0
+JITTER_SEED = 20261213
 # A press that changes nothing within this time is an error (slider at its end, app broken).
 REDRAW_TIMEOUT_MS = 20_000
 # Page loads and kernel starts on a loaded 2-core machine.
@@ -208,7 +216,8 @@ def first_render_ms(browser, url: str, case: Case, settle_s: float) -> float:
         close(context, page, settle_s)
 
 
-def key_to_redraw_ms(browser, url: str, case: Case, presses: int, warmup: int, settle_s: float):
+def key_to_redraw_ms(browser, url: str, case: Case, presses: int, warmup: int, settle_s: float,
+                     jitter: bool = True):
     """(first-mutation, last-mutation, last-mutation-of-all-figures, driver-to-last-mutation
     times) of ``presses`` key presses, in ms."""
     context, page = fresh_page(browser)
@@ -226,8 +235,11 @@ def key_to_redraw_ms(browser, url: str, case: Case, presses: int, warmup: int, s
         key = "ArrowRight" if hi - now >= now - lo else "ArrowLeft"
         handle.focus()
         first, last, whole, driver = [], [], [], []
+        rng = random.Random(JITTER_SEED)  # the same delays for every case
         for i in range(warmup + presses):
             page.evaluate(ARM_JS, [figure, every, QUIET_MS, REDRAW_TIMEOUT_MS])
+            if jitter:  # a key press at a random moment of the display frame, as a person's
+                time.sleep(rng.uniform(0.0, FRAME_S))
             pressed_ms = time.time() * 1e3  # the same machine's clock as the page's timeOrigin
             handle.press(key)
             times = page.evaluate("() => window.__mlPending")
@@ -247,6 +259,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--app", type=Path, metavar="NOTEBOOK",
                         help="measure only this notebook beside the floor (it must show an "
                              "isometric lab; for experiments)")
+    parser.add_argument("--no-jitter", action="store_true",
+                        help="press right after the driver's round trip, at a nearly fixed "
+                             "moment of the display frame (no random delay)")
     parser.add_argument("--preheat", action="store_true",
                         help="every Voila server keeps one pre-heated kernel (as `make app`)")
     args = parser.parse_args(argv)
@@ -265,17 +280,17 @@ def main(argv: list[str] | None = None) -> int:
         cases = (FLOOR, APP, APP_COLD)
     try:
         results, version = measure(cases, loads=loads, presses=presses, warmup=warmup,
-                                   preheat=args.preheat)
+                                   preheat=args.preheat, jitter=not args.no_jitter)
     except (BenchError, RuntimeError, FileNotFoundError) as exc:
         print(f"bench_ui: {exc}\n(server logs: {harness.ARTIFACTS}/bench-voila-*.log)",
               file=sys.stderr)
         return 1
     print_table(results, cases, loads=loads, presses=presses, version=version,
-                preheat=args.preheat)
+                preheat=args.preheat, jitter=not args.no_jitter)
     return 0
 
 
-def measure(cases, *, loads: int, presses: int, warmup: int, preheat: bool):
+def measure(cases, *, loads: int, presses: int, warmup: int, preheat: bool, jitter: bool):
     from playwright.sync_api import sync_playwright
 
     extra = harness.VOILA_PREHEAT_ARGS if preheat else ()
@@ -302,7 +317,7 @@ def measure(cases, *, loads: int, presses: int, warmup: int, preheat: bool):
                     )
             for case in cases:
                 first, last, whole, driver = key_to_redraw_ms(
-                    browser, urls[case.name], case, presses, warmup, settle_s
+                    browser, urls[case.name], case, presses, warmup, settle_s, jitter
                 )
                 results[case.name] = {
                     "render": statistics.median(renders[case.name]),
@@ -320,13 +335,15 @@ def measure(cases, *, loads: int, presses: int, warmup: int, preheat: bool):
 
 
 def print_table(
-    results, cases, *, loads: int, presses: int, version: str, preheat: bool
+    results, cases, *, loads: int, presses: int, version: str, preheat: bool, jitter: bool
 ) -> None:
     floor = results[cases[0].name]
     kernels = "pre-heated kernels" if preheat else "a new kernel per load"
+    moment = ("at random moments of the frame" if jitter
+              else "right after the driver's round trip (no jitter)")
     print(f"bench_ui: Chromium {version}, {os.cpu_count()} CPUs, {kernels}; medians of {loads} "
-          f"fresh page loads and {presses} key presses (after warm-up); quiet window "
-          f"{QUIET_MS} ms")
+          f"fresh page loads and {presses} key presses (after warm-up), {moment}; quiet "
+          f"window {QUIET_MS} ms")
     header = (f"{'case':<28} {'first render':>13} {'key->1st change':>16} "
               f"{'key->F-L redraw':>16} {'(min..max)':>11} {'key->all figures':>17} "
               f"{'driver->F-L redraw':>19}")
