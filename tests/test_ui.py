@@ -11,12 +11,12 @@ import base64
 import dataclasses
 import html as html_module
 import re
-import threading
 
 import bqplot as bq
 import ipywidgets as widgets
 import numpy as np
 import pytest
+from threads import in_fresh_thread
 
 import musclelab as ml
 import musclelab.ui as mui
@@ -605,25 +605,6 @@ def test_an_unchanged_setting_sends_nothing_to_the_figures(isometric, sent):
 
 
 # --- the time and speed figures follow a moment later inside a kernel ----------------------
-
-
-def in_fresh_thread(fn):
-    """Run ``fn()`` in a new thread, which has no event loop of its own (a browser driver that
-    ran earlier in this process may have left one registered in the main thread)."""
-    outcome = []
-
-    def target():
-        try:
-            fn()
-        except BaseException as exc:  # noqa: BLE001 - re-raised in the test's thread
-            outcome.append(exc)
-
-    worker = threading.Thread(target=target)
-    worker.start()
-    worker.join(timeout=60)
-    assert not worker.is_alive()
-    if outcome:
-        raise outcome[0]
 
 
 def run_in_event_loop(scenario):

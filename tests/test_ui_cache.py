@@ -5,11 +5,11 @@ from __future__ import annotations
 
 import asyncio
 import dataclasses
-import threading
 
 import ipywidgets as widgets
 import numpy as np
 import pytest
+from threads import in_fresh_thread
 
 import musclelab as ml
 import musclelab.ui as mui
@@ -143,23 +143,6 @@ def test_a_run_key_is_its_inputs():
         __hash__ = None
 
     assert snapshot_key("isometric", Unhashable(), p, 1.0, 401, 1.0) is None
-
-
-def in_fresh_thread(fn):
-    outcome = []
-
-    def target():
-        try:
-            fn()
-        except BaseException as exc:  # noqa: BLE001 - re-raised in the test's thread
-            outcome.append(exc)
-
-    worker = threading.Thread(target=target)
-    worker.start()
-    worker.join(timeout=60)
-    assert not worker.is_alive()
-    if outcome:
-        raise outcome[0]
 
 
 def test_inside_a_kernel_a_slider_move_computes_its_neighbours_soon(monkeypatch):
