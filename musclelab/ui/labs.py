@@ -333,16 +333,20 @@ class Lab(widgets.VBox):
         self.update_times.append(self.last_update_seconds)
         return ok
 
+    def _inputs(self, values=None) -> tuple:
+        """What the run of the current setting depends on (``values``: see :meth:`experiment`):
+        the arguments of ``take_snapshot``."""
+        return (self.kind, self.experiment(values), self.parameter_panel.parameters(),
+                float(self.duration.value), self.samples, float(self.activation.value))
+
     def run(self, values=None):
         """The snapshot of the current setting (``values``: see :meth:`experiment`), taken
         from the runs kept (:mod:`.cache`) or computed and kept."""
-        experiment = self.experiment(values)
-        p = self.parameter_panel.parameters()
-        duration, level = float(self.duration.value), float(self.activation.value)
-        key = snapshot_key(self.kind, experiment, p, duration, self.samples, level)
+        inputs = self._inputs(values)
+        key = snapshot_key(*inputs)
         snap = self.cache.get(key)
         if snap is None:
-            snap = take_snapshot(self.kind, experiment, p, duration, self.samples, level)
+            snap = take_snapshot(*inputs)
             self.cache.put(key, snap)
         return snap
 
@@ -353,19 +357,17 @@ class Lab(widgets.VBox):
         computed. A neighbour outside the model is left out."""
         done = 0
         for value in neighbours(control):
-            values = {control: value}
             try:
-                key = snapshot_key(self.kind, self.experiment(values),
-                                   self.parameter_panel.parameters(),
-                                   float(self.duration.value), self.samples,
-                                   float(self.activation.value))
+                inputs = self._inputs({control: value})
+                key = snapshot_key(*inputs)
                 if key is None or key in self.cache:
                     continue
-                snap = self.run(values)
-                ForceLengthFigure.payload(snap, len(snap.t) - 1)
-                done += 1
+                snap = take_snapshot(*inputs)
             except Exception:  # noqa: BLE001 - a setting outside the model: nothing to keep
                 continue
+            ForceLengthFigure.payload(snap, len(snap.t) - 1)
+            self.cache.put(key, snap)
+            done += 1
         return done
 
     def _schedule_prefetch(self, control) -> None:
