@@ -146,7 +146,6 @@ EQ_SIZE, EQ_STROKE = 110, 2.5
 #: Sizes relative to EQ_SIZE: the state point, the dots of the trajectory, the points where v
 #: reaches -vmax, the dots that mark the state on the time and speed plots, the event pins.
 STATE_SIZE, DOT_SIZE, LIMIT_SIZE, TIME_DOT_SIZE, PIN_SIZE = 0.6, 0.02, 0.45, 0.3, 0.08
-LABEL_GREY = "#757575"
 EQUILIBRIUM_STYLES = ((GREEN, True, "equilibrium, stable (filled)"),
                       (GREEN, False, "equilibrium, unstable (hollow)"),
                       (GREY, True, "outside [LM_min, LM_max] (grey)"))
