@@ -87,7 +87,8 @@ def main():
 
     app = mui.App()
     print(f"App() built and first-drawn in {(time.perf_counter() - t0) * 1e3:.0f} ms "
-          f"(imports, three labs, three first runs)")
+          f"(imports, the isometric lab and its first run; the isotonic and generic labs are "
+          f"built on first use)")
     print(f"{'lab':10s} {'control':16s} {'updates':>7s} {'median ms':>10s} {'p90 ms':>8s} "
           f"{'max ms':>8s} {'kB/update':>10s} {'scrub ms':>9s} {'kept ms':>8s}")
     worst = 0.0
