@@ -11,8 +11,8 @@ One run starts a real Voila server per case and drives headless Debian Chromium
                     its run, as a mouse drag to a new value does.
 
 ``--app NOTEBOOK`` measures one notebook beside the floor instead, e.g. the control
-benchmarks/app_without_model.ipynb (the app's page with its two force-length marks moved
-without running the model). For each case it measures
+benchmarks/app_without_model.ipynb (the app's page with two force-length marks moved in one
+batch message, without running the model). For each case it measures
 
   first render      page.goto to every figure drawn (for the app: the isometric lab's three
                     figures), read from performance.now() in the page, i.e. from the start of

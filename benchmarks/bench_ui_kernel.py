@@ -4,9 +4,11 @@ Drags the main slider of each lab across its range, as a student would, and prin
 and 90th percentile of ``lab.last_update_seconds`` (the target is under 10 ms), plus the time
 of one scrubber step. Those updates keep no run (musclelab/ui/cache.py), so each one solves;
 "kept ms" is the median of the same drag repeated with the runs kept, as a slider that comes
-back to a value, or steps onto one computed ahead, finds them. Widget messages are JSON-encoded
-as a kernel would send them (their binary buffers counted), so the serialisation cost is
-included; no front end is needed.
+back to a value, or steps onto one computed ahead, finds them. The widget messages go as they
+do to a browser that has answered (musclelab/ui/batch.py: one batch for the force-length plane
+and the status line, one for the time and speed figures) and are JSON-encoded as a kernel
+would send them (their binary buffers counted), so the serialisation cost is included; no
+front end is needed.
 
     .venv/bin/python benchmarks/bench_ui_kernel.py [--steps 200]
 """
@@ -67,13 +69,14 @@ def bench_lab(lab, control, steps):
     times = np.array(lab.update_times) * 1e3
     n_updates = len(times)
     per_update_kb = EncodingComm.sent_bytes / max(n_updates, 1) / 1024
+    per_update_messages = EncodingComm.messages / max(n_updates, 1)
     scrub = []
     n = len(lab.snapshot.t)
     for i in np.linspace(0, n - 1, 100).astype(int):
         t0 = time.perf_counter()
         lab.time_index.value = int(i)
         scrub.append((time.perf_counter() - t0) * 1e3)
-    return times, per_update_kb, scrub
+    return times, per_update_kb, per_update_messages, scrub
 
 
 def main():
@@ -84,24 +87,28 @@ def main():
 
     t0 = time.perf_counter()
     import musclelab.ui as mui
+    from musclelab.ui import batch
+
+    batch.channel().ready = True  # as once a page has loaded the channel's front end
 
     app = mui.App()
     print(f"App() built and first-drawn in {(time.perf_counter() - t0) * 1e3:.0f} ms "
           f"(imports, the isometric lab and its first run; the isotonic and generic labs are "
           f"built on first use)")
     print(f"{'lab':10s} {'control':16s} {'updates':>7s} {'median ms':>10s} {'p90 ms':>8s} "
-          f"{'max ms':>8s} {'kB/update':>10s} {'scrub ms':>9s} {'kept ms':>8s}")
+          f"{'max ms':>8s} {'msgs/update':>11s} {'kB/update':>10s} {'scrub ms':>9s} "
+          f"{'kept ms':>8s}")
     worst = 0.0
     for lab, control in ((app.isometric, app.isometric.total_length),
                          (app.isotonic, app.isotonic.load),
                          (app.generic, app.generic.total_length)):
-        times, kb, scrub = bench_lab(lab, control, args.steps)
+        times, kb, messages, scrub = bench_lab(lab, control, args.steps)
         kept = kept_run_ms(lab, control, args.steps)
         median = statistics.median(times)
         worst = max(worst, median)
         print(f"{lab.kind:10s} {control._dom_classes[0]:16s} {len(times):7d} "
-              f"{median:10.2f} {np.percentile(times, 90):8.2f} {times.max():8.2f} {kb:10.1f} "
-              f"{statistics.median(scrub):9.2f} {kept:8.2f}")
+              f"{median:10.2f} {np.percentile(times, 90):8.2f} {times.max():8.2f} "
+              f"{messages:11.1f} {kb:10.1f} {statistics.median(scrub):9.2f} {kept:8.2f}")
     verdict = "within" if worst < BUDGET_MS else "OVER"
     print(f"worst median {worst:.2f} ms: {verdict} the {BUDGET_MS:.0f} ms budget")
 

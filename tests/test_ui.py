@@ -16,7 +16,7 @@ import bqplot as bq
 import ipywidgets as widgets
 import numpy as np
 import pytest
-from threads import in_fresh_thread
+from threads import in_fresh_thread, run_in_event_loop
 
 import musclelab as ml
 import musclelab.ui as mui
@@ -25,6 +25,7 @@ from musclelab.ui import app as app_module
 from musclelab.ui import figures as figures_module
 from musclelab.ui import labs as labs_module
 from musclelab.ui.figures import GREEN, GREY
+from musclelab.ui.snapshot import CURVE_POINTS, without_flat_interiors
 from musclelab.ui.status import Status, describe
 
 #: Muscle lengths on the figures are in mm; the API's in m. Labels print one decimal, so a
@@ -221,21 +222,40 @@ def test_moving_total_length_moves_labels_and_load_line(isometric):
     assert np.allclose(fl.load.y, tendon((423.0 - np.asarray(fl.load.x)) / MM), rtol=1e-12)
 
 
+def test_flat_stretches_are_drawn_from_their_ends():
+    """The load line leaves out the inner points of its flat stretches (slack tendon, clip at
+    the top): the same polyline, so it passes through every point left out."""
+    x = np.linspace(0.0, 10.0, 101)
+    y = np.clip(np.where(x < 3.0, 0.0, (x - 3.0) ** 2), 0.0, 20.0)
+    tx, ty = without_flat_interiors(x, y)
+    assert tx.size < 60 and tx[0] == x[0] and tx[-1] == x[-1]
+    assert np.array_equal(np.interp(x, tx, ty), y)
+    assert without_flat_interiors(x[:2], y[:2])[0].size == 2
+
+
+def test_the_load_line_is_thinned_where_flat(isometric):
+    fl = isometric.fig_force_length
+    assert np.asarray(fl.load.x).size < CURVE_POINTS  # the slack stretch is one segment
+    assert np.count_nonzero(np.asarray(fl.load.y) == 0.0) <= 2
+
+
 def test_trajectory_and_time_series_are_the_simulation(isometric):
     isometric.configure(total_length=434.9, initial_length=35.0)
     exp = ml.Isometric(0.4349, 0.035, activation=1.0)
     res = ml.simulate(exp, ml.soleus(), duration=1.0, samples=isometric.samples)
     fl, tf, sf = isometric.figures()
-    # the trajectory is dotted: its dots lie on the simulated path (LM(t), FT(t)), evenly
-    # spaced along it, from the first sample to the last
-    dx, dy = fl.trajectory_dots()
-    assert 20 <= dx.size <= figures_module.MAX_DOTS
+    # the trajectory (a dotted line) is drawn from samples of the simulated path (LM(t), FT(t)),
+    # the first and the last among them; every sample left out lies close to one kept
+    dx, dy = fl.trajectory_path()
     lm, ft = res.muscle_length * MM, res.tendon_force
-    assert np.allclose([dx[0], dy[0], dx[-1], dy[-1]], [lm[0], ft[0], lm[-1], ft[-1]])
+    assert fl.trajectory.line_style == "dotted"
+    assert 10 <= dx.size <= lm.size
+    kept = [int(np.argmin(np.hypot(lm - x, ft - y))) for x, y in zip(dx, dy)]
+    assert np.allclose(dx, lm[kept], atol=1e-9) and np.allclose(dy, ft[kept], rtol=1e-9)
+    assert kept[0] == 0 and kept[-1] == lm.size - 1 and kept == sorted(kept)
     span_x, span_y = np.ptp(isometric.snapshot.x_range), np.ptp(isometric.snapshot.force_range)
-    on_path = [np.min(np.hypot((lm - x) / span_x, (ft - y) / span_y)) for x, y in zip(dx, dy)]
-    assert max(on_path) < 0.01
-    assert np.ptp(np.hypot(np.diff(dx) / span_x, np.diff(dy) / span_y)) < 1e-3  # even steps
+    gap = [np.min(np.hypot((dx - x) / span_x, (dy - y) / span_y)) for x, y in zip(lm, ft)]
+    assert max(gap) <= figures_module.PATH_SPACING
     # time figure: one Lines mark of four lines (FT, FM, LM, LT - LsT), read back in N and mm;
     # speeds: one row per line (v, vT)
     assert np.allclose(tf.traces.x[0], res.t)
@@ -587,10 +607,11 @@ def touched(lab, messages):
 def test_a_change_touches_few_marks(isometric, sent):
     isometric.total_length.value = 410.0
     fl, tf, sf = touched(isometric, sent)
-    # the load line, and one Scatter for the equilibria, their labels, the trajectory and the
+    # the load line, the trajectory and one Scatter for the equilibria, their labels and the
     # state point; per time / speed figure the lines, the vertical lines and the points; never
-    # a title or a legend
-    assert fl == {id(isometric.fig_force_length.load), id(isometric.fig_force_length.points)}
+    # a title or a legend. (With a front end these leave as two batches: test_ui_batch.py.)
+    f = isometric.fig_force_length
+    assert fl == {id(f.load), id(f.trajectory), id(f.points)}
     assert len(tf) <= 3 and len(sf) <= 3
     assert id(isometric.fig_time) not in tf and id(isometric.fig_speed) not in sf
     status = [msg for w, msg in sent if w is isometric.status]
@@ -605,19 +626,6 @@ def test_an_unchanged_setting_sends_nothing_to_the_figures(isometric, sent):
 
 
 # --- the time and speed figures follow a moment later inside a kernel ----------------------
-
-
-def run_in_event_loop(scenario):
-    """Run ``scenario()`` in an event loop, as a kernel runs the callbacks; fail on any
-    exception the loop reports (one raised by a deferred redraw would end up there)."""
-    reported = []
-
-    async def main():
-        asyncio.get_running_loop().set_exception_handler(lambda loop, ctx: reported.append(ctx))
-        await scenario()
-
-    in_fresh_thread(lambda: asyncio.run(main()))
-    assert reported == []
 
 
 def test_time_and_speed_figures_follow_the_force_length_plane():

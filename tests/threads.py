@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import asyncio
 import threading
 
 
@@ -23,3 +24,17 @@ def in_fresh_thread(fn):
     assert not worker.is_alive()
     if outcome:
         raise outcome[0]
+
+
+def run_in_event_loop(scenario):
+    """Run the coroutine function ``scenario()`` in an event loop of a fresh thread, as a
+    kernel runs the callbacks; fail on any exception the loop reports (one raised by a
+    deferred redraw would end up there)."""
+    reported = []
+
+    async def main():
+        asyncio.get_running_loop().set_exception_handler(lambda loop, ctx: reported.append(ctx))
+        await scenario()
+
+    in_fresh_thread(lambda: asyncio.run(main()))
+    assert reported == []

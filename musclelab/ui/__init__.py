@@ -7,7 +7,9 @@ package is cheap: the widget libraries are imported on first use of one of these
 Modules: ``controls`` (sliders, activation, parameters, scrubber), ``snapshot`` (everything a
 figure shows, computed by the core, before anything is drawn), ``status`` (the words of the
 status line), ``figures`` (the three bqplot figures), ``legend`` (their HTML legends),
-``export`` (CSV, PNG, SVG), ``labs`` (one widget class per experiment) and ``app`` (the tabs).
+``export`` (CSV, PNG, SVG), ``cache`` (runs kept and computed ahead), ``batch`` (one message
+for all of an update's widget changes), ``labs`` (one widget class per experiment) and ``app``
+(the tabs).
 """
 
 from __future__ import annotations

@@ -2,7 +2,7 @@
 
 * :class:`ForceLengthFigure` (``ml-fig-force-length``): passive, active and zero-speed muscle
   curves, the load line, the equilibria A, B, C, the landmarks LM_min, LM_opt, L0M, LM_max, the
-  trajectory and the moving state point.
+  dotted trajectory and the moving state point.
 * :class:`TimeFigure` (``ml-fig-time``): forces (left axis) and lengths (right axis) against
   time, with the events marked.
 * :class:`SpeedFigure` (``ml-fig-speed``): contraction and tendon speed, the -vmax line and
@@ -12,16 +12,16 @@ Every figure has ``draw(snapshot)`` (a new run) and ``show_state(snapshot, index
 scrubber). Arrays reach a mark only through :func:`set_xy`, which sends nothing that has not
 changed; other traits go through :func:`set_attrs`.
 
-A slider move changes two or three marks per figure, no more. Each changed mark is one message
-from the kernel through the server to the browser, where bqplot redraws the mark and rebuilds the
-figure's whole legend (about a millisecond each here), and a message that comes after the
-browser's next animation frame is drawn one frame (~17 ms) later. So what a run changes goes into
-few marks: per figure one multi-line Lines mark (:class:`LineSet`), one Scatter for every point
-with its label (:class:`PointSet`: equilibria, trajectory, state, event pins), and one Lines mark
-of vertical lines (events, the time cursor, the shaded stretch). What only a parameter or the
-activation changes (the muscle curves, landmarks, -vmax) has marks of its own. bqplot would
-rebuild a figure's legend on every mark update, so each figure's legend is HTML above it
-(``fig.legend``, see :mod:`.legend`), drawn from its marks.
+A slider move changes two or three marks per figure, no more. bqplot redraws a mark's new
+data at the browser's next animation frame, and ipywidgets sends each changed widget as a
+message of its own; the labs send what a move changes as one message per group of figures
+(:mod:`.batch`), so that a figure is drawn in one frame. Per figure there is one multi-line
+Lines mark (:class:`LineSet`), one Scatter for the points with their labels (:class:`PointSet`:
+equilibria, state, event pins) and one Lines mark of vertical lines (events, the time cursor,
+the shaded stretch); the force-length plane has its load line and its dotted trajectory besides.
+What only a parameter or the activation changes (the muscle curves, landmarks, -vmax) has marks
+of its own. bqplot would rebuild a figure's legend on every mark update, so each figure's
+legend is HTML above it (``fig.legend``, see :mod:`.legend`), drawn from its marks.
 """
 
 from __future__ import annotations
@@ -37,13 +37,13 @@ BLACK, GREY, LIGHT_GREY, DARK = "#111111", "#9e9e9e", "#c8c8c8", "#333333"
 PURPLE = "#9467bd"
 EVENT_COLOURS = {"tendon_taut": RED, "tendon_slack": "#8c564b",
                  "speed_limit_reached": PURPLE, "domain_reached": BLACK}
-#: The trajectory on the force-length plane is dotted: one dot per this fraction of the axes'
-#: spans along the path, at most MAX_DOTS dots.
-DOT_SPACING, MAX_DOTS = 0.012, 220
 MARGIN = {"top": 40, "bottom": 56, "left": 64, "right": 24}
 #: Fraction of the data's span left empty above it in the time and speed plots (the event
 #: labels, and bqplot's legend in an export).
 LEGEND_ROOM = 0.55
+#: The trajectory on the force-length plane is drawn from the samples that start each stretch
+#: of this fraction of the axes' spans along it (see thinned_path).
+PATH_SPACING = 0.004
 
 
 def set_xy(mark, x, y, **extra) -> None:
@@ -145,7 +145,7 @@ OFF_PLOT = -1e12
 EQ_SIZE, EQ_STROKE = 110, 2.5
 #: Sizes relative to EQ_SIZE: the state point, the dots of the trajectory, the points where v
 #: reaches -vmax, the dots that mark the state on the time and speed plots, the event pins.
-STATE_SIZE, DOT_SIZE, LIMIT_SIZE, TIME_DOT_SIZE, PIN_SIZE = 0.6, 0.02, 0.45, 0.3, 0.08
+STATE_SIZE, LIMIT_SIZE, TIME_DOT_SIZE, PIN_SIZE = 0.6, 0.45, 0.3, 0.08
 EQUILIBRIUM_STYLES = ((GREEN, True, "equilibrium, stable (filled)"),
                       (GREEN, False, "equilibrium, unstable (hollow)"),
                       (GREY, True, "outside [LM_min, LM_max] (grey)"))
@@ -260,22 +260,22 @@ def point_scatter(scales: dict, *, tooltip=None) -> bq.Scatter:
                       enable_hover=tooltip is not None, tooltip=tooltip)
 
 
-def dotted_path(x, y, x_span: float, y_span: float, *, spacing: float = DOT_SPACING,
-                max_dots: int = MAX_DOTS) -> tuple[np.ndarray, np.ndarray]:
-    """Points evenly spaced along the path ``(x, y)``, ``spacing`` apart as fractions of the
-    axes' spans: the path drawn as a dotted line (the first and last points included)."""
+def thinned_path(x, y, x_span: float, y_span: float, *, spacing: float = PATH_SPACING):
+    """The samples of the path ``(x, y)`` that start each stretch of ``spacing`` along it (as
+    fractions of the axes' spans), and the last one: points of the path itself, from which
+    it is drawn without its crowded samples (a run settling at a steady state). Every sample
+    left out lies within ``spacing`` of one kept; non-finite samples are dropped."""
     x = np.asarray(x, dtype=float)
     y = np.asarray(y, dtype=float)
     keep = np.isfinite(x) & np.isfinite(y)
     x, y = x[keep], y[keep]
-    if x.size < 2 or not (x_span > 0 and y_span > 0):
-        return x[:1], y[:1]
+    if x.size < 3 or not (x_span > 0 and y_span > 0):
+        return x, y
     step = np.hypot(np.diff(x) / x_span, np.diff(y) / y_span)
-    along = np.concatenate([[0.0], np.cumsum(step)])
-    total = float(along[-1])
-    n = int(min(max_dots, max(2, np.ceil(total / spacing) + 1)))
-    at = np.linspace(0.0, total, n)
-    return np.interp(at, along, x), np.interp(at, along, y)
+    stretch = np.floor(np.concatenate([[0.0], np.cumsum(step)]) / spacing)
+    first = np.concatenate([[True], stretch[1:] != stretch[:-1]])
+    first[-1] = True
+    return x[first], y[first]
 
 
 def _vertical_lines(xs):
@@ -311,9 +311,9 @@ def _hollow(mk) -> bool:
 class ForceLengthFigure(bq.Figure):
     """Force–length plane (muscle length in mm, force in N).
 
-    A slider move changes the load line and ``points``, one Scatter holding the equilibria
-    (with their labels, "A 31.8 mm · stable"), the trajectory as a dotted line and the state
-    point; the muscle curves change only with the activation or the parameters.
+    A slider move changes the load line, the dotted trajectory and ``points``, one Scatter
+    holding the equilibria (with their labels, "A 31.8 mm · stable") and the state point; the
+    muscle curves change only with the activation or the parameters.
     """
 
     def __init__(self, height: str = "470px", title: str = "Force–length plane"):
@@ -339,21 +339,22 @@ class ForceLengthFigure(bq.Figure):
         self.final_load = bq.Lines(x=[0, 1], y=[0, 0], scales=xy, colors=[RED], stroke_width=1.5,
                                    line_style="dashed", labels=["long-run load line"],
                                    visible=False)
+        self.trajectory = bq.Lines(x=[0, 1], y=[0, 0], scales=xy, colors=[DARK],
+                                   stroke_width=1.5, line_style="dotted",
+                                   labels=["trajectory LM(t), FT(t)"], enable_hover=False)
         self.rest_interval = bq.Lines(x=[0, 1], y=[0, 0], scales=xy, colors=[GREEN],
                                       stroke_width=7, opacities=[0.6], visible=False)
         self.points = point_scatter(xy, tooltip=bq.Tooltip(
             fields=["x", "y"], labels=["LM [mm]", "force [N]"], formats=[".1f", ".0f"]))
         # what the lines and markers mean, in the legend: marks without data that never change
         self.legend_only = [
-            _legend_dot(xy, DARK, "trajectory LM(t), FT(t): dotted",
-                        size=4 * DOT_SIZE * EQ_SIZE),
             *(_legend_dot(xy, colour, label, fill=fill)
               for colour, fill, label in EQUILIBRIUM_STYLES),
             _legend_dot(xy, DARK, "state at time t", size=STATE_SIZE * EQ_SIZE),
         ]
         marks = [self.landmark_lines, self.landmark_labels, self.passive, self.active,
                  self.muscle, self.final_load, self.load, self.rest_interval,
-                 *self.legend_only, self.points]
+                 self.trajectory, *self.legend_only, self.points]
         axes = [bq.Axis(scale=sx, label="muscle length LM [mm]", grid_lines="none",
                         label_offset="36px"),
                 bq.Axis(scale=sy, label="force [N]", side="left",
@@ -361,8 +362,7 @@ class ForceLengthFigure(bq.Figure):
         _figure_init(self, "ml-fig-force-length", title, marks, axes, height,
                      margin={"top": 60})
         self.legend = Legend([self.passive, self.active, self.muscle, self.load,
-                              self.final_load, *self.legend_only])
-        self._trail_size = 0
+                              self.final_load, self.trajectory, *self.legend_only])
 
     def draw(self, snap) -> None:
         """Show the run ``snap``; the state point is placed by :meth:`show_state`."""
@@ -396,19 +396,14 @@ class ForceLengthFigure(bq.Figure):
 
     @staticmethod
     def payload(snap, index: int):
-        """(load x, load y, PointSet) at sample ``index``: what :meth:`show_state` sends,
-        kept in ``snap.prepared`` for the last sample (where the state point sits after a
-        slider move), so that a run computed ahead (see :mod:`.cache`) is sent with no work
-        left; the scrubber's other samples are computed when shown."""
+        """(load x, load y, PointSet) at sample ``index``: what :meth:`show_state` sends
+        besides the trajectory, kept in ``snap.prepared`` for the last sample (where the
+        state point sits after a slider move), so that a run computed ahead (see
+        :mod:`.cache`) is sent with no work left; the scrubber's other samples are computed
+        when shown."""
         key = ("force-length", int(index))
         if key not in snap.prepared:
-            if "trail" not in snap.prepared:
-                snap.prepared["trail"] = dotted_path(
-                    snap.muscle_length, snap.tendon_force, np.ptp(snap.x_range),
-                    np.ptp(snap.force_range))
             points = PointSet()
-            for x, y in zip(*snap.prepared["trail"]):
-                points.add(x, y, DARK, DOT_SIZE)
             for mk in snap.marks:
                 points.add(mk.length_mm, mk.force, _colour(mk), 1.0, f"{mk.text} · {mk.kind}",
                            hollow=_hollow(mk))
@@ -420,14 +415,22 @@ class ForceLengthFigure(bq.Figure):
             snap.prepared[key] = payload
         return snap.prepared[key]
 
+    @staticmethod
+    def trajectory_of(snap):
+        """The trajectory (LM(t), FT(t)) as drawn: :func:`thinned_path`, computed once per run."""
+        if "trajectory" not in snap.prepared:
+            snap.prepared["trajectory"] = thinned_path(
+                snap.muscle_length, snap.tendon_force, np.ptp(snap.x_range),
+                np.ptp(snap.force_range))
+        return snap.prepared["trajectory"]
+
     def show_state(self, snap, index: int) -> None:
-        """The load line and the points (equilibria, trajectory, state at sample ``index``):
-        the two messages of a slider move, sent back to back before anything else of the
-        figure, so that the browser mostly draws them in the same animation frame."""
+        """The load line, the trajectory and the points (equilibria, state at sample
+        ``index``): what a slider move changes in this figure."""
         load_x, load_y, points = self.payload(snap, index)
         set_xy(self.load, load_x, load_y)
+        set_xy(self.trajectory, *self.trajectory_of(snap))
         points.send(self.points)
-        self._trail_size = len(snap.prepared["trail"][0])
 
     # --- what is on screen, for tests and exports ----------------------------------------
     def _named(self):
@@ -451,10 +454,9 @@ class ForceLengthFigure(bq.Figure):
         """(LM in mm, force in N) of the state point."""
         return float(self.points.x[-1]), float(self.points.y[-1])
 
-    def trajectory_dots(self) -> tuple[np.ndarray, np.ndarray]:
-        """The dots of the dotted trajectory (LM in mm, force in N)."""
-        n = self._trail_size
-        return np.asarray(self.points.x[:n]), np.asarray(self.points.y[:n])
+    def trajectory_path(self) -> tuple[np.ndarray, np.ndarray]:
+        """The dotted trajectory (LM in mm, force in N)."""
+        return np.asarray(self.trajectory.x), np.asarray(self.trajectory.y)
 
 
 def _figure_init(fig, css, title, marks, axes, height, **kw):

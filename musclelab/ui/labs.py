@@ -4,13 +4,15 @@ A lab is an ``ipywidgets.VBox`` (CSS class ``ml-lab-<kind>``) holding its contro
 figures, the status line, the time scrubber and the export buttons, all reachable as attributes
 (``lab.total_length``, ``lab.fig_force_length``, ``lab.status``, ...). Any control change calls
 :meth:`Lab.update`: one ``ml.simulate`` + ``ml.equilibria`` (see :mod:`.snapshot`), then the
-marks are updated in place, the force-length plane first. Inside a kernel the time and speed
-figures follow SECONDARY_DELAY_S later (one redraw with the latest run, however many changes came
-meanwhile), so that the browser draws the force-length plane in its next frame; :meth:`Lab.flush`
-draws them at once, and without a running event loop (headless tests, scripts) they are drawn at
-once anyway. The runs one slider step either side are computed ahead (:mod:`.cache`). Every
-callback is guarded, the deferred redraw too: an exception never reaches the notebook, it becomes
-a sentence in the status line and the last valid plot stays.
+marks are updated in place, the force-length plane first. What the plane and the status line
+change leaves in one message (:mod:`.batch`), and the time and speed figures in a second one.
+Inside a kernel that second one follows SECONDARY_DELAY_S later (one redraw with the latest run,
+however many changes came meanwhile), so that the browser draws the force-length plane in its
+next frame; :meth:`Lab.flush` draws them at once, and without a running event loop (headless
+tests, scripts) they are drawn at once anyway. The runs one slider step either side are
+computed ahead (:mod:`.cache`). Every callback is guarded, the deferred redraw too: an exception
+never reaches the notebook, it becomes a sentence in the status line and the last valid plot
+stays.
 """
 
 from __future__ import annotations
@@ -25,6 +27,7 @@ import ipywidgets as widgets
 import musclelab as ml
 
 from . import defaults as d
+from .batch import channel, widget_tree
 from .cache import SnapshotCache, neighbours, snapshot_key
 from .controls import (
     DESCRIPTION_WIDTH,
@@ -56,11 +59,11 @@ gives no force at all (shaded).
 """
 
 
-#: Inside a kernel the time and speed figures are redrawn this long after a change [s]: the
-#: force-length plane's two messages then have the browser to themselves and are drawn in its
-#: next animation frame (with the others right behind them, a frame later; README); a fast drag
+#: Inside a kernel the time and speed figures are redrawn this long after a change [s], a bit
+#: more than a display frame: the force-length plane's message then has the browser to itself
+#: and is drawn in its next animation frame, the others a frame later (README); a fast drag
 #: redraws the time and speed figures about every SECONDARY_DELAY_S.
-SECONDARY_DELAY_S = 0.01
+SECONDARY_DELAY_S = 0.02
 #: Inside a kernel, the runs one step either side of the slider just moved are computed this
 #: long after the move [s] (when the browser has drawn it), so that an arrow key finds its run
 #: ready (see .cache).
@@ -142,6 +145,10 @@ class Lab(widgets.VBox):
 
         self._layout()
         self.add_class(f"ml-lab-{self.kind}")
+        #: the widgets whose changes leave together, in one message per update (see .batch):
+        #: the figures' column (status line, scrubber, legends, figures with their marks)
+        self.batch = channel()
+        self.batch_members = widget_tree(self._figures_box)
         with self._quiet():
             self._apply_preset(p)
         self._connect()
@@ -199,6 +206,7 @@ class Lab(widgets.VBox):
             layout=widgets.Layout(flex="1 1 600px", min_width="340px"),
         )
         figures.add_class("ml-figures")
+        self._figures_box = figures
         self.children = [widgets.HBox([controls, figures],
                                       layout=widgets.Layout(width="100%", flex_flow="row wrap"))]
 
@@ -317,18 +325,21 @@ class Lab(widgets.VBox):
         """
         start = time.perf_counter()
         ok = False
-        try:
-            snap = self.run()
-            status = describe(snap)
-        except Exception as exc:  # noqa: BLE001
-            self.status_line.show_error(exc)
-        else:
+        with self.batch.hold(self.batch_members):
             try:
-                self._draw(snap)
-                self.status_line.show(status)
-                ok = True
+                snap = self.run()
+                status = describe(snap)
             except Exception as exc:  # noqa: BLE001
                 self.status_line.show_error(exc)
+            else:
+                try:
+                    self._draw(snap)
+                    self.status_line.show(status)
+                    ok = True
+                except Exception as exc:  # noqa: BLE001
+                    self.status_line.show_error(exc)
+        if self._pending is not None:
+            self._schedule_secondary()  # the time and speed figures: a message of their own
         self.last_update_seconds = time.perf_counter() - start
         self.update_times.append(self.last_update_seconds)
         return ok
@@ -405,7 +416,6 @@ class Lab(widgets.VBox):
         self.export.invalidate(snap)
         self._after_draw(snap)
         self._pending = (snap, index)
-        self._schedule_secondary()
 
     # --- the time and speed figures: drawn at once, or a moment later ----------------------
     def defer_seconds(self) -> float:
@@ -453,9 +463,10 @@ class Lab(widgets.VBox):
             return
         snap, index = self._pending
         self._pending = None
-        for fig in (self.fig_time, self.fig_speed):
-            fig.draw(snap)
-            fig.show_state(snap, index)
+        with self.batch.hold(self.batch_members):
+            for fig in (self.fig_time, self.fig_speed):
+                fig.draw(snap)
+                fig.show_state(snap, index)
 
     def _show_settings(self, words: str) -> None:
         """The setting plotted, in words: first line of the status line (sent with its next
@@ -480,7 +491,8 @@ class Lab(widgets.VBox):
             return
         index = int(min(max(index, 0), len(snap.t) - 1))
         self._scrub_time = None if index == len(snap.t) - 1 else float(snap.t[index])
-        self._show_index(snap, index)
+        with self.batch.hold(self.batch_members):
+            self._show_index(snap, index)
 
     def _show_index(self, snap, index: int) -> None:
         self.fig_force_length.show_state(snap, index)

@@ -131,13 +131,24 @@ def finite(values, low: float = -1e12, high: float = 1e12) -> np.ndarray:
 
 def tendon_line(p, total_length_mm: float, x_range, force_range):
     """The load line of a fixed total length: ``FT(L - LM)`` over the plotted muscle lengths,
-    with the slack point ``LM = L - LsT`` as an exact grid point."""
+    with the slack point ``LM = L - LsT`` as an exact grid point (and no points inside its
+    flat stretches)."""
     c = curves_for(p)
     top = CURVE_CLIP * max(force_range[1], 1.0)
     x = _grid(*x_range, total_length_mm - p.tendon_slack_length * MM_PER_M)
     with np.errstate(all="ignore"):
         y = c.tendon((total_length_mm - x) / MM_PER_M)
-    return x, finite(y, 0.0, top)
+    return without_flat_interiors(x, finite(y, 0.0, top))
+
+
+def without_flat_interiors(x, y):
+    """The polyline ``(x, y)`` without the inner points of its runs of equal ``y`` (a slack
+    tendon's zero, the clip at the top): the same line, drawn from fewer points."""
+    if y.size < 3:
+        return x, y
+    inner = (y[1:-1] == y[:-2]) & (y[1:-1] == y[2:])
+    keep = np.concatenate([[True], ~inner, [True]])
+    return x[keep], y[keep]
 
 
 def _grid(lo: float, hi: float, *kinks: float) -> np.ndarray:

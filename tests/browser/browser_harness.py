@@ -344,6 +344,31 @@ LABEL_TEXTS_JS = "fig => [...fig.querySelectorAll('svg.svg-figure text.label, " 
 EQUILIBRIUM_LABEL = re.compile(r"^[A-Z](:|\s)")
 
 
+# Before any page script: wrap WebSocket so that every message the page receives is noted in
+# window.__mlMessages as {method, batch}: the widget message's method ("update", "custom",
+# "echo_update", ...; "" for others) and whether it is a musclelab batch (musclelab/ui/batch.py).
+# Jupyter's binary frames carry their JSON header and content as text, found here by pattern.
+RECORD_MESSAGES_JS = r"""(() => {
+  const Native = window.WebSocket;
+  window.__mlMessages = [];
+  function Recording(...args) {
+    const ws = new Native(...args);
+    ws.addEventListener('message', (event) => {
+      const data = event.data;
+      const text = typeof data === 'string' ? data
+        : data instanceof ArrayBuffer ? new TextDecoder('latin1').decode(data) : '';
+      const method = /"method":\s*"(\w+)"/.exec(text);
+      window.__mlMessages.push({method: method ? method[1] : '',
+                                batch: text.includes('"musclelab-batch"')});
+    });
+    return ws;
+  }
+  Recording.prototype = Native.prototype;
+  Object.assign(Recording, {CONNECTING: 0, OPEN: 1, CLOSING: 2, CLOSED: 3});
+  window.WebSocket = Recording;
+})();"""
+
+
 # --------------------------------------------------------------------------------------------
 # Page helpers (Playwright locators in, Python values out)
 # --------------------------------------------------------------------------------------------
@@ -430,3 +455,13 @@ def keep_pressing_until_changed(handle, key: str, read, before, *, timeout_s: fl
         if presses < MAX_PRESSES:
             handle.press(key)
             presses += 1
+
+
+def record_widget_messages(page) -> None:
+    """From the next navigation on, note every message the page receives (RECORD_MESSAGES_JS)."""
+    page.add_init_script(RECORD_MESSAGES_JS)
+
+
+def widget_messages(page) -> list[dict]:
+    """The messages noted so far: [{"method": ..., "batch": bool}, ...] in arrival order."""
+    return page.evaluate("() => window.__mlMessages")
