@@ -61,9 +61,9 @@ gives no force at all (shaded).
 
 #: Inside a kernel the time and speed figures are redrawn this long after a change [s]: their
 #: message then reaches the browser after the force-length plane's has been handled, so that
-#: the plane is drawn in the next animation frame (bench_ui.py measured 4 ms better than 20 ms
-#: and than one message for all three figures; README); a fast drag redraws the time and speed
-#: figures about every SECONDARY_DELAY_S.
+#: the plane is drawn in the next animation frame (bench_ui.py: 4 ms did better than 20 ms, and
+#: better for the plane than one message for all three figures; README); a fast drag redraws
+#: the time and speed figures about every SECONDARY_DELAY_S.
 SECONDARY_DELAY_S = 0.004
 #: Inside a kernel, the runs one step either side of the slider just moved are computed this
 #: long after the move [s] (when the browser has drawn it), so that an arrow key finds its run
