@@ -172,3 +172,18 @@ def test_deferred_time_and_speed_figures_come_in_a_second_message(ready, sent):
         assert lab.fig_time.traces.model_id not in ids[0]
 
     run_in_event_loop(scenario)
+
+
+def test_a_closed_channel_is_replaced_and_a_closed_member_left_out(sent):
+    first = batch_module.channel()
+    first.close()
+    second = batch_module.channel()
+    assert second is not first and second.comm is not None
+    channel = BatchChannel(ready=True)
+    kept, closed = widgets.HTML("a"), widgets.HTML("b")
+    with channel.hold([kept, closed]):
+        kept.value = "c"
+        closed.value = "d"
+        closed.close()  # a change, but no front end to give it to any more
+    (content,) = batches(sent)
+    assert [u["id"] for u in content["updates"]] == [kept.model_id]

@@ -44,10 +44,11 @@ export default {
     let chain = Promise.resolve();
     async function apply(content, buffers) {
       putBuffers(content, content.buffer_paths, buffers);
-      const targets = await Promise.all(content.updates.map((u) => manager.get_model(u.id)));
-      const states = await Promise.all(content.updates.map(
-        (u, i) => targets[i].constructor._deserialize_state(u.state, manager)));
-      targets.forEach((target, i) => target.set_state(states[i]));
+      const targets = await Promise.all(content.updates.map(
+        (u) => manager.get_model(u.id).catch(() => null)));  // closed meanwhile: left out
+      const states = await Promise.all(content.updates.map((u, i) => targets[i]
+        ? targets[i].constructor._deserialize_state(u.state, manager) : null));
+      targets.forEach((target, i) => { if (target) target.set_state(states[i]); });
     }
     function onMessage(content, buffers) {
       if (!content || content.kind !== "musclelab-batch") return;
@@ -76,7 +77,8 @@ class BatchChannel(anywidget.AnyWidget):
 
     @contextmanager
     def hold(self, members):
-        """Changes made inside to any of ``members`` (widgets) leave as one message at the end.
+        """Changes made to ``members`` (widgets) inside this block leave as one message at its
+        end, in the order of ``members``.
 
         A member already holding its sync (an outer ``hold_sync``) is left to send its own
         message then; without a ready front end this is a no-op."""
@@ -91,14 +93,14 @@ class BatchChannel(anywidget.AnyWidget):
         try:
             yield
         finally:
-            updates = []
+            changed = []
             for w in held:
                 w._holding_sync = False
-                keys = w._states_to_send
-                if keys:
-                    if w.comm is not None:
-                        updates.append({"id": w.model_id, "state": w.get_state(set(keys))})
-                    keys.clear()
+                keys = set(w._states_to_send)
+                w._states_to_send.clear()
+                if keys and w.comm is not None:
+                    changed.append((w, keys))
+            updates = [{"id": w.model_id, "state": w.get_state(keys)} for w, keys in changed]
             if updates:
                 content, paths, buffers = _remove_buffers({"kind": KIND, "updates": updates})
                 content["buffer_paths"] = paths
@@ -130,8 +132,8 @@ _channel: BatchChannel | None = None
 
 
 def channel() -> BatchChannel:
-    """The kernel's one channel, created on first use."""
+    """The kernel's one channel, created on first use (again if it was closed)."""
     global _channel
-    if _channel is None:
+    if _channel is None or _channel.comm is None:
         _channel = BatchChannel()
     return _channel
