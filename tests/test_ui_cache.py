@@ -76,7 +76,7 @@ def test_the_neighbours_of_a_slider_are_computed_ahead(counted):
     assert_same(shown(lab), shown(fresh))
     # and the force-length plane's messages for it were prepared with the run
     snap = lab.snapshot
-    assert ("force-length", len(snap.t) - 1) in snap.prepared
+    assert ("force-length", len(snap.t) - 1) in snap.prepared and "trajectory" in snap.prepared
 
 
 def test_every_input_of_a_run_is_part_of_its_key(counted):

@@ -143,8 +143,8 @@ def padded(*arrays, pad: float = 0.05, include=()) -> tuple[float, float]:
 OFF_PLOT = -1e12
 #: Equilibrium markers: size, outline width, and (colour, filled, legend text) of each style.
 EQ_SIZE, EQ_STROKE = 110, 2.5
-#: Sizes relative to EQ_SIZE: the state point, the dots of the trajectory, the points where v
-#: reaches -vmax, the dots that mark the state on the time and speed plots, the event pins.
+#: Sizes relative to EQ_SIZE: the state point, the points where v reaches -vmax, the dots that
+#: mark the state on the time and speed plots, the event pins.
 STATE_SIZE, LIMIT_SIZE, TIME_DOT_SIZE, PIN_SIZE = 0.6, 0.45, 0.3, 0.08
 EQUILIBRIUM_STYLES = ((GREEN, True, "equilibrium, stable (filled)"),
                       (GREEN, False, "equilibrium, unstable (hollow)"),
@@ -396,11 +396,15 @@ class ForceLengthFigure(bq.Figure):
 
     @staticmethod
     def payload(snap, index: int):
-        """(load x, load y, PointSet) at sample ``index``: what :meth:`show_state` sends
-        besides the trajectory, kept in ``snap.prepared`` for the last sample (where the
+        """((load x, load y), (trajectory x, y), PointSet) at sample ``index``: what
+        :meth:`show_state` sends, kept in ``snap.prepared`` for the last sample (where the
         state point sits after a slider move), so that a run computed ahead (see
         :mod:`.cache`) is sent with no work left; the scrubber's other samples are computed
-        when shown."""
+        when shown (the trajectory, drawn by :func:`thinned_path`, once per run)."""
+        if "trajectory" not in snap.prepared:
+            snap.prepared["trajectory"] = thinned_path(
+                snap.muscle_length, snap.tendon_force, np.ptp(snap.x_range),
+                np.ptp(snap.force_range))
         key = ("force-length", int(index))
         if key not in snap.prepared:
             points = PointSet()
@@ -409,27 +413,18 @@ class ForceLengthFigure(bq.Figure):
                            hollow=_hollow(mk))
             points.add(snap.muscle_length[index], snap.tendon_force[index], DARK, STATE_SIZE)
             points.freeze()
-            payload = (*snap.load_line_at(index), points)
+            payload = (snap.load_line_at(index), snap.prepared["trajectory"], points)
             if index != len(snap.t) - 1:
                 return payload
             snap.prepared[key] = payload
         return snap.prepared[key]
 
-    @staticmethod
-    def trajectory_of(snap):
-        """The trajectory (LM(t), FT(t)) as drawn: :func:`thinned_path`, computed once per run."""
-        if "trajectory" not in snap.prepared:
-            snap.prepared["trajectory"] = thinned_path(
-                snap.muscle_length, snap.tendon_force, np.ptp(snap.x_range),
-                np.ptp(snap.force_range))
-        return snap.prepared["trajectory"]
-
     def show_state(self, snap, index: int) -> None:
         """The load line, the trajectory and the points (equilibria, state at sample
         ``index``): what a slider move changes in this figure."""
-        load_x, load_y, points = self.payload(snap, index)
-        set_xy(self.load, load_x, load_y)
-        set_xy(self.trajectory, *self.trajectory_of(snap))
+        load, trajectory, points = self.payload(snap, index)
+        set_xy(self.load, *load)
+        set_xy(self.trajectory, *trajectory)
         points.send(self.points)
 
     # --- what is on screen, for tests and exports ----------------------------------------

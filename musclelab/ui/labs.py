@@ -146,8 +146,8 @@ class Lab(widgets.VBox):
 
         self._layout()
         self.add_class(f"ml-lab-{self.kind}")
-        #: the widgets whose changes leave together, in one message per update (see .batch):
-        #: the figures' column (status line, scrubber, legends, figures with their marks)
+        #: the widgets whose changes leave together, as one message (see .batch): the figures'
+        #: column (status line, scrubber, legends, figures with their marks)
         self.batch = channel()
         self.batch_members = widget_tree(self._figures_box)
         with self._quiet():
