@@ -79,7 +79,7 @@ def test_total_length_moves_tendon_curve_and_labels(page, page_log, voila_app_ur
     assert page_log.page_errors == []
 
 
-def test_a_key_press_reaches_the_figures_in_one_batch(page, page_log, voila_app_url):
+def test_a_key_press_reaches_the_figures_as_batches(page, page_log, voila_app_url):
     """musclelab/ui/batch.py: once the page's channel has said it is there, what a slider
     move changes in the figures and the status line comes as batch messages, not as one
     widget update per mark."""
