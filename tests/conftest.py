@@ -16,3 +16,19 @@ def pytest_collection_modifyitems(config, items):
 @pytest.fixture(scope="session")
 def p():
     return ml.soleus()
+
+
+@pytest.fixture
+def sent(monkeypatch):
+    """Every widget message from now on (the UI tests): (widget, message, buffers)."""
+    import ipywidgets as widgets  # here: the core's tests never import widget libraries
+
+    messages = []
+    send = widgets.Widget._send
+
+    def record(self, msg, buffers=None):
+        messages.append((self, msg, buffers))
+        return send(self, msg, buffers)
+
+    monkeypatch.setattr(widgets.Widget, "_send", record)
+    return messages

@@ -519,7 +519,7 @@ def test_a_saved_figure_has_its_legend_and_the_screen_keeps_the_html_one(isometr
     # in order: bqplot's legend on, the save, the legend off again
     legend_marks = {id(m) for m in fig.legend.marks}
     steps = []
-    for widget, msg in sent:
+    for widget, msg, _ in sent:
         state = msg.get("state", {})
         if id(widget) in legend_marks and "display_legend" in state:
             steps.append(("legend", state["display_legend"]))
@@ -581,26 +581,12 @@ def test_live_updates_are_small(isometric):
 # --- what a change sends to the browser ---------------------------------------------------------
 
 
-@pytest.fixture
-def sent(monkeypatch):
-    """Every widget message from now on: (widget, message)."""
-    messages = []
-    send = widgets.Widget._send
-
-    def record(self, msg, buffers=None):
-        messages.append((self, msg))
-        return send(self, msg, buffers)
-
-    monkeypatch.setattr(widgets.Widget, "_send", record)
-    return messages
-
-
 def touched(lab, messages):
     """The marks (and figures) of each figure that got a message."""
     out = []
     for fig in lab.figures():
         parts = [fig, *fig.marks]
-        out.append({id(w) for w, _ in messages if any(w is part for part in parts)})
+        out.append({id(w) for w, *_ in messages if any(w is part for part in parts)})
     return out
 
 
@@ -614,7 +600,7 @@ def test_a_change_touches_few_marks(isometric, sent):
     assert fl == {id(f.load), id(f.trajectory), id(f.points)}
     assert len(tf) <= 3 and len(sf) <= 3
     assert id(isometric.fig_time) not in tf and id(isometric.fig_speed) not in sf
-    status = [msg for w, msg in sent if w is isometric.status]
+    status = [msg for w, msg, _ in sent if w is isometric.status]
     assert len(status) == 1  # the status line and the setting it names: one message
 
 

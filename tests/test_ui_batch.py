@@ -21,20 +21,6 @@ from musclelab.ui.batch import KIND, BatchChannel, widget_tree
 
 
 @pytest.fixture
-def sent(monkeypatch):
-    """Every widget message from now on: (widget, message, buffers)."""
-    messages = []
-    send = widgets.Widget._send
-
-    def record(self, msg, buffers=None):
-        messages.append((self, msg, buffers))
-        return send(self, msg, buffers)
-
-    monkeypatch.setattr(widgets.Widget, "_send", record)
-    return messages
-
-
-@pytest.fixture
 def ready():
     """The kernel's channel, as after its front end has said it is there."""
     channel = batch_module.channel()
