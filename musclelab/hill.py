@@ -206,7 +206,17 @@ class RigidHill(ElasticHill):
     def _choose(self, loading, activation, t: float, ref: float) -> float:
         """The solution at time ``t`` the muscle goes to from ``ref``: in the direction the
         balance pushes it (lengthening where the tendon pulls harder than the muscle holds),
-        the nearest; ``ref`` itself inside an interval of rest."""
+        the nearest; ``ref`` itself inside an interval of rest. The last answer is kept:
+        ``check_start`` and ``solve`` both choose the start."""
+        last = getattr(self, "_last_choice", None)
+        if (last is not None and last[0] is loading and last[1] is activation
+                and last[2] == t and last[3] == ref):
+            return last[4]
+        choice = self._choose_anew(loading, activation, t, ref)
+        self._last_choice = (loading, activation, t, ref, choice)
+        return choice
+
+    def _choose_anew(self, loading, activation, t: float, ref: float) -> float:
         from .equilibria import intersections
 
         level, g, _ = self._balance(loading, activation)

@@ -16,6 +16,7 @@ from hypothesis import given, note
 from strategies import settings
 
 import musclelab as ml
+from musclelab.formulation import get_formulation
 from musclelab.response import integral
 
 #: The accuracy claim of simulate: every muscle length within 2e-6 m of a tight solve.
@@ -25,9 +26,11 @@ ACCURACY = 2e-6
 #: Richardson estimate, from the same integral on every other sample): a fast transient
 #: makes the rule's error, a run whose speeds are not the rates of its lengths the residual.
 BALANCE_SAMPLES, BALANCE_TOLERANCE, QUADRATURE_MARGIN = 20001, 1e-4, 10.0
-#: Below ROUNDING F0M LM_opt (J) a residual is the rounding of the energies themselves; the
-#: integrator's error in the lengths moves the stored energy by up to INTEGRATOR_MARGIN times
-#: the largest force times that error.
+#: Below ROUNDING F0M LM_opt (J) a residual is the rounding of the energies themselves. The
+#: audit's speeds are the law's at the integrator's lengths x, so its residual is
+#: int (FPE - FT)(v(x) - x') dt, and v(x) - x' = (v(x) - v(x*)) - e' with x* the tight solve
+#: and e = x - x*: at most the largest force times int |v(x) - v(x*)| dt + int |e'| dt. Where
+#: the tendon is stiff, dv/dLM is large and the first term far exceeds the error e itself.
 ROUNDING, INTEGRATOR_MARGIN = 1e-12, 2.0
 #: Our Gaussian fit and scipy's curve_fit meet at the same least-squares minimum to about this
 #: precision for asymmetric fit points (a flat minimum: far points barely move the cost);
@@ -64,6 +67,21 @@ def assert_finite(res):
             np.testing.assert_array_equal(infinite, none & (res.tendon_force > 0.0))
         else:
             assert np.all(np.isfinite(values)), name
+
+
+def integrator_drift(res, p):
+    """What the integrator's error in the lengths can move the energy balance of ``res`` by
+    (J): the largest force times int |v(x) - v(x*)| dt + int |e'| dt (see ROUNDING above),
+    with the law's speed v evaluated at the tight solve x* as at the run's lengths x."""
+    tight = independent_solve(res, p)
+    law = get_formulation("evolution", p)
+    experiment = res.experiment
+    v_tight = law.outputs(res.t, tight, experiment.loading(p),
+                          experiment.activation_profile)["contraction_speed"]
+    speed_gap = integral(np.abs(res.contraction_speed - v_tight), res.t)
+    error_variation = np.sum(np.abs(np.diff(res.muscle_length - tight)))
+    force = max(np.max(res.tendon_force), np.max(res.parallel_force), 0.0)
+    return force * (speed_gap + error_variation)
 
 
 @given(settings())
@@ -104,10 +122,7 @@ def test_evolution_law_is_finite_accurate_and_consistent(setting):
                          - integral(audit.stored_power[::2], audit.t[::2])) / 3.0
         scale = max(abs(audit.work_in), abs(audit.stored_change), abs(audit.dissipated))
         rounding = ROUNDING * p.max_isometric_force * p.optimal_muscle_length
-        # the speeds are the law's at the integrator's lengths, whose own error (measured above
-        # against the tight solve) the stored energy carries: force times that error
-        drift = INTEGRATOR_MARGIN * max(np.max(fine.tendon_force), np.max(fine.parallel_force),
-                                        0.0) * max(error, ACCURACY / 100)
+        drift = INTEGRATOR_MARGIN * integrator_drift(fine, p)
         assert abs(audit.residual) <= (BALANCE_TOLERANCE * scale + QUADRATURE_MARGIN * quadrature
                                        + rounding + drift)
 
