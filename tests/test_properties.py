@@ -122,9 +122,10 @@ def test_evolution_law_is_finite_accurate_and_consistent(setting):
                          - integral(audit.stored_power[::2], audit.t[::2])) / 3.0
         scale = max(abs(audit.work_in), abs(audit.stored_change), abs(audit.dissipated))
         rounding = ROUNDING * p.max_isometric_force * p.optimal_muscle_length
-        drift = INTEGRATOR_MARGIN * integrator_drift(fine, p)
-        assert abs(audit.residual) <= (BALANCE_TOLERANCE * scale + QUADRATURE_MARGIN * quadrature
-                                       + rounding + drift)
+        allowed = BALANCE_TOLERANCE * scale + QUADRATURE_MARGIN * quadrature + rounding
+        if abs(audit.residual) > allowed:  # the integrator's share needs a second tight solve
+            allowed += INTEGRATOR_MARGIN * integrator_drift(fine, p)
+        assert abs(audit.residual) <= allowed
 
 
 @given(settings())
