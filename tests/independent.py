@@ -16,6 +16,10 @@ from scipy.integrate import solve_ivp
 from scipy.optimize import least_squares
 
 TIGHT_RTOL, TIGHT_ATOL = 1e-11, 1e-14
+#: A kink function (m) within this of zero is on its kink.
+KINK_TOLERANCE = 1e-13
+#: At most this many kink-to-kink segments per piece of the inputs.
+MAX_KINK_SEGMENTS = 100
 FIELDS = ("max_isometric_force", "min_muscle_length", "optimal_muscle_length",
           "max_muscle_length", "resting_muscle_length", "tendon_slack_length",
           "tendon_strain_at_max_force", "tendon_shape", "pe_c1", "pe_c2", "fibre_twitch")
@@ -146,25 +150,67 @@ def tight_solve(kind, value, lm0, phi=1.0, t_end=1.0, samples=1001, length=None,
             return value
         return ft(length(t) - lm, P)
 
+    def total_length(t, lm):
+        if kind == "isometric":
+            return value
+        if kind == "isotonic":
+            return lm + lt_of_force(value, P)
+        return length(t)
+
+    # where the tendon goes slack and the parallel element starts, the right-hand side has a
+    # kink (FT is only continuous there): each piece is integrated kink to kink, as an
+    # adaptive step that straddles one loses the method's order
+    kinks = [lambda s, y: total_length(s, y[0]) - y[0] - P.LST, lambda s, y: y[0] - P.L0M]
+
     t = np.linspace(0, t_end, samples)
     edges = [0.0, *sorted({b for b in breakpoints if 0.0 < b < t_end}), t_end]
     out = np.empty_like(t)
     y0 = lm0
     for a, b in zip(edges[:-1], edges[1:]):
-        inside = (t >= a) & (t <= b)
         # inside a piece, the inputs are those of the piece (a step acts from its time on)
-        mid = 0.5 * (a + b)
 
-        def rhs(s, y, _a=a, _b=b, _mid=mid):
+        def rhs(s, y, _a=a, _b=b):
             s_in = min(max(s, _a + 1e-12 * (_b - _a)), _b - 1e-12 * (_b - _a))
             return [float(rate(force(s, y[0]), y[0], activation(s_in), P))]
 
-        sol = solve_ivp(rhs, (a, b), [y0], method="DOP853", rtol=TIGHT_RTOL, atol=TIGHT_ATOL,
-                        dense_output=True)
-        assert sol.success, sol.message
-        if inside.any():  # a short piece may hold no sample
-            out[inside] = sol.sol(t[inside])[0]
-        y0 = float(sol.y[0, -1])
+        start, active, segments = a, list(kinks), 0
+        while True:
+            segments += 1
+            if segments > MAX_KINK_SEGMENTS:  # chattering about a kink: step over them all
+                active = []
+            # a kink the state sits on at the start counts only once it is crossed back (so
+            # the root at the start is not found again): its next crossing goes against its
+            # present rate
+            v = rhs(start, [y0])[0]
+            h = 1e-7 * max(b - a, 1e-3)
+            events = []
+            for g in active:
+                def event(s, y, _g=g):
+                    return _g(s, y)
+
+                event.terminal, event.direction = True, 0.0
+                if abs(g(start, [y0])) <= KINK_TOLERANCE:
+                    event.direction = -np.sign(g(start + h, [y0 + h * v]) - g(start, [y0]))
+                events.append(event)
+            sol = solve_ivp(rhs, (start, b), [y0], method="DOP853", rtol=TIGHT_RTOL,
+                            atol=TIGHT_ATOL, dense_output=True, events=events)
+            assert sol.success, sol.message
+            end, crossed = float(sol.t[-1]), sol.status == 1
+            if crossed and end <= start + 1e-12 * (b - a):
+                # on a kink it does not leave (at rest there): no longer a kink to stop at
+                active = [g for g, ev in zip(active, sol.t_events) if not ev.size]
+                continue
+            if crossed:  # the step that found the kink straddled it: again, up to it
+                sol = solve_ivp(rhs, (start, end), [y0], method="DOP853", rtol=TIGHT_RTOL,
+                                atol=TIGHT_ATOL, dense_output=True)
+                assert sol.success, sol.message
+            inside = (t >= start) & (t <= end)
+            if inside.any():  # a short piece may hold no sample
+                out[inside] = sol.sol(t[inside])[0]
+            y0 = float(sol.y[0, -1])
+            if not crossed or end >= b:
+                break
+            start = end
     return t, out
 
 
