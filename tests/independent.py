@@ -2,7 +2,8 @@
 
 Written from model.md alone, sharing no code with musclelab, so that tests compare the package
 against a second implementation: scipy's DOP853 at rtol = 1e-11 on a plain numpy right-hand
-side. Parameters are plain numbers (:class:`Numbers`); the thesis soleus is the default, and
+side, kink to kink, and scipy's Radau at the same tolerances on a stretch where DOP853 would
+take minutes (a very stiff tendon). Parameters are plain numbers (:class:`Numbers`); the thesis soleus is the default, and
 :func:`numbers_of` reads any parameter set's numbers (nothing else) from its attributes.
 """
 
@@ -10,16 +11,20 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 from scipy.integrate import solve_ivp
-from scipy.optimize import least_squares
+from scipy.optimize import least_squares, root
 
 TIGHT_RTOL, TIGHT_ATOL = 1e-11, 1e-14
 #: A kink function (m) within this of zero is on its kink.
 KINK_TOLERANCE = 1e-13
 #: At most this many kink-to-kink segments per piece of the inputs.
 MAX_KINK_SEGMENTS = 100
+#: Right-hand-side evaluations DOP853 may spend on one kink-to-kink stretch before the stretch
+#: is taken as stiff and solved with Radau instead (a non-stiff 1-s run takes a few thousand).
+DOP853_BUDGET = 60_000
 FIELDS = ("max_isometric_force", "min_muscle_length", "optimal_muscle_length",
           "max_muscle_length", "resting_muscle_length", "tendon_slack_length",
           "tendon_strain_at_max_force", "tendon_shape", "pe_c1", "pe_c2", "fibre_twitch")
@@ -57,7 +62,7 @@ class Numbers:
     def L0T(self):
         return self.LST * (1 + self.EPS0)
 
-    @property
+    @cached_property
     def gaussian(self):
         """(mu, sigma) of the force-length Gaussian through (LM_min, 0.01), (LM_opt, 1),
         (LM_max, 0.01): closed form if symmetric, else scipy's least_squares (Levenberg-Marquardt)
@@ -70,15 +75,30 @@ class Numbers:
         def residual(theta):
             return np.exp(-(x - theta[0]) ** 2 / (2 * theta[1] ** 2)) - y
 
+        def jacobian(theta):
+            e = np.exp(-(x - theta[0]) ** 2 / (2 * theta[1] ** 2))
+            return np.column_stack([e * (x - theta[0]) / theta[1] ** 2,
+                                    e * (x - theta[0]) ** 2 / theta[1] ** 3])
+
+        def gradient(theta):  # of the cost: J^T r
+            return jacobian(theta).T @ residual(theta)
+
         # the cost has local minima for far-apart points: start from several widths
         span = self.LM_MAX - self.LM_MIN
         best = None
         for width in np.geomspace(1e-3, 1.0, 13) * span:
-            sol = least_squares(residual, [self.LM_OPT, width], method="lm", xtol=1e-15,
-                                ftol=1e-15, gtol=1e-15)
+            sol = least_squares(residual, [self.LM_OPT, width], jac=jacobian, method="lm",
+                                xtol=1e-15, ftol=1e-15, gtol=1e-15)
             if best is None or sol.cost < best.cost:
                 best = sol
-        return float(best.x[0]), abs(float(best.x[1]))
+        theta = best.x
+        # where the cost is flat (a narrow peak between far points) its relative change
+        # stops Levenberg-Marquardt short of the minimum: solve the normal equations there
+        polished = root(gradient, theta, method="hybr", options={"xtol": 1e-15}).x
+        if (np.linalg.norm(gradient(polished)) < np.linalg.norm(gradient(theta))
+                and np.sum(residual(polished) ** 2) <= 2 * best.cost * (1 + 1e-12)):
+            theta = polished
+        return float(theta[0]), abs(float(theta[1]))
 
 
 SOLEUS = Numbers(2830.0, 0.02, 0.04, 0.06, 0.048, 0.375, 0.053, 3.0, 15.0, 1.5, 10.0)
@@ -132,6 +152,32 @@ def hill_speed(tendon_force, lm, phi, P=SOLEUS):
     tau0 = phi * P.F0M * fl(lm, P)
     # tau (A vmax - v) = tau0 A (vmax + v)  =>  v = A vmax (tau - tau0) / (tau + A tau0)
     return 0.25 * P.VMAX * (tau - tau0) / (tau + 0.25 * tau0)
+
+
+class _TooStiff(Exception):
+    """DOP853 spent its evaluation budget: the stretch is stiff."""
+
+
+def _integrate(rhs, span, y0, events):
+    """DOP853 at the tight tolerances; where the stretch is stiff (DOP853's step is then held
+    by its stability, not its accuracy, and a run takes minutes) scipy's Radau (implicit, order
+    5) at the same tolerances, with the Jacobian by finite differences."""
+    calls = [0]
+
+    def counted(s, y):
+        calls[0] += 1
+        if calls[0] > DOP853_BUDGET:
+            raise _TooStiff
+        return rhs(s, y)
+
+    try:
+        sol = solve_ivp(counted, span, [y0], method="DOP853", rtol=TIGHT_RTOL,
+                        atol=TIGHT_ATOL, dense_output=True, events=list(events))
+    except _TooStiff:
+        sol = solve_ivp(rhs, span, [y0], method="Radau", rtol=TIGHT_RTOL, atol=TIGHT_ATOL,
+                        dense_output=True, events=list(events))
+    assert sol.success, sol.message
+    return sol
 
 
 def tight_solve(kind, value, lm0, phi=1.0, t_end=1.0, samples=1001, length=None, P=SOLEUS,
@@ -192,18 +238,14 @@ def tight_solve(kind, value, lm0, phi=1.0, t_end=1.0, samples=1001, length=None,
                 if abs(g(start, [y0])) <= KINK_TOLERANCE:
                     event.direction = -np.sign(g(start + h, [y0 + h * v]) - g(start, [y0]))
                 events.append(event)
-            sol = solve_ivp(rhs, (start, b), [y0], method="DOP853", rtol=TIGHT_RTOL,
-                            atol=TIGHT_ATOL, dense_output=True, events=events)
-            assert sol.success, sol.message
+            sol = _integrate(rhs, (start, b), y0, events)
             end, crossed = float(sol.t[-1]), sol.status == 1
             if crossed and end <= start + 1e-12 * (b - a):
                 # on a kink it does not leave (at rest there): no longer a kink to stop at
                 active = [g for g, ev in zip(active, sol.t_events) if not ev.size]
                 continue
             if crossed:  # the step that found the kink straddled it: again, up to it
-                sol = solve_ivp(rhs, (start, end), [y0], method="DOP853", rtol=TIGHT_RTOL,
-                                atol=TIGHT_ATOL, dense_output=True)
-                assert sol.success, sol.message
+                sol = _integrate(rhs, (start, end), y0, ())
             inside = (t >= start) & (t <= end)
             if inside.any():  # a short piece may hold no sample
                 out[inside] = sol.sol(t[inside])[0]

@@ -92,3 +92,17 @@ def test_same_meaning_as_the_thesis_code(p):
         # forces and speed: same signs and the same end state
         assert np.sign(res.contraction_speed[0]) == np.sign(data[0, 5]), case
         assert res.tendon_force[-1] == pytest.approx(data[-1, 3], abs=5.0), case
+
+
+def test_tight_solve_radau_stretches_agree_with_dop853(p, monkeypatch):
+    """The reference's stiff fallback: with DOP853's budget cut so that every stretch goes
+    to Radau, the tight solve agrees with DOP853's own (the thesis's stiffest isometric case,
+    the tendon going slack on the way, and the generic case)."""
+    cases = [("isometric", 0.4349, 0.03, None), ("isometric", 0.407, 0.052, None),
+             ("generic", None, 0.0314, lambda t: (0.415 - 0.405) * np.exp(-8 * t) + 0.405)]
+    for kind, value, lm0, length in cases:
+        _, dop853 = ind.tight_solve(kind, value, lm0, length=length)
+        monkeypatch.setattr(ind, "DOP853_BUDGET", 10)
+        _, radau = ind.tight_solve(kind, value, lm0, length=length)
+        monkeypatch.undo()
+        assert np.max(np.abs(radau - dop853)) < 1e-9
