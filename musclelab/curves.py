@@ -52,6 +52,12 @@ class ForceLength:
         d = length - self.mu
         return math.exp(-d * d * self._inv_two_var)
 
+    def value_and_slope(self, length):
+        """``(fL, dfL/dLM)`` (vectorised), one exponential for both."""
+        d = np.asarray(length, dtype=float) - self.mu
+        value = np.exp(-d * d * self._inv_two_var)
+        return value, -2.0 * self._inv_two_var * d * value
+
     def slope(self, length):
         """``dfL/dLM`` (vectorised) in 1/m."""
         d = np.asarray(length, dtype=float) - self.mu
@@ -143,6 +149,15 @@ class ParallelElement:
         s = lam * lam - 1.0
         return self._k * lam * s * math.exp(min(self.c2 * s * s, MAX_EXPONENT))
 
+    def value_and_slope(self, length):
+        """``(FPE, dFPE/dLM)`` (vectorised), one exponential for both."""
+        lam = np.asarray(length, dtype=float) / self.resting_length
+        s = lam * lam - 1.0
+        taut = s > 0.0
+        e = np.where(taut, np.exp(np.minimum(self.c2 * s * s, MAX_EXPONENT)), 0.0)
+        bracket = s + 2.0 * lam * lam * (1.0 + 2.0 * self.c2 * s * s)
+        return self._k * lam * s * e, self._k / self.resting_length * bracket * e
+
     def slope(self, length):
         """``dFPE/dLM`` (vectorised) in N/m."""
         lam = np.asarray(length, dtype=float) / self.resting_length
@@ -196,6 +211,14 @@ class Tendon:
         if stretch <= 0.0:
             return 0.0
         return self._scale * math.expm1(min(self._rate * stretch, MAX_EXPONENT))
+
+    def value_and_slope(self, length):
+        """``(FT, dFT/dLT)`` (vectorised), one exponential for both (0, 0 when slack)."""
+        stretch = np.asarray(length, dtype=float) - self.slack_length
+        grown = np.expm1(np.minimum(self._rate * np.maximum(stretch, 0.0), MAX_EXPONENT))
+        taut = stretch > 0.0
+        return (self._scale * grown,
+                np.where(taut, self._scale * self._rate * (grown + 1.0), 0.0))
 
     def slope(self, length):
         """Stiffness ``dFT/dLT`` (vectorised) in N/m (0 when slack)."""

@@ -12,14 +12,10 @@ sit beside it (:mod:`musclelab.hill`).
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from . import domain
-from .domain import StateOutOfDomain
-from .formulation import OdeFormulation
-from .profiles import ConstantActivation
+from .formulation import OdeFormulation, hill_rhs
 
 
 class EvolutionLaw(OdeFormulation):
@@ -35,39 +31,10 @@ class EvolutionLaw(OdeFormulation):
         return self.b * (tau - steady_force) / (tau + self.a)
 
     def rhs(self, loading, activation):
-        """Scalar right-hand side ``f(t, LM)`` for the integrator.
-
-        The parallel element and the force-length curve are written out inline (the formulas
-        of :class:`~musclelab.curves.ParallelElement` and :class:`~musclelab.curves.ForceLength`;
-        ``tests/test_evolution_law.py`` checks they agree): this is the innermost loop, run
-        six times per step. Raises :class:`~musclelab.domain.StateOutOfDomain` where
-        ``tau + a <= 0``.
-        """
-        tendon_force = loading.tendon_force_scalar
-        pe, fl = self.curves.parallel, self.curves.force_length
-        L0M, inv_L0M, k_pe, c2 = pe.resting_length, 1.0 / pe.resting_length, pe._k, pe.c2
-        mu, inv_two_var = fl.mu, fl._inv_two_var
-        a, b, F0M = self.a, self.b, self.F0M
-        exp = math.exp
-        constant = isinstance(activation, ConstantActivation)
-        steady = activation.level * F0M if constant else 0.0
-        phi = activation.scalar
-
-        def f(t, LM):
-            if LM > L0M:
-                lam = LM * inv_L0M
-                s = lam * lam - 1.0
-                tau = tendon_force(t, LM) - k_pe * lam * s * exp(c2 * s * s)
-            else:
-                tau = tendon_force(t, LM)
-            den = tau + a
-            if not den > 0.0:
-                raise StateOutOfDomain
-            d = LM - mu
-            peak = steady if constant else phi(t) * F0M
-            return b * (tau - peak * exp(-d * d * inv_two_var)) / den
-
-        return f
+        """Scalar right-hand side ``f(t, LM)`` for the integrator
+        (:func:`~musclelab.formulation.hill_rhs`); raises
+        :class:`~musclelab.domain.StateOutOfDomain` where ``tau + a <= 0``."""
+        return hill_rhs(self, loading, activation, scaled_a=False)
 
     def jacobian(self, loading, activation):
         """``df/dLM = b ((tau' - tau0')(tau + a) - (tau - tau0) tau') / (tau + a)^2`` with

@@ -20,19 +20,23 @@ tendon-force limit of :mod:`.domain` as a stop.
 from __future__ import annotations
 
 import functools
+import math
 from collections.abc import Callable
 from typing import Protocol, runtime_checkable
 
 import numpy as np
 
-from .curves import curves_for
+from .curves import MAX_EXPONENT, curves_for
 from .domain import (
+    MIN_ACTIVE_FRACTION,
     ModelDomainError,
+    StateOutOfDomain,
     force_limit,
     force_limit_message,
     zero_length_message,
 )
 from .integrator import Trajectory, integrate
+from .profiles import ConstantActivation
 
 #: Integrator tolerances: every muscle length within 2e-6 m of an rtol = 1e-11 solve on every
 #: in-range setting (tests/test_accuracy.py, tests/test_properties.py), with room to spare.
@@ -192,6 +196,58 @@ class OdeFormulation:
             "activation": activation(t),
             "virtual_activation": virtual,
         }
+
+
+def hill_rhs(formulation, loading, activation, *, scaled_a: bool):
+    """Scalar ``f(t, LM) = b (tau - tau0) / den`` for the integrator, with ``tau = FT - FPE(LM)``,
+    ``tau0 = phi F0M fL(LM)`` and ``den = tau + a`` (the evolution law, model.md §5) or, with
+    ``scaled_a``, ``den = tau + A tau0``, ``A = a / F0M`` (classic Hill with an elastic tendon,
+    model.md §9).
+
+    The tendon, the parallel element and the force-length curve are written out inline (the
+    formulas of :class:`~musclelab.curves.Tendon`, :class:`~musclelab.curves.ParallelElement`
+    and :class:`~musclelab.curves.ForceLength`; ``tests/test_evolution_law.py`` checks they
+    agree): this is the innermost loop, run six times per step. Raises
+    :class:`~musclelab.domain.StateOutOfDomain` where ``den <= 0`` and, with ``scaled_a``,
+    where ``tau0`` is below :data:`~musclelab.domain.MIN_ACTIVE_FRACTION` ``F0M``.
+    """
+    c = formulation.curves
+    pe, fl, tendon = c.parallel, c.force_length, loading.tendon
+    L0M, inv_L0M, k_pe, c2 = pe.resting_length, 1.0 / pe.resting_length, pe._k, pe.c2
+    mu, inv_two_var = fl.mu, fl._inv_two_var
+    slack, ft_scale, ft_rate = tendon.slack_length, tendon._scale, tendon._rate
+    load, fixed_length, length_of_t = loading.tendon_terms()
+    a, b, F0M = formulation.a, formulation.b, formulation.F0M
+    A, least = a / F0M, MIN_ACTIVE_FRACTION * F0M
+    exp, expm1 = math.exp, math.expm1
+    constant = isinstance(activation, ConstantActivation)
+    steady = activation.level * F0M if constant else 0.0
+    phi = activation.scalar
+
+    def f(t, LM):
+        if load is None:
+            stretch = (fixed_length if length_of_t is None else length_of_t(t)) - LM - slack
+            tau = ft_scale * expm1(min(ft_rate * stretch, MAX_EXPONENT)) if stretch > 0.0 \
+                else 0.0
+        else:
+            tau = load
+        if LM > L0M:
+            lam = LM * inv_L0M
+            s = lam * lam - 1.0
+            tau -= k_pe * lam * s * exp(c2 * s * s)
+        d = LM - mu
+        tau0 = (steady if constant else phi(t) * F0M) * exp(-d * d * inv_two_var)
+        if scaled_a:
+            den = tau + A * tau0
+            if not (den > 0.0 and tau0 > least):  # domain.activation_margin
+                raise StateOutOfDomain
+        else:
+            den = tau + a
+            if not den > 0.0:  # domain.singular_margin
+                raise StateOutOfDomain
+        return b * (tau - tau0) / den
+
+    return f
 
 
 @functools.cache

@@ -51,13 +51,12 @@ import numpy as np
 
 from . import domain
 from .domain import (
-    MIN_ACTIVE_FRACTION,
     ModelDomainError,
     StateOutOfDomain,
     force_limit,
     force_limit_message,
 )
-from .formulation import OdeFormulation
+from .formulation import OdeFormulation, hill_rhs
 from .integrator import Crossing
 
 
@@ -74,21 +73,9 @@ class ElasticHill(OdeFormulation):
         return self.b * (tau - steady_force) / (tau + A * steady_force)
 
     def rhs(self, loading, activation):
-        tendon_force = loading.tendon_force_scalar
-        pe, fl, phi = self.curves.parallel, self.curves.force_length, activation.scalar
-        b, F0M, A = self.b, self.F0M, self.a / self.F0M
-
-        least = MIN_ACTIVE_FRACTION * F0M
-
-        def f(t, LM):
-            tau = tendon_force(t, LM) - pe.scalar(LM)
-            tau0 = phi(t) * F0M * fl.scalar(LM)
-            den = tau + A * tau0
-            if not (den > 0.0 and tau0 > least):  # domain.activation_margin
-                raise StateOutOfDomain
-            return b * (tau - tau0) / den
-
-        return f
+        """Scalar ``f(t, LM) = b (tau - tau0) / (tau + A tau0)``
+        (:func:`~musclelab.formulation.hill_rhs`)."""
+        return hill_rhs(self, loading, activation, scaled_a=True)
 
     def jacobian(self, loading, activation):
         """``df/dLM = b ((tau' - tau0')(tau + A tau0) - (tau - tau0)(tau' + A tau0')) /
@@ -169,12 +156,11 @@ class RigidHill(ElasticHill):
     MIN_GRID = 1001
 
     def _balance(self, loading, activation):
-        """``g(L, c, LM)`` and ``dg/dLM``: the tendon force minus the muscle's force at the
-        total length ``L`` and the active level ``c = phi F0M fV(dL/dt)`` (vectorised), and
-        ``level(t)``."""
+        """``level(t)``, the active level ``c = phi F0M fV(dL/dt)``; ``g(L, c, LM)``, the
+        tendon force minus the muscle's force at the total length ``L`` and level ``c``, and
+        ``g_and_slope(L, c, LM)``: ``(g, dg/dLM)`` (both vectorised)."""
         cv = self.curves
-        ft, dft = cv.tendon, cv.tendon.slope
-        pe, fl, fv = cv.parallel, cv.force_length, cv.force_velocity
+        ft, pe, fl, fv = cv.tendon, cv.parallel, cv.force_length, cv.force_velocity
         rate, phi, F0M = loading.total_length_rate_scalar, activation.scalar, self.F0M
 
         def level(t):
@@ -183,10 +169,12 @@ class RigidHill(ElasticHill):
         def g(L, c, LM):
             return ft(L - LM) - pe(LM) - c * fl(LM)
 
-        def dg(L, c, LM):
-            return -dft(L - LM) - pe.slope(LM) - c * fl.slope(LM)
+        def g_and_slope(L, c, LM):
+            (FT, dFT), (FPE, dFPE), (fL, dfL) = (ft.value_and_slope(L - LM),
+                                                 pe.value_and_slope(LM), fl.value_and_slope(LM))
+            return FT - FPE - c * fL, -dFT - dFPE - c * dfL
 
-        return level, g, dg
+        return level, g, g_and_slope
 
     def check_start(self, loading, activation, LM0: float) -> None:
         if loading.controls != "length":
@@ -245,7 +233,7 @@ class RigidHill(ElasticHill):
                          + tuple(loading.breakpoints) if 0.0 < b < duration})
         grid = np.unique(np.concatenate([times, np.linspace(0.0, duration, self.MIN_GRID),
                                          breaks]))
-        level, g, dg = self._balance(loading, activation)
+        level, _, g_and_slope = self._balance(loading, activation)
         L = np.asarray(loading.total_length(grid, grid), dtype=float)
         rate = np.asarray(loading.total_length_rate(grid, grid), dtype=float)
         c = (activation(grid) * self.F0M
@@ -266,7 +254,7 @@ class RigidHill(ElasticHill):
         try:
             for k, i0 in enumerate(starts):
                 i1 = starts[k + 1] if k + 1 < len(starts) else grid.size
-                prev = self._follow(g, dg, L, c, i0, i1, prev, jump, choose, y)
+                prev = self._follow(g_and_slope, L, c, i0, i1, prev, jump, choose, y)
         except _NoBalance as stop:
             no_balance = stop.index
         # where the run must stop: no balance, lengthening at b or faster, a tendon beyond
@@ -317,7 +305,7 @@ class RigidHill(ElasticHill):
             width *= 2.0
         return None
 
-    def _follow(self, g, dg, L, c, i0, i1, prev, jump, choose, y) -> float:
+    def _follow(self, g_and_slope, L, c, i0, i1, prev, jump, choose, y) -> float:
         """Solve the balance on the stretch ``i0:i1`` of the grid into ``y``, starting from the
         solution chosen from ``prev``: Newton's method on all the stretch's times at once from
         it; at the first time whose solution jumps (another branch) or does not converge, the
@@ -326,7 +314,7 @@ class RigidHill(ElasticHill):
         last muscle length."""
         first = choose(i0, prev)
         part = slice(i0, i1)
-        y[part], ok = _newton(g, dg, L[part], c[part], np.full(i1 - i0, first), self.F0M,
+        y[part], ok = _newton(g_and_slope, L[part], c[part], np.full(i1 - i0, first), self.F0M,
                                self.parameters.tendon_slack_length)
         r = y[part]  # a view: what follows writes into y
         steps = np.abs(np.diff(np.concatenate([[first], r])))
@@ -339,7 +327,7 @@ class RigidHill(ElasticHill):
             if i + 1 == i1 - i0:
                 break
             rest = slice(i0 + i + 1, i1)
-            r[i + 1:], ok_rest = _newton(g, dg, L[rest], c[rest],
+            r[i + 1:], ok_rest = _newton(g_and_slope, L[rest], c[rest],
                                          np.full(i1 - i0 - i - 1, r[i]), self.F0M,
                                          self.parameters.tendon_slack_length)
             steps = np.abs(np.diff(r[i:]))
@@ -383,8 +371,9 @@ class _NoBalance(Exception):
         self.index = index
 
 
-def _newton(g, dg, L, c, x, F0M, slack, iterations=15):
-    """Newton's method on ``g(L, c, x) = 0`` for arrays of times at once: (roots, converged).
+def _newton(g_and_slope, L, c, x, F0M, slack, iterations=15):
+    """Newton's method on ``g(L, c, x) = 0`` for arrays of times at once: (roots, converged);
+    ``g_and_slope(L, c, x)`` gives ``(g, dg/dx)``.
 
     Each step is at most a tenth of the root's size (so it does not leap to another branch);
     a zero within 1e-9 F0M is a root, a flat zero (a rest interval) included. Only the times
@@ -401,14 +390,14 @@ def _newton(g, dg, L, c, x, F0M, slack, iterations=15):
     for _ in range(iterations):
         La, ca, xa = L[active], c[active], x[active]
         with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
-            gx = g(La, ca, xa)
+            gx, slope = g_and_slope(La, ca, xa)
             close = np.abs(gx) <= tol
             done[active[close]] = True
-            active, La, ca, xa, gx = (active[~close], La[~close], ca[~close], xa[~close],
-                                      gx[~close])
+            keep = ~close
+            active, La, xa, gx, slope = (active[keep], La[keep], xa[keep], gx[keep],
+                                         slope[keep])
             if not active.size:
                 break
-            slope = dg(La, ca, xa)
             step = np.where(slope == 0.0, 0.0, -gx / slope)
         cap = 0.1 * np.abs(xa) + 1e-6
         step = np.clip(np.nan_to_num(step), -cap, cap)

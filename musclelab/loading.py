@@ -70,6 +70,11 @@ class IsometricLoading:
         self.total_length_scalar = lambda t: total_length
         self.total_length_rate_scalar = lambda t: 0.0
 
+    def tendon_terms(self):
+        """``(load, L, L(t))`` for a right-hand side that writes the tendon force out: here
+        the constant total length."""
+        return None, self.L, None
+
     def total_length(self, t, LM):
         return np.full(np.shape(LM), self.L)
 
@@ -99,6 +104,11 @@ class IsotonicLoading:
         self.load = load
         self.tendon = tendon
         self.LT = float(tendon.length(load))
+
+    def tendon_terms(self):
+        """``(load, L, L(t))`` for a right-hand side that writes the tendon force out: here
+        the load."""
+        return self.load, None, None
 
     def tendon_force_scalar(self, t: float, LM: float) -> float:
         return self.load
@@ -143,6 +153,11 @@ class GenericLoading:
         self.tendon_force_slope_scalar = lambda t, LM: -slope(scalar(t) - LM)
         self.total_length_scalar = scalar
         self.total_length_rate_scalar = length.derivative_scalar
+
+    def tendon_terms(self):
+        """``(load, L, L(t))`` for a right-hand side that writes the tendon force out: here
+        the total length's scalar function of time."""
+        return None, None, self.length.scalar
 
     def total_length(self, t, LM):
         return self.length(t)

@@ -160,6 +160,7 @@ class SampledProfile(Profile):
         self._dpchip = self._pchip.derivative()
         self._knots = self.t.tolist()
         self._coefficients = self._pchip.c.T.tolist()  # per interval: c0 dx^3 + ... + c3
+        self._last = 0  # the interval of the last scalar call
         self.breakpoints = (float(self.t[0]), float(self.t[-1]))
         self.final = float(self.y[-1]) if clip is None else float(np.clip(self.y[-1], *clip))
         self.clipped_samples = 0 if clip is None else int(np.count_nonzero(
@@ -181,7 +182,14 @@ class SampledProfile(Profile):
         return i, min(max(t, knots[0]), knots[-1]) - knots[i]
 
     def scalar(self, t: float) -> float:
-        i, dx = self._interval(t)
+        # the integrator asks for times close to the last one: try its interval first
+        i = self._last
+        knots = self._knots
+        if knots[i] <= t < knots[i + 1]:
+            dx = t - knots[i]
+        else:
+            i, dx = self._interval(t)
+            self._last = i
         c0, c1, c2, c3 = self._coefficients[i]
         y = ((c0 * dx + c1) * dx + c2) * dx + c3
         if self._clip is not None:

@@ -51,7 +51,7 @@ def _hypothesis_profiles():
 
     common = dict(deadline=None, suppress_health_check=[HealthCheck.too_slow,
                                                         HealthCheck.filter_too_much])
-    settings.register_profile("default", max_examples=40, **common)
+    settings.register_profile("default", max_examples=200, **common)
     settings.register_profile("deep", max_examples=1000, **common)
     settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "default"))
 

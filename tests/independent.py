@@ -3,8 +3,9 @@
 Written from model.md alone, sharing no code with musclelab, so that tests compare the package
 against a second implementation: scipy's DOP853 at rtol = 1e-11 on a plain numpy right-hand
 side, kink to kink, and scipy's Radau at the same tolerances on a stretch where DOP853 would
-take minutes (a very stiff tendon). Parameters are plain numbers (:class:`Numbers`); the thesis soleus is the default, and
-:func:`numbers_of` reads any parameter set's numbers (nothing else) from its attributes.
+take minutes (a very stiff tendon). Parameters are plain numbers (:class:`Numbers`); the
+thesis soleus is the default, and :func:`numbers_of` reads any parameter set's numbers
+(nothing else) from its attributes.
 """
 
 from __future__ import annotations

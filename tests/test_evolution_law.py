@@ -5,26 +5,43 @@ import pytest
 
 import musclelab as ml
 from musclelab.curves import curves_for
+from musclelab.domain import MIN_ACTIVE_FRACTION
 from musclelab.evolution_law import EvolutionLaw
+from musclelab.hill import ElasticHill
 from musclelab.integrator import StateOutOfDomain
 from musclelab.loading import GenericLoading, IsometricLoading, IsotonicLoading
 from musclelab.profiles import ConstantActivation, RampActivation
 
 
 @pytest.mark.parametrize("activation", [ConstantActivation(0.7), RampActivation(0.1, 0.5, 0.9)])
-def test_inline_rhs_equals_the_curves(p, activation):
+@pytest.mark.parametrize("model", [EvolutionLaw, ElasticHill])
+def test_inline_rhs_equals_the_curves(p, activation, model):
+    """The right-hand side written out inline (formulation.hill_rhs) is the law of model.md
+    §5 (den = tau + a) or §9 (den = tau + A tau0) evaluated with the curves and the loading's
+    own tendon force, on either side of the tendon's and the parallel element's kinks."""
     c = curves_for(p)
-    law = EvolutionLaw(p)
+    law = model(p)
     rng = np.random.default_rng(1)
     loadings = [IsometricLoading(0.43, c.tendon), IsotonicLoading(1300.0, c.tendon),
                 GenericLoading(ml.exponential_length(0.44, 0.41), c.tendon)]
+    slack = 0
     for loading in loadings:
         f = law.rhs(loading, activation)
         for t, lm in zip(rng.uniform(0, 1, 200), rng.uniform(0.01, 0.059, 200)):
-            tau = loading.tendon_force_scalar(t, lm) - float(c.parallel(lm))
+            FT = loading.tendon_force_scalar(t, lm)
+            slack += FT == 0.0
+            tau = FT - float(c.parallel(lm))
             tau0 = activation.scalar(t) * p.max_isometric_force * float(c.force_length(lm))
-            expected = p.hill_b * (tau - tau0) / (tau + p.hill_a)
+            den = tau + (p.hill_a if model is EvolutionLaw
+                         else p.hill_a / p.max_isometric_force * tau0)
+            active = model is EvolutionLaw or tau0 > MIN_ACTIVE_FRACTION * p.max_isometric_force
+            if not (den > 0.0 and active):
+                with pytest.raises(StateOutOfDomain):
+                    f(t, lm)
+                continue
+            expected = p.hill_b * (tau - tau0) / den
             assert f(t, lm) == pytest.approx(expected, rel=1e-12, abs=1e-15)
+    assert slack  # some of the states have a slack tendon
 
 
 def test_rhs_refuses_the_singular_region(p):

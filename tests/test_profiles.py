@@ -32,6 +32,18 @@ def test_sampled_activation_pchip_no_overshoot_and_clipped():
     assert prof.scalar(10.0) == pytest.approx(0.2)  # held after the last sample
 
 
+def test_sampled_scalar_equals_the_interpolant_in_any_order():
+    """scalar (pure Python, starting from the interval of its last call) gives the PCHIP of
+    __call__ at times asked in any order, before, between, on and after the samples."""
+    rng = np.random.default_rng(3)
+    t = np.cumsum(rng.uniform(0.01, 0.1, 40))
+    prof = ml.sampled_activation(t, rng.uniform(0.0, 1.0, 40))
+    times = np.concatenate([rng.uniform(t[0] - 0.2, t[-1] + 0.2, 300), t, np.sort(
+        rng.uniform(t[0], t[-1], 300)), t[::-1]])
+    np.testing.assert_allclose([prof.scalar(float(s)) for s in times], prof(times),
+                               rtol=1e-12, atol=1e-14)
+
+
 @pytest.mark.parametrize("t,phi,match", [
     ([0.0], [1.0], "at least 2 samples"),
     ([0.0, 0.2, 0.1], [0, 1, 1], "strictly increasing"),
