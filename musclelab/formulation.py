@@ -135,8 +135,10 @@ class OdeFormulation:
         # physical stops: the muscle length reaching 0; a tendon force reaching the limit
         stops = (lambda t, LM: -LM,)
         if loading.controls == "length":
-            limit, tendon_force = force_limit(self.parameters), loading.tendon_force_scalar
-            stops += (lambda t, LM: tendon_force(t, LM) - limit,)
+            # FT(L - LM) reaches the limit where the tendon reaches its length at the limit
+            stretched = float(loading.tendon.length(force_limit(self.parameters)))
+            total_length = loading.total_length_scalar
+            stops += (lambda t, LM: total_length(t) - LM - stretched,)
         traj = integrate(
             self.rhs(loading, activation), 0.0, LM0, duration, rtol=RTOL, atol=ATOL,
             jac=self.jacobian(loading, activation), kinks=loading.kinks + self.kinks,

@@ -400,7 +400,8 @@ def _newton(g_and_slope, L, c, x, F0M, slack, iterations=15):
                 break
             step = np.where(slope == 0.0, 0.0, -gx / slope)
         cap = 0.1 * np.abs(xa) + 1e-6
-        step = np.clip(np.nan_to_num(step), -cap, cap)
+        step = np.minimum(np.maximum(step, -cap), cap)  # an infinite step too
+        step[np.isnan(step)] = 0.0
         kink = La - slack
         x[active] = np.where((xa >= kink) & (gx < 0.0), kink * (1.0 - 1e-12),
                              np.clip(xa + step, 1e-9, La - 1e-9))

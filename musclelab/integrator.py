@@ -288,8 +288,6 @@ def integrate(f, t_start, y_start, t_stop, *, rtol=1e-7, atol=1e-10, jac=None, k
                     reason = "domain"
                     break
                 continue
-            if q is None:
-                q = _dense_coefficients(k)
             # Kink locking: if a kink function changed sign, redo the step up to the kink; a
             # stop function reaching zero ends the step (and the integration) there.
             first = None
@@ -302,12 +300,16 @@ def integrate(f, t_start, y_start, t_stop, *, rtol=1e-7, atol=1e-10, jac=None, k
                         crossings.append(Crossing(i, t, s_new))
                     continue
                 if s_new and s_new != s_old:
+                    if q is None:  # the dense output of a Dormand-Prince step, when needed
+                        q = _dense_coefficients(k)
                     x = _locate(g, t, y, h, q, s_old)
                     if first is None or x < first[1]:
                         first = (i, x)
             stop_at = None
             for i, g in enumerate(stops):
                 if g(t + h, y_new) >= 0.0:
+                    if q is None:
+                        q = _dense_coefficients(k)
                     x = _locate(g, t, y, h, q, -1)
                     if stop_at is None or x < stop_at[1]:
                         stop_at = (i, x)
@@ -327,7 +329,6 @@ def integrate(f, t_start, y_start, t_stop, *, rtol=1e-7, atol=1e-10, jac=None, k
                                                                      rtol, atol)
                         else:
                             k, y_new, err, hl = _step(fs, t, y, h_k, k1, rtol, atol)
-                            q = _dense_coefficients(k)
                         n_rhs += 6
                     except _DOMAIN_ERRORS:
                         h = 0.5 * h_k
