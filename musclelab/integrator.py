@@ -95,6 +95,12 @@ STIFF_BOUND, STIFF_STEPS, NONSTIFF_RESET = 1.5, 5, 6
 #: below NONSTIFF_BOUND (where Dormand–Prince is stable with room to spare).
 NONSTIFF_BOUND, NONSTIFF_STEPS = 1.0, 5
 MAX_STEPS = 200_000  # a bound so no input can make a run hang
+#: A step redone up to a kink is redone again, up to this many times in all, while it still
+#: ends past the kink.
+KINK_PASSES = 3
+#: The first step of a run, and after each breakpoint of its inputs, is this fraction of the
+#: classic estimate (:func:`_initial_step`).
+START_FRACTION = 0.1
 
 _DOMAIN_ERRORS = (StateOutOfDomain, OverflowError, ZeroDivisionError)
 
@@ -249,8 +255,9 @@ def integrate(f, t_start, y_start, t_stop, *, rtol=1e-7, atol=1e-10, jac=None, k
         for i, g in enumerate(kinks):
             if signs[i] is None:
                 signs[i] = _sign(g(t, y)) or None
-        if h is None:
-            h, extra = _initial_step(fs, t, y, k1, seg_end - t, rtol, atol)
+        if h is None or t > t_start:  # a step carried over a breakpoint knows nothing of it
+            h_start, extra = _initial_step(fs, t, y, k1, seg_end - t, rtol, atol)
+            h = h_start if h is None else min(h, h_start)
             n_rhs += extra
         while t < seg_end:
             if len(ts) >= MAX_STEPS:
@@ -324,12 +331,25 @@ def integrate(f, t_start, y_start, t_stop, *, rtol=1e-7, atol=1e-10, jac=None, k
                 if redo:
                     h_k = x * h
                     try:
-                        if stiff:
-                            y_new, err, q, hj, f1 = _rosenbrock_step(fs, js, t, y, h_k, k1,
-                                                                     rtol, atol)
-                        else:
-                            k, y_new, err, hl = _step(fs, t, y, h_k, k1, rtol, atol)
-                        n_rhs += 6
+                        for attempt in range(KINK_PASSES):
+                            if stiff:
+                                y_new, err, q, hj, f1 = _rosenbrock_step(fs, js, t, y, h_k, k1,
+                                                                         rtol, atol)
+                            else:
+                                k, y_new, err, hl = _step(fs, t, y, h_k, k1, rtol, atol)
+                            n_rhs += 6
+                            # the straddling step's dense output was made with stages from
+                            # beyond the kink: if the redone step still ends past it, locate
+                            # it again on this shorter step's own
+                            if first is None or attempt + 1 == KINK_PASSES or \
+                                    _sign(kinks[first[0]](t + h_k, y_new)) != -signs[first[0]]:
+                                break
+                            if not stiff:
+                                q = _dense_coefficients(k)
+                            x_k = _locate(kinks[first[0]], t, y, h_k, q, signs[first[0]])
+                            if not 1e-12 * max(1.0, abs(t)) < x_k * h_k < h_k:
+                                break
+                            h_k *= x_k
                     except _DOMAIN_ERRORS:
                         h = 0.5 * h_k
                         continue
@@ -454,7 +474,10 @@ def _rosenbrock_step(f, jac, t, y, h, f0, rtol, atol):
 
 
 def _initial_step(f, t, y, f0, span, rtol, atol):
-    """Starting step size (Hairer, Nørsett & Wanner, Solving ODEs I, §II.4)."""
+    """Starting step size (Hairer, Nørsett & Wanner, Solving ODEs I, §II.4), times
+    START_FRACTION: from rest, a muscle can be at its fastest at once (the speed jumps to
+    -vmax as the activation does), and over a step of Hairer's size the embedded error
+    estimate can then be a thousand times too small (its asymptotic regime starts below)."""
     scale = atol + rtol * abs(y)
     d0, d1 = abs(y) / scale, abs(f0) / scale
     h0 = 1e-6 if d0 < 1e-5 or d1 < 1e-5 else 0.01 * d0 / d1
@@ -468,4 +491,4 @@ def _initial_step(f, t, y, f0, span, rtol, atol):
         h1 = max(1e-6, h0 * 1e-3)
     else:
         h1 = (0.01 / max(d1, d2)) ** 0.2
-    return min(100 * h0, h1, span), 1
+    return min(START_FRACTION * min(100 * h0, h1), span), 1

@@ -162,7 +162,9 @@ class _TooStiff(Exception):
 def _integrate(rhs, span, y0, events):
     """DOP853 at the tight tolerances; where the stretch is stiff (DOP853's step is then held
     by its stability, not its accuracy, and a run takes minutes) scipy's Radau (implicit, order
-    5) at the same tolerances, with the Jacobian by finite differences."""
+    5) at the same tolerances, with the Jacobian by finite differences. Radau also where
+    DOP853 gives up: its error norm divides two squared estimates, and at a speed of 1e-160
+    m/s (an activation of 1e-158) both underflow to 0, every step then rejected."""
     calls = [0]
 
     def counted(s, y):
@@ -175,6 +177,8 @@ def _integrate(rhs, span, y0, events):
         sol = solve_ivp(counted, span, [y0], method="DOP853", rtol=TIGHT_RTOL,
                         atol=TIGHT_ATOL, dense_output=True, events=list(events))
     except _TooStiff:
+        sol = None
+    if sol is None or not sol.success:
         sol = solve_ivp(rhs, span, [y0], method="Radau", rtol=TIGHT_RTOL, atol=TIGHT_ATOL,
                         dense_output=True, events=list(events))
     assert sol.success, sol.message

@@ -12,7 +12,7 @@ import math
 import independent as ind
 import numpy as np
 import pytest
-from hypothesis import given, note
+from hypothesis import example, given, note
 from strategies import settings
 
 import musclelab as ml
@@ -84,7 +84,26 @@ def integrator_drift(res, p):
     return force * (speed_gap + error_variation)
 
 
+#: Settings deep runs found, kept in every run: an asymmetric Gaussian fit whose flat cost
+#: left the reference's fit short of the minimum (error 2.3e-6 m); an activation of 1e-158,
+#: whose 1e-160 m/s speed made scipy's DOP853 reject every step.
+FOUND_EVOLUTION = [
+    (ml.Isometric(0.54, 0.051, 1.0),
+     ml.MuscleParameters(1113.0, 0.0390625, 0.045, 0.0675, 0.054, 0.5, 0.053, 3.0,
+                         6.636704946996466, 1.5, 10.0, name="gastrocnemius (modified)"),
+     1.0, 401),
+    (ml.Isometric(0.431, 0.029, 1.951639702335214e-158), ml.gastrocnemius_medialis(), 1.0,
+     401),
+]
+#: A passive start at -vmax, where the first step of Hairer's size had an embedded error
+#: estimate 800 times too small (error 2.3e-6 m before the integrator's START_FRACTION).
+FOUND_ELASTIC = [(ml.Generic(ml.exponential_length(0.4305, 0.395, rate=0.5), 0.84375),
+                  ml.soleus(), 1.0, 401)]
+
+
 @given(settings())
+@example(FOUND_EVOLUTION[0])
+@example(FOUND_EVOLUTION[1])
 def test_evolution_law_is_finite_accurate_and_consistent(setting):
     experiment, p, duration, samples = setting
     res = run(experiment, p, duration, samples)
@@ -129,6 +148,7 @@ def test_evolution_law_is_finite_accurate_and_consistent(setting):
 
 
 @given(settings())
+@example(FOUND_ELASTIC[0])
 def test_elastic_hill_is_finite_and_accurate(setting):
     experiment, p, duration, samples = setting
     res = run(experiment, p, duration, samples, model="elastic_hill")
