@@ -2,15 +2,19 @@
 
 Drags the main slider of each lab across its range, as a student would (the rigid-vs-elastic
 lab once per experiment: each of its updates solves three formulations, re-runs the evolution
-law with the rigid model's activation and audits the energy), and prints the median
-and 90th percentile of ``lab.last_update_seconds`` (the target is under 10 ms), plus the time
-of one scrubber step. Those updates keep no run (musclelab/ui/cache.py), so each one solves;
-"kept ms" is the median of the same drag repeated with the runs kept, as a slider that comes
-back to a value, or steps onto one computed ahead, finds them. The widget messages go as they
-do to a browser that has answered (musclelab/ui/batch.py: one batch for the force-length plane
-and the status line, one for the time and speed figures) and are JSON-encoded as a kernel
-would send them (their binary buffers counted), so the serialisation cost is included; no
-front end is needed.
+law with the rigid model's activation and audits the energy), and prints the median, 90th
+percentile and maximum of the two blocks of work a slider move gives the kernel (the target is
+under 10 ms for each): ``lab.last_update_seconds``, the runs and the force-length plane, and
+``lab.last_secondary_seconds``, the redraw of the other figures (with the rigid-tendon analysis
+they show), which a kernel runs as a callback of its own a moment later (SECONDARY_DELAY_S;
+moves that come faster share one redraw), so that other messages are served in between; and
+their sum, plus the time of one scrubber step. Those updates keep no run
+(musclelab/ui/cache.py), so each one solves; "kept ms" is the median of the same drag repeated
+with the runs kept, as a slider that comes back to a value, or steps onto one computed ahead,
+finds them. The widget messages go as they do to a browser that has answered
+(musclelab/ui/batch.py: one batch for the force-length plane and the status line, one for the
+time and speed figures) and are JSON-encoded as a kernel would send them (their binary buffers
+counted), so the serialisation cost is included; no front end is needed.
 
     .venv/bin/python benchmarks/bench_ui_kernel.py [--steps 200]
 """
@@ -65,10 +69,12 @@ def bench_lab(lab, control, steps):
 
     lab.cache = SnapshotCache(size=0)  # every update solves
     lab.update_times.clear()
+    lab.secondary_times.clear()
     EncodingComm.messages = EncodingComm.sent_bytes = 0
     for value in _drag_values(control, steps):
         control.value = float(value)
     times = np.array(lab.update_times) * 1e3
+    redraws = np.array(lab.secondary_times) * 1e3
     n_updates = len(times)
     per_update_kb = EncodingComm.sent_bytes / max(n_updates, 1) / 1024
     per_update_messages = EncodingComm.messages / max(n_updates, 1)
@@ -78,7 +84,7 @@ def bench_lab(lab, control, steps):
         t0 = time.perf_counter()
         lab.time_index.value = int(i)
         scrub.append((time.perf_counter() - t0) * 1e3)
-    return times, per_update_kb, per_update_messages, scrub
+    return times, redraws, per_update_kb, per_update_messages, scrub
 
 
 def load_average() -> str:
@@ -111,9 +117,16 @@ def main():
     print(f"the rigid-vs-elastic lab built and first-drawn in "
           f"{(time.perf_counter() - t0) * 1e3:.0f} ms (three formulations, the rigid-tendon "
           f"analysis and the energy audits)")
-    print(f"{'lab':22s} {'control':16s} {'updates':>7s} {'median ms':>10s} {'p90 ms':>8s} "
-          f"{'max ms':>8s} {'msgs/update':>11s} {'kB/update':>10s} {'scrub ms':>9s} "
-          f"{'kept ms':>8s}")
+    for kind in ("isotonic", "generic"):
+        app.lab(kind)
+    from musclelab.ui.app import freeze_heap
+
+    freeze_heap()  # as App does inside a kernel once its labs are built
+    print("update: the runs and the force-length plane; redraw: the other figures (a block "
+          "of its own); total: both")
+    print(f"{'lab':22s} {'control':16s} {'updates':>7s} {'update ms (median/p90/max)':>27s} "
+          f"{'redraw ms (median/max)':>23s} {'total median':>12s} {'msgs':>5s} "
+          f"{'kB':>6s} {'scrub ms':>9s} {'kept ms':>8s}")
     worst = 0.0
     comparison = app.comparison
     cases = [("isometric", app.isometric, app.isometric.total_length, None),
@@ -125,15 +138,17 @@ def main():
     for name, lab, control, kind in cases:
         if kind is not None:
             lab.experiment_kind.value = kind  # with that experiment's default setting
-        times, kb, messages, scrub = bench_lab(lab, control, args.steps)
+        times, redraws, kb, messages, scrub = bench_lab(lab, control, args.steps)
         kept = kept_run_ms(lab, control, args.steps)
         median = statistics.median(times)
-        worst = max(worst, median)
+        worst = max(worst, median, statistics.median(redraws))
+        total = statistics.median(times + redraws)
         print(f"{name:22s} {control._dom_classes[0]:16s} {len(times):7d} "
-              f"{median:10.2f} {np.percentile(times, 90):8.2f} {times.max():8.2f} "
-              f"{messages:11.1f} {kb:10.1f} {statistics.median(scrub):9.2f} {kept:8.2f}")
+              f"{median:9.2f} /{np.percentile(times, 90):6.2f} /{times.max():6.2f} "
+              f"{statistics.median(redraws):12.2f} /{redraws.max():7.2f} {total:12.2f} "
+              f"{messages:5.1f} {kb:6.1f} {statistics.median(scrub):9.2f} {kept:8.2f}")
     verdict = "within" if worst < BUDGET_MS else "OVER"
-    print(f"worst median {worst:.2f} ms: {verdict} the {BUDGET_MS:.0f} ms budget")
+    print(f"worst median block {worst:.2f} ms: {verdict} the {BUDGET_MS:.0f} ms budget")
     print(f"load average (1, 5, 15 min): {load_average()}")
 
 

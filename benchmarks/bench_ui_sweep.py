@@ -4,8 +4,10 @@ The seeded sweep of tests/test_ui_sweep.py (the same settings, and more of the s
 tests/ui_settings.py), timed:
 for each lab and preset it sets every control to a random in-range value and updates once,
 as a student's slider move does, and prints the median, 99th percentile and maximum of the
-kernel-side update time (``lab.last_update_seconds``: the runs, the equilibria, every mark)
-against the 10 ms budget, with the slowest settings in words. No run is kept or computed
+two blocks of kernel-side work it gives (``lab.last_update_seconds``: the runs, the
+equilibria, the force-length plane; ``lab.last_secondary_seconds``: the other figures, with
+the rigid-tendon analysis they show, a callback of its own in a kernel) against the 10 ms
+budget for each, and of their sum, with the slowest settings in words. No run is kept or computed
 ahead (musclelab/ui/cache.py), so every update computes its runs; the widget messages are
 JSON-encoded as a kernel would send them (benchmarks/bench_ui_kernel.py).
 
@@ -57,36 +59,53 @@ def main(argv=None) -> int:
     print(f"bench_ui_sweep: {args.settings} random settings per lab and preset, seeded as "
           f"tests/test_ui_sweep.py; every update computes its runs; load average before: "
           f"{load_average()}")
-    print(f"{'lab':11s} {'preset':24s} {'updates':>7s} {'median ms':>10s} {'p99 ms':>8s} "
-          f"{'max ms':>9s} {'over 10 ms':>10s}")
-    every, slow = [], []
+    print("update: the runs and the force-length plane; redraw: the other figures (a block of "
+          "its own); over: blocks over the budget")
+    print(f"{'lab':11s} {'preset':24s} {'updates':>7s} {'update ms (median/p99/max)':>27s} "
+          f"{'redraw ms (median/max)':>23s} {'total max':>9s} {'over 10 ms':>10s}")
+    every, every_redraw, totals, slow = [], [], [], []
     import musclelab.ui as mui
 
     labs = (mui.IsometricLab, mui.IsotonicLab, mui.GenericLab, mui.ComparisonLab)  # the test's
+    from musclelab.ui.app import freeze_heap
+
     for k, cls in enumerate(labs):
         lab = cls()
+        freeze_heap()  # as App does inside a kernel once a lab is built
         lab.cache = SnapshotCache(size=0)
         for j, preset in enumerate(ml.PRESETS):
-            times = []
+            times, redraws, drawn = [], [], 0
             for setting, seconds in sweep(lab, preset, sweep_seed(k, j), args.settings):
-                if setting is None or seconds is None:
+                if setting is None:
+                    continue
+                if seconds is None:  # before the update
+                    drawn = len(lab.secondary_times)
                     continue
                 ms = seconds * 1e3
+                redraw = lab.secondary_times[-1] * 1e3 if len(lab.secondary_times) > drawn \
+                    else 0.0  # a setting refused: nothing redrawn
                 times.append(ms)
-                slow.append((ms, lab.kind, preset, describe(lab, setting)))
-            t = np.array(times)
+                redraws.append(redraw)
+                slow.append((max(ms, redraw), ms, redraw, lab.kind, preset,
+                             describe(lab, setting)))
+            t, r = np.array(times), np.array(redraws)
             every.extend(times)
-            print(f"{lab.kind:11s} {preset:24s} {t.size:7d} {np.median(t):10.2f} "
-                  f"{np.percentile(t, 99):8.2f} {t.max():9.1f} "
-                  f"{np.count_nonzero(t > BUDGET_MS):10d}")
-    t = np.array(every)
-    over = np.count_nonzero(t > BUDGET_MS)
-    print(f"all {t.size} updates: median {np.median(t):.2f} ms, p99 {np.percentile(t, 99):.1f}"
-          f" ms, max {t.max():.0f} ms; {over} over the {BUDGET_MS:.0f} ms budget "
-          f"({100.0 * over / t.size:.1f} %)")
-    print(f"slowest {args.slowest}:")
-    for ms, kind, preset, words in sorted(slow, reverse=True)[:args.slowest]:
-        print(f"  {ms:9.1f} ms  {kind} / {preset}: {words}")
+            every_redraw.extend(redraws)
+            totals.extend(t + r)
+            over = np.count_nonzero(t > BUDGET_MS) + np.count_nonzero(r > BUDGET_MS)
+            print(f"{lab.kind:11s} {preset:24s} {t.size:7d} {np.median(t):9.2f} /"
+                  f"{np.percentile(t, 99):6.2f} /{t.max():6.1f} {np.median(r):12.2f} /"
+                  f"{r.max():7.1f} {(t + r).max():9.1f} {over:10d}")
+    t, r, total = np.array(every), np.array(every_redraw), np.array(totals)
+    over = np.count_nonzero(t > BUDGET_MS) + np.count_nonzero(r > BUDGET_MS)
+    print(f"all {t.size} updates: update median {np.median(t):.2f} ms, p99 "
+          f"{np.percentile(t, 99):.1f} ms, max {t.max():.1f} ms; redraw median "
+          f"{np.median(r):.2f} ms, p99 {np.percentile(r, 99):.1f} ms, max {r.max():.1f} ms; "
+          f"both together max {total.max():.1f} ms; {over} blocks over the "
+          f"{BUDGET_MS:.0f} ms budget ({100.0 * over / (2 * t.size):.1f} %)")
+    print(f"slowest {args.slowest} (update + redraw):")
+    for _, ms, redraw, kind, preset, words in sorted(slow, reverse=True)[:args.slowest]:
+        print(f"  {ms:6.1f} + {redraw:5.1f} ms  {kind} / {preset}: {words}")
     print(f"load average after: {load_average()}")
     return 0
 

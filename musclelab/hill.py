@@ -314,8 +314,10 @@ class RigidHill(ElasticHill):
         last muscle length."""
         first = choose(i0, prev)
         part = slice(i0, i1)
-        y[part], ok = _newton(g_and_slope, L[part], c[part], np.full(i1 - i0, first), self.F0M,
-                               self.parameters.tendon_slack_length)
+        slack = self.parameters.tendon_slack_length
+        y[part], ok = _newton(g_and_slope, L[part], c[part],
+                               _coarse_start(g_and_slope, L[part], c[part], first, self.F0M,
+                                             slack), self.F0M, slack)
         r = y[part]  # a view: what follows writes into y
         steps = np.abs(np.diff(np.concatenate([[first], r])))
         bad = np.flatnonzero(~ok | (steps > jump))
@@ -328,8 +330,8 @@ class RigidHill(ElasticHill):
                 break
             rest = slice(i0 + i + 1, i1)
             r[i + 1:], ok_rest = _newton(g_and_slope, L[rest], c[rest],
-                                         np.full(i1 - i0 - i - 1, r[i]), self.F0M,
-                                         self.parameters.tendon_slack_length)
+                                         _coarse_start(g_and_slope, L[rest], c[rest], r[i],
+                                                       self.F0M, slack), self.F0M, slack)
             steps = np.abs(np.diff(r[i:]))
             bad = i + 1 + np.flatnonzero(~ok_rest | (steps > jump))
         return float(r[-1])
@@ -369,6 +371,21 @@ class _NoBalance(Exception):
     def __init__(self, index: int):
         super().__init__(index)
         self.index = index
+
+
+def _coarse_start(g_and_slope, L, c, first, F0M, slack, stride=8):
+    """Starting values for :func:`_newton` on a stretch of times: the solution on every
+    ``stride``-th time (and the last), each from ``first``, interpolated linearly in between
+    from the times where it converged (Newton's method then needs a few steps at the other
+    times, not a dozen)."""
+    n = L.size
+    if n <= 2 * stride:
+        return np.full(n, first)
+    coarse = np.unique(np.append(np.arange(0, n, stride), n - 1))
+    x, ok = _newton(g_and_slope, L[coarse], c[coarse], np.full(coarse.size, first), F0M, slack)
+    if not ok.any():
+        return np.full(n, first)
+    return np.interp(np.arange(n), coarse[ok], x[ok])  # from the times it solved
 
 
 def _newton(g_and_slope, L, c, x, F0M, slack, iterations=15):

@@ -173,6 +173,26 @@ def test_the_environment_asks_for_every_lab(monkeypatch, value, built):
     assert mui.App(build_all=False).built() == ("isometric",)
 
 
+def test_inside_a_kernel_the_labs_are_frozen_out_of_the_collector(monkeypatch):
+    """In a kernel, App moves the labs' objects into the collector's permanent generation
+    once each lab is built (a full collection then no longer walks them); in scripts and
+    tests it leaves the collector alone."""
+    import gc
+
+    gc.unfreeze()
+    mui.App()
+    assert gc.get_freeze_count() == 0
+    monkeypatch.setattr(app_module, "_in_running_kernel", lambda: True)
+    try:
+        app = mui.App()
+        frozen = gc.get_freeze_count()
+        assert frozen > 0
+        app.lab("comparison")
+        assert gc.get_freeze_count() > frozen
+    finally:
+        gc.unfreeze()
+
+
 def test_a_lab_that_cannot_be_built_says_so_in_its_tab(monkeypatch):
     app = mui.App()
 

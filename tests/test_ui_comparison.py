@@ -288,7 +288,9 @@ def test_a_slider_move_is_two_messages_the_plane_first(sent):
             lab.status.model_id} <= ids[0]
     assert {lab.fig_time.forces.model_id, lab.fig_energy.dissipation.model_id,
             lab.fig_activation.activations.model_id, lab.readout.widget.model_id} <= ids[1]
-    assert not ids[0] & ids[1]
+    # the status line again in the second (the re-run's lag, computed with those figures)
+    assert ids[0] & ids[1] == {lab.status.model_id}
+    assert "Re-run with the rigid model's activation" in lab.status_line.text
 
 
 def test_runs_are_kept_and_the_neighbours_computed_ahead(lab):
@@ -397,3 +399,20 @@ def test_curves_against_time_are_drawn_without_their_straight_samples():
     assert keep.sum() <= 401 // marks.THIN_EVERY + 4
     assert_drawn(t[keep], jump[keep], t, jump, 1.0)
     assert_drawn(t[keep], straight[keep], t, straight, 3.0)
+
+
+def test_the_analysis_comes_with_the_figures_and_keeps_a_later_error(lab):
+    """The rigid-tendon analysis is computed with the time, activation and energy figures
+    (their block of work, after the plane's); the status line then adds the re-run's lag, but
+    a later setting's error, already showing, is not overwritten by an earlier run's words."""
+    snap = lab.snapshot
+    assert snap.analysed and snap.analysis is not None
+    assert f"lags its own run by {snap.analysis.lag * MM:.0f} ms" in lab.status_line.text
+    assert lab.last_update_seconds > 0 and lab.last_secondary_seconds > 0
+    fresh = lab._take(*lab._inputs())  # as an update computes it: not analysed yet
+    assert not fresh.analysed and fresh.analysis is None
+    lab.parameter_sliders["min_muscle_length"].value = 45.0  # above LM_opt: refused
+    assert lab.status_line.level == "error"
+    lab._pending = (snap, len(snap.t) - 1)  # the earlier run's redraw, still waiting
+    lab.flush()
+    assert lab.status_line.level == "error"

@@ -2,12 +2,14 @@
 
 from __future__ import annotations
 
+import gc
 import html
 import os
 
 import ipywidgets as widgets
 
 from .labs import ComparisonLab, GenericLab, IsometricLab, IsotonicLab
+from .labs.base import _in_running_kernel
 
 TAB_TITLES = ("Isometric", "Isotonic", "Generic", "Rigid vs elastic")
 KINDS = ("isometric", "isotonic", "generic", "comparison")
@@ -45,6 +47,8 @@ class App(widgets.VBox):
         self.tabs.observe(self._on_tab, "selected_index")
         super().__init__(children=[self.tabs], layout=widgets.Layout(width="100%"))
         self.add_class("ml-app")
+        if _in_running_kernel():
+            freeze_heap()
 
     def lab(self, kind: str):
         """The lab of ``kind`` ("isometric", "isotonic", "generic" or "comparison"), built and
@@ -57,6 +61,8 @@ class App(widgets.VBox):
             children = list(self.tabs.children)
             children[KINDS.index(kind)] = lab
             self.tabs.children = children
+            if _in_running_kernel():
+                freeze_heap()
         return self._labs[kind]
 
     @property
@@ -94,6 +100,16 @@ class App(widgets.VBox):
             self._placeholders[index].value = (
                 f"<p class='ml-lab-error'>This lab could not be built: "
                 f"{html.escape(type(exc).__name__)}: {html.escape(str(exc))}</p>")
+
+
+def freeze_heap() -> None:
+    """Collect, then move every object alive into the garbage collector's permanent generation
+    (:func:`gc.freeze`): the widgets of the labs, some 10^5 objects, live as long as the page,
+    and a full collection that walks them takes about 50 ms, a stall in the middle of a slider
+    drag; frozen, it takes microseconds. ``App`` does it inside a kernel once a lab is built
+    (not in scripts and tests, which build and drop many labs)."""
+    gc.collect()
+    gc.freeze()
 
 
 def _placeholder(title: str) -> widgets.HTML:

@@ -77,8 +77,9 @@ class ComparisonSnapshot:
     (phi3E, clipped to [ACTIVATION_FLOOR, ACTIVATION_CAP], NaN where undefined) and
     ``virtual_activation`` (FT/FM, clipped alike); ``outside`` holds the time spans where
     phi3E leaves [0, 1]. ``analysis`` is None (``analysis_note`` says why) where the
-    comparison could not be made. ``free_audit``: the evolution law's energy audit without
-    the clamp of eq. 2.9.
+    comparison could not be made, and until :func:`analyse` has run (``analysed``: the lab
+    does it with the figures that show it, a block of work of its own after the force-length
+    plane). ``free_audit``: the evolution law's energy audit without the clamp of eq. 2.9.
     """
 
     base: Snapshot
@@ -92,6 +93,7 @@ class ComparisonSnapshot:
     outside: tuple
     rerun_force: np.ndarray | None
     free_audit: ml.EnergyAudit | None
+    analysed: bool = False
     #: what the figures derive from the runs, computed once (see ComparisonPlane.payload)
     prepared: dict = field(default_factory=dict, repr=False, compare=False)
 
@@ -178,8 +180,10 @@ def compare(experiment, p, duration: float, samples: int) -> ml.Comparison:
 
 
 def take_comparison(kind: str, experiment, p: ml.MuscleParameters, duration: float,
-                    samples: int, level: float) -> ComparisonSnapshot:
-    """Run the three formulations for one setting and collect what the lab's figures show.
+                    samples: int, level: float, *, analyse_now: bool = True
+                    ) -> ComparisonSnapshot:
+    """Run the three formulations for one setting and collect what the lab's figures show;
+    with ``analyse_now=False`` the rigid-tendon analysis is left to :func:`analyse`.
 
     Raises what :func:`musclelab.compare` raises (ValueError, ml.ModelDomainError) when the
     evolution law, the reference, cannot start; a classic formulation that cannot is kept as
@@ -191,26 +195,38 @@ def take_comparison(kind: str, experiment, p: ml.MuscleParameters, duration: flo
         evolution = comparison.results["evolution"]
         base = snapshot_of(kind, evolution, duration, level)
         runs = {name: _run(name, res) for name, res in comparison.results.items()}
-        analysis, note = None, ""
-        try:
-            analysis = ml.rigid_tendon_analysis(evolution, p)
-        except (ValueError, ml.ModelDomainError) as exc:  # a run too short, a re-run refused
-            note = f"The rigid-tendon comparison could not be made: {exc}"
         free = ml.energy_audit(evolution, p, clamp=False) if evolution.t.size > 1 else None
-        t = evolution.t
-        if analysis is not None:
-            required = shown_activation(analysis.required_activation)
-            virtual = shown_activation(analysis.virtual_activation)
-            outside = analysis.outside
-            rerun = analysis.rerun
-            n = min(rerun.t.size, t.size)
-            rerun_force = finite(rerun.tendon_force[:n]) if n > 1 else None
+        snap = ComparisonSnapshot(
+            base=base, comparison=comparison, runs=runs, analysis=None, analysis_note="",
+            activation=finite(evolution.activation),
+            required_activation=np.full(evolution.t.shape, np.nan),
+            virtual_activation=shown_activation(evolution.virtual_activation), outside=(),
+            rerun_force=None, free_audit=free)
+    if analyse_now:
+        analyse(snap)
+    return snap
+
+
+def analyse(snap: ComparisonSnapshot) -> ComparisonSnapshot:
+    """Add the thesis's comparison to ``snap`` (once): :func:`musclelab.rigid_tendon_analysis`
+    of the evolution law's run (phi3E, the virtual activation, the re-run with phi3E), or the
+    sentence saying why it could not be made."""
+    if snap.analysed:
+        return snap
+    evolution = snap.comparison.results["evolution"]
+    with warnings.catch_warnings(), np.errstate(all="ignore"):
+        warnings.simplefilter("ignore")
+        try:
+            analysis = ml.rigid_tendon_analysis(evolution, snap.parameters)
+        except (ValueError, ml.ModelDomainError) as exc:  # a run too short, a re-run refused
+            snap.analysis_note = f"The rigid-tendon comparison could not be made: {exc}"
         else:
-            required = np.full(t.shape, np.nan)
-            virtual = shown_activation(evolution.virtual_activation)
-            outside, rerun_force = (), None
-        return ComparisonSnapshot(
-            base=base, comparison=comparison, runs=runs, analysis=analysis, analysis_note=note,
-            activation=finite(evolution.activation), required_activation=required,
-            virtual_activation=virtual, outside=outside, rerun_force=rerun_force,
-            free_audit=free)
+            snap.analysis = analysis
+            snap.required_activation = shown_activation(analysis.required_activation)
+            snap.virtual_activation = shown_activation(analysis.virtual_activation)
+            snap.outside = analysis.outside
+            rerun = analysis.rerun
+            n = min(rerun.t.size, evolution.t.size)
+            snap.rerun_force = finite(rerun.tendon_force[:n]) if n > 1 else None
+    snap.analysed = True
+    return snap

@@ -120,6 +120,8 @@ class Lab(widgets.VBox):
         #: kernel-side seconds of the most recent updates (solve + equilibria + marks)
         self.update_times: deque = deque(maxlen=2000)
         self.last_update_seconds = float("nan")
+        self.secondary_times: deque = deque(maxlen=2000)
+        self.last_secondary_seconds = float("nan")
         self._scrub_time = None  # None: the state point follows the end of the run
 
         self.parameter_panel = ParameterPanel(preset)
@@ -192,6 +194,10 @@ class Lab(widgets.VBox):
     def _describe(self, snap):
         """The status line's :class:`~..status.Status` for ``snap``."""
         return describe(snap)
+
+    def _before_secondary(self, snap) -> None:
+        """Hook: what the time and speed figures need beyond the run (the comparison lab's
+        rigid-tendon analysis), computed as they are drawn."""
 
     def _after_secondary(self, snap, index: int) -> None:
         """Hook: drawn with the time and speed figures (the comparison lab's readout)."""
@@ -354,8 +360,9 @@ class Lab(widgets.VBox):
 
         Returns True if the setting was valid. A setting outside the model leaves the last
         valid plot and says why in the status line. The kernel-side time is stored in
-        ``last_update_seconds`` (and ``update_times``); when the time and speed figures are
-        deferred (see ``defer_seconds``) it does not include their redraw.
+        ``last_update_seconds`` (and ``update_times``): the run and the force-length plane;
+        the redraw of the other figures (deferred in a kernel, see ``defer_seconds``, a block
+        of work of its own) in ``last_secondary_seconds`` (and ``secondary_times``).
         """
         start = time.perf_counter()
         ok = False
@@ -372,10 +379,10 @@ class Lab(widgets.VBox):
                     ok = True
                 except Exception as exc:  # noqa: BLE001
                     self.status_line.show_error(exc)
-        if self._pending is not None:
-            self._schedule_secondary()  # the time and speed figures: a message of their own
         self.last_update_seconds = time.perf_counter() - start
         self.update_times.append(self.last_update_seconds)
+        if self._pending is not None:
+            self._schedule_secondary()  # the time and speed figures: a message of their own
         return ok
 
     def _inputs(self, values=None) -> tuple:
@@ -495,13 +502,17 @@ class Lab(widgets.VBox):
     def _draw_secondary(self) -> None:
         if self._pending is None:
             return
+        start = time.perf_counter()
         snap, index = self._pending
         self._pending = None
         with self.batch.hold(self.batch_members):
+            self._before_secondary(snap)
             for fig in self.secondary_figures():
                 fig.draw(snap)
                 fig.show_state(snap, index)
             self._after_secondary(snap, index)
+        self.last_secondary_seconds = time.perf_counter() - start
+        self.secondary_times.append(self.last_secondary_seconds)
 
     def _show_settings(self, words: str) -> None:
         """The setting plotted, in words: first line of the status line (sent with its next

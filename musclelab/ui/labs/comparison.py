@@ -14,7 +14,7 @@ import ipywidgets as widgets
 import musclelab as ml
 
 from .. import defaults as d
-from ..comparison import take_comparison
+from ..comparison import analyse, take_comparison
 from ..controls import slider
 from ..figures.activation import ActivationFigure
 from ..figures.comparison import ComparisonPlane, ComparisonSpeedFigure, ComparisonTimeFigure
@@ -189,10 +189,18 @@ class ComparisonLab(Lab):
 
     # --- the run and what is drawn with it -----------------------------------------------
     def _take(self, *inputs):
-        return take_comparison(*inputs)
+        return take_comparison(*inputs, analyse_now=False)  # analysed with its figures
+
+    def _prepare(self, snap) -> None:
+        analyse(snap)  # a run computed ahead: nothing left to compute when it is shown
+        super()._prepare(snap)
+
+    def _before_secondary(self, snap) -> None:
+        analyse(snap)
 
     def _describe(self, snap):
-        return describe_comparison(snap)
+        self._described = (snap, describe_comparison(snap))
+        return self._described[1]
 
     def _after_draw(self, snap) -> None:
         if self.experiment_kind.value == "generic":  # the passive equilibrium it started at
@@ -201,6 +209,12 @@ class ComparisonLab(Lab):
 
     def _after_secondary(self, snap, index: int) -> None:
         self.readout.show(snap, unclamped=bool(self.no_clamp.value))
+        described = getattr(self, "_described", None)
+        # the status of this run still showing (not a later setting's error): now with the
+        # re-run's lag and phi3E's spans
+        if described is not None and described[0] is snap and \
+                self.status_line.status is described[1]:
+            self.status_line.show(self._describe(snap))
 
     def reset(self) -> None:
         with self._quiet():
