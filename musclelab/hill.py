@@ -307,8 +307,9 @@ class RigidHill(ElasticHill):
 
     def _follow(self, g_and_slope, L, c, i0, i1, prev, jump, choose, y) -> float:
         """Solve the balance on the stretch ``i0:i1`` of the grid into ``y``, starting from the
-        solution chosen from ``prev``: Newton's method on all the stretch's times at once from
-        it; at the first time whose solution jumps (another branch) or does not converge, the
+        solution chosen from ``prev``: Newton's method on all the stretch's times at once, from
+        it on every eighth time and from those solutions in between (:func:`_coarse_start`);
+        at the first time whose solution jumps (another branch) or does not converge, the
         solution nearest its predecessor (:meth:`_near_root`, or :meth:`_choose` if none is
         near), then the rest of the stretch at once again from there. Returns the stretch's
         last muscle length."""

@@ -163,8 +163,9 @@ def _integrate(rhs, span, y0, events):
     """DOP853 at the tight tolerances; where the stretch is stiff (DOP853's step is then held
     by its stability, not its accuracy, and a run takes minutes) scipy's Radau (implicit, order
     5) at the same tolerances, with the Jacobian by finite differences. Radau also where
-    DOP853 gives up: its error norm divides two squared estimates, and at a speed of 1e-160
-    m/s (an activation of 1e-158) both underflow to 0, every step then rejected."""
+    DOP853 gives up: its error norm is err5^2 / sqrt(err5^2 + 0.01 err3^2), and at a speed of
+    1e-160 m/s (an activation of 1e-158) the squares underflow, the divisor rounds to 0 and
+    the norm is NaN, every step rejected."""
     calls = [0]
 
     def counted(s, y):
