@@ -89,12 +89,13 @@ def _in_running_kernel() -> bool:
 
 
 class Lab(widgets.VBox):
-    """Base of the three labs: controls, figures, status, scrubber, export.
+    """Base of the labs: controls, figures, status, scrubber, export.
 
     Subclasses set ``kind``, ``title`` and ``intro`` and implement ``_make_controls``,
     ``_ranges``, ``_defaults``, ``experiment`` and ``settings_words``. A lab with other
     figures or another run (the rigid-versus-elastic lab) overrides ``_make_figures``,
-    ``_figure_rows``, ``_take``, ``_describe`` and ``_after_secondary``.
+    ``_figure_rows``, ``_take``, ``_describe``, ``_before_secondary`` and
+    ``_after_secondary``.
     """
 
     kind = ""
