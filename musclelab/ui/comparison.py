@@ -1,10 +1,11 @@
 """What the rigid-versus-elastic lab shows, computed by the core before anything is drawn.
 
 :func:`take_comparison` runs :func:`musclelab.compare` (the evolution law and the classic Hill
-models with an elastic and with a rigid tendon, on one time grid),
-:func:`musclelab.rigid_tendon_analysis` (the thesis's comparison: the activation a rigid-tendon
-model needs, the evolution law re-run with it, the lag) and :func:`musclelab.energy_audit` of
-every run (and of the evolution law's without the clamp of eq. 2.9). It returns plain finite
+models with an elastic and with a rigid tendon, on one time grid) and
+:func:`musclelab.energy_audit` of every run (and of the evolution law's without the clamp of
+eq. 2.9); :func:`analyse` adds :func:`musclelab.rigid_tendon_analysis` (the thesis's
+comparison: the activation a rigid-tendon model needs, the evolution law re-run with it, the
+lag), which the lab computes with the figures that show it. Both give plain finite
 arrays in display units (mm, N, m/s, W, s), as :mod:`.snapshot` does for one run, so that
 drawing cannot fail half-way. No physics is done here beyond unit conversion and choosing what
 to show.
@@ -180,10 +181,9 @@ def compare(experiment, p, duration: float, samples: int) -> ml.Comparison:
 
 
 def take_comparison(kind: str, experiment, p: ml.MuscleParameters, duration: float,
-                    samples: int, level: float, *, analyse_now: bool = True
-                    ) -> ComparisonSnapshot:
-    """Run the three formulations for one setting and collect what the lab's figures show;
-    with ``analyse_now=False`` the rigid-tendon analysis is left to :func:`analyse`.
+                    samples: int, level: float) -> ComparisonSnapshot:
+    """Run the three formulations for one setting and collect what the lab's figures show,
+    but for the rigid-tendon analysis (:func:`analyse`).
 
     Raises what :func:`musclelab.compare` raises (ValueError, ml.ModelDomainError) when the
     evolution law, the reference, cannot start; a classic formulation that cannot is kept as
@@ -196,15 +196,12 @@ def take_comparison(kind: str, experiment, p: ml.MuscleParameters, duration: flo
         base = snapshot_of(kind, evolution, duration, level)
         runs = {name: _run(name, res) for name, res in comparison.results.items()}
         free = ml.energy_audit(evolution, p, clamp=False) if evolution.t.size > 1 else None
-        snap = ComparisonSnapshot(
+        return ComparisonSnapshot(
             base=base, comparison=comparison, runs=runs, analysis=None, analysis_note="",
             activation=finite(evolution.activation),
             required_activation=np.full(evolution.t.shape, np.nan),
             virtual_activation=shown_activation(evolution.virtual_activation), outside=(),
             rerun_force=None, free_audit=free)
-    if analyse_now:
-        analyse(snap)
-    return snap
 
 
 def analyse(snap: ComparisonSnapshot) -> ComparisonSnapshot:

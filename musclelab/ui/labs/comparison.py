@@ -189,7 +189,7 @@ class ComparisonLab(Lab):
 
     # --- the run and what is drawn with it -----------------------------------------------
     def _take(self, *inputs):
-        return take_comparison(*inputs, analyse_now=False)  # analysed with its figures
+        return take_comparison(*inputs)  # analysed with the figures that show it
 
     def _prepare(self, snap) -> None:
         analyse(snap)  # a run computed ahead: nothing left to compute when it is shown
