@@ -47,8 +47,6 @@ class App(widgets.VBox):
         self.tabs.observe(self._on_tab, "selected_index")
         super().__init__(children=[self.tabs], layout=widgets.Layout(width="100%"))
         self.add_class("ml-app")
-        if _in_running_kernel():
-            freeze_heap()
 
     def lab(self, kind: str):
         """The lab of ``kind`` ("isometric", "isotonic", "generic" or "comparison"), built and
