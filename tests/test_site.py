@@ -165,6 +165,12 @@ def test_the_app_page_shows_every_lab_in_its_tab(exported_site):
                      if m.name == "LinesModel" and m.get("visible")]
             assert any(np.isfinite(array(m.get("y"))).sum() > 10 for m in lines), \
                 f"{lab.dom_classes}: a figure without data"
+            if "Activations" in figure.get("title"):  # the rigid-tendon analysis was drawn
+                (required,) = [m for m in lines if "φ3E, required by the rigid-tendon model"
+                               in (m.get("labels") or [])]
+                row = list(required.get("labels")).index(
+                    "φ3E, required by the rigid-tendon model")
+                assert np.isfinite(np.atleast_2d(array(required.get("y")))[row]).sum() > 10
 
 
 def _lines_match(points, expected) -> bool:
