@@ -60,8 +60,7 @@ class ForceLength:
 
     def slope(self, length):
         """``dfL/dLM`` (vectorised) in 1/m."""
-        d = np.asarray(length, dtype=float) - self.mu
-        return -2.0 * d * self._inv_two_var * np.exp(-d * d * self._inv_two_var)
+        return self.value_and_slope(length)[1]
 
     def slope_scalar(self, length: float) -> float:
         """``dfL/dLM = -(LM - mu) / sigma^2 fL(LM)`` in 1/m."""
@@ -160,12 +159,7 @@ class ParallelElement:
 
     def slope(self, length):
         """``dFPE/dLM`` (vectorised) in N/m."""
-        lam = np.asarray(length, dtype=float) / self.resting_length
-        s = lam * lam - 1.0
-        bracket = s + 2.0 * lam * lam * (1.0 + 2.0 * self.c2 * s * s)
-        value = self._k / self.resting_length * bracket * np.exp(np.minimum(
-            self.c2 * s * s, MAX_EXPONENT))
-        return np.where(s > 0.0, value, 0.0)
+        return self.value_and_slope(length)[1]
 
     def slope_scalar(self, length: float) -> float:
         """``dFPE/dLM = 2 c1 / L0M^2 (s + 2 lam^2 + 4 c2 lam^2 s^2) exp(c2 s^2)``,
@@ -222,10 +216,7 @@ class Tendon:
 
     def slope(self, length):
         """Stiffness ``dFT/dLT`` (vectorised) in N/m (0 when slack)."""
-        stretch = np.asarray(length, dtype=float) - self.slack_length
-        value = self._scale * self._rate * np.exp(np.minimum(self._rate * stretch,
-                                                             MAX_EXPONENT))
-        return np.where(stretch > 0.0, value, 0.0)
+        return self.value_and_slope(length)[1]
 
     def slope_scalar(self, length: float) -> float:
         """Stiffness ``dFT/dLT = J / (L0T - LsT) (FT + F0M / (e^J - 1))`` in N/m (0 when slack)."""
