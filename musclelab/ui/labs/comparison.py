@@ -65,6 +65,8 @@ class ComparisonLab(Lab):
              "activation a rigid-tendon model needs, and where the energy goes. In the "
              "generic experiment the muscle starts at its passive equilibrium at L0.")
     help_html = HELP
+    #: (snapshot, Status) the status line was last described with (see _after_secondary)
+    _described = None
 
     def _make_controls(self, p):
         self.experiment_kind = widgets.ToggleButtons(
@@ -209,7 +211,7 @@ class ComparisonLab(Lab):
 
     def _after_secondary(self, snap, index: int) -> None:
         self.readout.show(snap, unclamped=bool(self.no_clamp.value))
-        described = getattr(self, "_described", None)
+        described = self._described
         # the status of this run still showing (not a later setting's error): now with the
         # re-run's lag and phi3E's spans
         if described is not None and described[0] is snap and \
