@@ -53,6 +53,7 @@ serve: $(VENV)/.stamp-app
 
 lint: $(VENV)/.stamp-test
 	$(PY) -m ruff check musclelab tests benchmarks
+	$(VENV)/bin/lint-imports
 
 # Without npm the HTML export's tests skip (they fail when CI is set, as the browser tests do).
 test: lint

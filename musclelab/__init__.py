@@ -14,10 +14,8 @@ from .comparison import Comparison, ComparisonSummary, compare
 from .domain import ModelDomainError
 from .energy import EnergyAudit, energy_audit
 from .equilibria import Equilibrium, equilibria, passive_equilibrium
-from .evolution_law import EvolutionLaw
-from .experiments import Generic, Isometric, Isotonic
-from .formulation import Formulation
-from .hill import ElasticHill, RigidHill
+from .experiments import EXPERIMENTS, Generic, Isometric, Isotonic
+from .formulations import ElasticHill, EvolutionLaw, Formulation, RigidHill
 from .parameters import (
     PRESETS,
     MuscleParameters,
@@ -36,7 +34,7 @@ from .profiles import (
     sampled_length,
     step_activation,
 )
-from .result import COLUMNS, Event, Result
+from .result import COLUMNS, Event, Measure, Result
 from .rigid_tendon import RigidTendonAnalysis, rigid_tendon_analysis
 from .simulation import simulate
 
@@ -52,9 +50,10 @@ def __getattr__(name):
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 __all__ = [
-    "COLUMNS", "PRESETS", "Comparison", "ComparisonSummary", "ElasticHill", "EnergyAudit",
-    "Equilibrium", "Event", "EvolutionLaw", "Formulation", "Generic", "Isometric", "Isotonic",
-    "ModelDomainError", "MuscleParameters", "Result", "RigidHill", "RigidTendonAnalysis", "io",
+    "COLUMNS", "EXPERIMENTS", "PRESETS", "Comparison", "ComparisonSummary", "ElasticHill",
+    "EnergyAudit", "Equilibrium", "Event", "EvolutionLaw", "Formulation", "Generic",
+    "Isometric", "Isotonic", "Measure", "ModelDomainError", "MuscleParameters", "Result",
+    "RigidHill", "RigidTendonAnalysis", "io",
     "compare", "constant_activation", "energy_audit", "equilibria", "exponential_length",
     "gastrocnemius_medialis", "parameter_info", "passive_equilibrium", "preset",
     "ramp_activation", "rigid_tendon_analysis", "sampled_activation", "sampled_length",

@@ -22,7 +22,7 @@ import musclelab as ml
 
 from . import io as mlio
 from .classroom.command import add_command as add_serve_command
-from .formulation import NAMES as FORMULATION_NAMES
+from .formulations import NAMES as FORMULATION_NAMES
 from .parameters import PARAMETER_NAMES, parameter_info
 from .result import COLUMNS
 from .site.command import add_command as add_export_html

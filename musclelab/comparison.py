@@ -13,7 +13,7 @@ from types import MappingProxyType
 import numpy as np
 
 from .domain import ModelDomainError
-from .formulation import NAMES, get_formulation
+from .formulations import NAMES, get_formulation
 from .response import integral, lag, rise_time
 from .result import COLUMNS, Result
 from .simulation import simulate
@@ -52,7 +52,7 @@ class ComparisonSummary:
 
 @dataclass(frozen=True)
 class Comparison:
-    """The runs of the three formulations (:data:`~musclelab.formulation.NAMES`).
+    """The runs of the three formulations (:data:`~musclelab.formulations.NAMES`).
 
     ``results`` maps ``"evolution"``, ``"elastic_hill"`` and ``"rigid_hill"`` to their
     :class:`~musclelab.Result` on one time grid. A formulation whose domain excludes the start
@@ -77,8 +77,10 @@ def compare(experiment, parameters, duration: float = 1.0, samples: int = 1001) 
 
     Parameters
     ----------
-    experiment : Isometric, Isotonic or Generic
+    experiment : Isometric, Isotonic, Generic or another experiment of ``ml.EXPERIMENTS``
+        What is held or prescribed.
     parameters : MuscleParameters
+        The muscle–tendon unit.
     duration : float
         Simulated time in s.
     samples : int
@@ -87,6 +89,7 @@ def compare(experiment, parameters, duration: float = 1.0, samples: int = 1001) 
     Returns
     -------
     Comparison
+        The three runs and the :class:`ComparisonSummary` of how they differ.
 
     Raises
     ------
@@ -109,22 +112,23 @@ def compare(experiment, parameters, duration: float = 1.0, samples: int = 1001) 
         try:
             results[name] = simulate(experiment, parameters, duration, samples, model=name)
         except ModelDomainError as err:
-            results[name] = _refused(experiment, parameters, name, str(err))
+            results[name] = refused_result(experiment, parameters, name, str(err))
     return Comparison(results=MappingProxyType(results), summary=summarise(results),
                       experiment=experiment, parameters=parameters)
 
 
-def _refused(experiment, parameters, name: str, message: str) -> Result:
+def refused_result(experiment, parameters, name: str, message: str) -> Result:
+    """The Result of formulation ``name`` that did not run: no samples, ``message`` why."""
     empty = {column: np.zeros(0) for column in COLUMNS}
     return Result(**empty, ok=False, message=message, experiment=experiment,
                   parameters=parameters, model=get_formulation(name, parameters).name)
 
 
 def summarise(results) -> ComparisonSummary:
-    """The :class:`ComparisonSummary` of runs by formulation name."""
+    """The :class:`ComparisonSummary` of runs by formulation name (the response: what the
+    experiment's description says a comparison measures)."""
     reference = results["evolution"]
-    controls = reference.experiment.loading(reference.parameters).controls
-    response = "tendon_force" if controls == "length" else "muscle_length"
+    response = reference.experiment.description.response
     y_ref = getattr(reference, response)
     start = float(y_ref[0])
     fields = {name: {} for name in ComparisonSummary.__dataclass_fields__ if name != "response"}

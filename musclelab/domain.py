@@ -11,11 +11,20 @@ One module for every domain rule (model.md §5 and §9), so that the words are w
   F0M (10, the largest load the inputs accept) is a state no real tendon survives, so a run
   that gets there stops and says so.
 
+* the **input limits**: the largest loads and lengths the inputs accept for a parameter set
+  (:func:`input_limits`).
+
 A start outside the domain raises :class:`ModelDomainError`; a run that leaves it mid-way
 returns ``ok=False`` with the samples so far and one of these messages.
 """
 
 from __future__ import annotations
+
+import functools
+from types import MappingProxyType
+
+from .curves import curves_for
+from .roots import brentq
 
 #: Tendon forces above this multiple of F0M stop a run (loads above it are refused at input).
 FORCE_LIMIT_FACTOR = 10.0
@@ -29,6 +38,22 @@ class ModelDomainError(ValueError):
 
 class StateOutOfDomain(Exception):
     """Raised by a right-hand side whose state is outside the formulation's domain."""
+
+
+@functools.lru_cache(maxsize=64)
+def input_limits(p) -> MappingProxyType:
+    """Largest inputs the model is meant for, for parameter set ``p`` (SI units).
+
+    ``load``: 10 F0M (the force limit). ``total_length``: 2 LM_max plus the tendon length at
+    10 F0M. ``initial_muscle_length``: 2 LM_max. Beyond them the curves are far outside the
+    range they were fitted for (and forces grow like exp(exp(.)) towards overflow).
+    """
+    max_force = FORCE_LIMIT_FACTOR * p.max_isometric_force
+    return MappingProxyType({  # cached per parameter set, so read-only
+        "load": max_force,
+        "total_length": 2.0 * p.max_muscle_length + float(curves_for(p).tendon.length(max_force)),
+        "initial_muscle_length": 2.0 * p.max_muscle_length,
+    })
 
 
 def force_limit(p) -> float:
@@ -51,6 +76,14 @@ def force_limit_message(p, force: float, t: float, at_start: bool) -> str:
             "length, or make its change slower or smaller.")
 
 
+def zero_tendon_length_message(total_length: float, t: float) -> str:
+    """Why a run whose prescribed total length fell to the muscle's length stops."""
+    return (f"Stopped at t = {t:.3f} s: the total length fell to {total_length * 1e3:.1f} mm, "
+            "as short as the muscle itself: the tendon's length reached 0 mm, which no "
+            "tendon can have. Keep the prescribed total length longer than the muscle (a "
+            "total length below the tendon's slack length already leaves the tendon slack).")
+
+
 def zero_length_message(title: str, t: float) -> str:
     """Why a run whose muscle length reached zero stops."""
     return (f"Stopped at t = {t:.3f} s: the muscle length reached 0 mm, which no muscle can "
@@ -70,8 +103,6 @@ def singular_margin(curves, a: float, loading, t: float, LM: float) -> float:
 def singular_length(curves, a: float, loading, t: float = 0.0) -> float | None:
     """The muscle length above which ``tau + a <= 0`` at time ``t`` (None if none below
     10 L0M)."""
-    from scipy.optimize import brentq
-
     lo = curves.parallel.resting_length
     hi = 10.0 * lo
 

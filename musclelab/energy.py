@@ -31,6 +31,7 @@ import numpy as np
 
 from .curves import curves_for
 from .response import integral
+from .result import run_parameters
 
 #: Dissipation above ``-VIOLATION_TOLERANCE F0M vmax`` counts as non-negative (rounding of the
 #: forces and speeds, about 1e-16 of them, and of their sums).
@@ -44,7 +45,8 @@ class EnergyAudit:
     Arrays: ``stored_energy`` Psi [J]; ``input_power`` P_int [W] (eq. 2.5);
     ``external_power`` FT dL/dt [W] and ``motor_power`` FCE vmax [W], its two parts;
     ``stored_power`` dPsi/dt = FPE v + FT vT [W]; ``dissipation`` P_int - dPsi/dt [W];
-    ``violated``: where the dissipation is negative (the second law broken).
+    ``violated``: a bool array, True where the dissipation is negative (the second law
+    broken).
     Integrated balance [J]: ``work_in`` = ∫ P_int dt, ``stored_change`` = Psi(end) - Psi(0),
     ``dissipated`` = ∫ D dt and ``residual`` = work_in - stored_change - dissipated (small
     for a consistent run; :attr:`relative_residual` relates it to the largest of the three).
@@ -76,9 +78,25 @@ class EnergyAudit:
 def energy_audit(result, parameters=None, *, clamp: bool = True) -> EnergyAudit:
     """The energy audit of ``result`` (see the module docstring).
 
-    ``clamp=False`` (evolution-law runs only) recomputes the contractile force without the
-    clamp of eq. 2.9, ``FCE = k (v + vmax)`` for every speed, and the damper force as the
-    remainder ``FT - FCE - FPE``: the comparison that shows what the clamp is for.
+    Parameters
+    ----------
+    result : Result
+        A run of any formulation.
+    parameters : MuscleParameters, optional
+        The run's parameter set (default: ``result.parameters``; another set is refused).
+    clamp : bool, optional
+        True (default): the contractile force of eq. 2.9, clamped at ``-vmax``. False
+        (evolution-law runs only): ``FCE = k (v + vmax)`` for every speed, the damper force
+        the remainder ``FT - FCE - FPE``: the comparison that shows what the clamp is for.
+
+    Returns
+    -------
+    EnergyAudit
+        The flows on the run's samples and the integrated balance. Its ``residual`` is no
+        identity, but on a consistent run it is the error of the trapezoidal rule on the
+        samples (plus the integrator's, far smaller): it shrinks with the square of the sample
+        spacing, and a fast transient sampled coarsely leaves a residual of some tenths of a
+        percent (0.4 % with 287 samples over 2.8 s); sample more finely for a tighter balance.
 
     Examples
     --------
@@ -88,7 +106,9 @@ def energy_audit(result, parameters=None, *, clamp: bool = True) -> EnergyAudit:
     >>> bool(a.violated.any()), a.relative_residual < 1e-3
     (False, True)
     """
-    p = parameters if parameters is not None else result.parameters
+    p = run_parameters(result, parameters, what="the energy audit")
+    if not isinstance(clamp, bool):
+        raise ValueError(f"clamp must be True or False, got {clamp!r}")
     c = curves_for(p)
     vmax = p.max_contraction_speed
     LM, LT = result.muscle_length, result.tendon_length

@@ -83,7 +83,7 @@ def _activation(t, phi, lines, label, clip):
         raise ValueError(f"{label}, line {lines[i]}: activation {phi[i]:.6g} is outside "
                          f"[0, 1]{more}; clip it to [0, 1] if the file means full activation "
                          "there (clip=True; on the command line --clip-activation)")
-    return sampled_activation(t, phi)
+    return sampled_activation(t, phi, clip=clip)
 
 
 def read_length(path) -> SampledProfile:

@@ -138,6 +138,25 @@ class MuscleParameters:
         return "\n".join(rows)
 
 
+def check_parameters(parameters) -> MuscleParameters:
+    """Return ``parameters`` if it is a :class:`MuscleParameters`; else raise ValueError.
+
+    Parameters
+    ----------
+    parameters : object
+        What a caller passed as the parameter set.
+
+    Returns
+    -------
+    MuscleParameters
+        The same object.
+    """
+    if not isinstance(parameters, MuscleParameters):
+        raise ValueError(f"parameters must be a MuscleParameters (e.g. ml.soleus()), "
+                         f"got {type(parameters).__name__}")
+    return parameters
+
+
 def parameter_info(name: str) -> dict:
     """Metadata of one field of :class:`MuscleParameters` (symbol, unit, meaning, ranges)."""
     for f in dataclasses.fields(MuscleParameters):

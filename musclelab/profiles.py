@@ -1,9 +1,18 @@
 """Time profiles: activation ``phi(t)`` and prescribed total length ``L(t)`` (model.md §6).
 
 A profile is a small object with ``profile(t)`` vectorised over numpy arrays, ``profile.scalar(t)``
-for one float (what the integrator calls), ``breakpoints`` (times where it is not smooth, which
-the integrator steps onto) and ``final`` (its long-run value, used for equilibria). Length
-profiles also give their time derivative, needed for the tendon speed ``vT = dL/dt - v``.
+for one float (what the integrator calls), ``breakpoints`` (times where it may jump or turn a
+corner, where the integrator ends a segment and starts afresh), ``corners`` (times where it is
+continuous but a derivative jumps: a sampled profile's knots, where its interpolant is clipped;
+the integrator ends a segment there too, so that no step straddles one) and ``final`` (its
+long-run value, used for equilibria). Length profiles also give their time derivative, needed
+for the tendon speed ``vT = dL/dt - v``.
+
+**Activations lie in [0, 1].** One rule for every kind: a constant, a step, a ramp, samples or a
+function of time whose value leaves [0, 1] is refused in words (a ``ValueError``, a
+:class:`ProfileError` for a function, at the time it is evaluated). Samples (and files) may ask
+to be clipped instead (``clip=True``: AnyBody's muscle activity exceeds 1 where the muscle is too
+weak for the motion); a run's message then says how many samples were clipped.
 """
 
 from __future__ import annotations
@@ -14,6 +23,7 @@ from collections.abc import Callable
 
 import numpy as np
 
+from .roots import brentq
 from .validation import check_positive, check_range, check_samples, format_value
 
 #: Most samples a sampled profile takes (a 1 kHz recording of 100 s); each is kept in memory
@@ -34,9 +44,12 @@ class Profile:
     """
 
     breakpoints: tuple[float, ...] = ()
+    corners: tuple[float, ...] = ()
     final: float | None = None
     #: "activation", "length", or None for a profile that can be either (sampled, callable)
     quantity: str | None = None
+    #: samples outside the clip range (a sampled profile asked to clip)
+    clipped_samples: int = 0
 
     def _key(self) -> tuple | None:
         """The numbers that define the profile, or None (compared by identity)."""
@@ -138,42 +151,102 @@ class RampActivation(Profile):
                 f"initial={self.initial:g})")
 
 
+def pchip_slopes(t: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """Derivatives at the samples of the PCHIP interpolant (Fritsch & Carlson 1980; the
+    weighted harmonic mean of Fritsch & Butland 1984 inside, Moler's shape-preserving
+    three-point formula at the ends, as ``scipy.interpolate.PchipInterpolator``)."""
+    h = np.diff(t)
+    m = np.diff(y) / h
+    if t.size == 2:
+        return np.array([m[0], m[0]])
+    d = np.zeros_like(y)
+    w1, w2 = 2.0 * h[1:] + h[:-1], h[1:] + 2.0 * h[:-1]
+    flat = (np.sign(m[1:]) != np.sign(m[:-1])) | (m[1:] == 0.0) | (m[:-1] == 0.0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        mean = (w1 / m[:-1] + w2 / m[1:]) / (w1 + w2)
+    d[1:-1] = np.where(flat, 0.0, 1.0 / np.where(flat, 1.0, mean))
+
+    def edge(h0, h1, m0, m1):
+        e = ((2.0 * h0 + h1) * m0 - h0 * m1) / (h0 + h1)
+        if np.sign(e) != np.sign(m0):
+            return 0.0
+        if np.sign(m0) != np.sign(m1) and abs(e) > 3.0 * abs(m0):
+            return 3.0 * m0
+        return e
+
+    d[0] = edge(h[0], h[1], m[0], m[1])
+    d[-1] = edge(h[-1], h[-2], m[-1], m[-2])
+    return d
+
+
 class SampledProfile(Profile):
     """PCHIP through samples ``(t, y)``: no overshoot; constant beyond the first and last sample.
 
-    At most :data:`MAX_KNOTS` samples. PCHIP is continuously differentiable, so only the first
-    and last sample are breakpoints (where the hold begins); ``scalar`` evaluates the cubic of
-    one interval in pure Python, as the integrator calls it at every stage.
+    At most :data:`MAX_KNOTS` samples. PCHIP is continuously differentiable but its second
+    derivative jumps at every knot: the knots are ``corners`` (an integrator step across one
+    loses its order there), as are the times where a clipped interpolant meets a bound.
+    ``scalar`` evaluates the cubic of one interval in pure Python (the integrator calls it at
+    every stage); each interval's cubic lies between its two samples and is monotone.
     """
 
     def __init__(self, t, y, *, name_t="time samples", name_y="values", clip=None,
                  quantity=None):
-        from scipy.interpolate import PchipInterpolator
-
         self.t, self.y = check_samples(name_t, t, name_y, y)
         if self.t.size > MAX_KNOTS:
             raise ValueError(f"{name_t} has {self.t.size} samples; at most {MAX_KNOTS} are "
                              "allowed (resample the data more coarsely)")
         self.quantity = quantity
         self._clip = clip
-        self._pchip = PchipInterpolator(self.t, self.y, extrapolate=False)
-        self._dpchip = self._pchip.derivative()
+        slopes = pchip_slopes(self.t, self.y)
+        h = np.diff(self.t)
+        secant = np.diff(self.y) / h
+        c2 = (slopes[:-1] + slopes[1:] - 2.0 * secant) / h
+        # per interval: y = ((c0 dx + c1) dx + c2) dx + c3, dx = t - t_k
+        self._c = np.column_stack([c2 / h, (secant - slopes[:-1]) / h - c2, slopes[:-1],
+                                   self.y[:-1]])
         self._knots = self.t.tolist()
-        self._coefficients = self._pchip.c.T.tolist()  # per interval: c0 dx^3 + ... + c3
+        self._coefficients = self._c.tolist()
         self._last = 0  # the interval of the last scalar call
         self.breakpoints = (float(self.t[0]), float(self.t[-1]))
+        self.corners = tuple(self._knots[1:-1]) + self._clip_crossings()
         self.final = float(self.y[-1]) if clip is None else float(np.clip(self.y[-1], *clip))
         self.clipped_samples = 0 if clip is None else int(np.count_nonzero(
             (self.y < clip[0]) | (self.y > clip[1])))
+
+    def _clip_crossings(self) -> tuple[float, ...]:
+        """Times where the interpolant crosses a clip bound (one per interval at most: each
+        interval's cubic is monotone between its samples)."""
+        if self._clip is None:
+            return ()
+        out = []
+        for bound in self._clip:
+            side = self.y - bound
+            for i in np.flatnonzero(side[:-1] * side[1:] < 0.0):
+                def cubic(x, c=self._coefficients[i], bound=bound):
+                    return ((c[0] * x + c[1]) * x + c[2]) * x + c[3] - bound
+
+                dx = brentq(cubic, 0.0, self._knots[i + 1] - self._knots[i], xtol=1e-15)
+                out.append(self._knots[i] + dx)
+        return tuple(sorted(out))
 
     def value_range(self) -> tuple[float, float]:
         """Smallest and largest value (PCHIP does not overshoot its samples)."""
         lo, hi = float(self.y.min()), float(self.y.max())
         return (lo, hi) if self._clip is None else tuple(np.clip([lo, hi], *self._clip))
 
-    def __call__(self, t):
+    def _locate(self, t):
+        """Interval index and offset of each time, clipped into the sampled range."""
         t = np.clip(np.asarray(t, dtype=float), self.t[0], self.t[-1])
-        y = self._pchip(t)
+        i = np.clip(np.searchsorted(self.t, t, side="right") - 1, 0, self.t.size - 2)
+        return i, t - self.t[i]
+
+    def _raw(self, t):
+        i, dx = self._locate(t)
+        c = self._c[i]
+        return ((c[..., 0] * dx + c[..., 1]) * dx + c[..., 2]) * dx + c[..., 3]
+
+    def __call__(self, t):
+        y = self._raw(t)
         return y if self._clip is None else np.clip(y, *self._clip)
 
     def _interval(self, t: float) -> tuple[int, float]:
@@ -198,10 +271,12 @@ class SampledProfile(Profile):
 
     def derivative(self, t):
         t = np.asarray(t, dtype=float)
-        inside = (t >= self.t[0]) & (t <= self.t[-1])
-        d = np.where(inside, self._dpchip(np.clip(t, self.t[0], self.t[-1])), 0.0)
+        i, dx = self._locate(t)
+        c = self._c[i]
+        d = (3.0 * c[..., 0] * dx + 2.0 * c[..., 1]) * dx + c[..., 2]
+        d = np.where((t >= self.t[0]) & (t <= self.t[-1]), d, 0.0)
         if self._clip is not None:
-            y = self._pchip(np.clip(t, self.t[0], self.t[-1]))
+            y = self._raw(t)
             d = np.where((y < self._clip[0]) | (y > self._clip[1]), 0.0, d)
         return d
 
@@ -240,11 +315,11 @@ def _call(func, t: float, what: str, unit: str) -> float:
 
 
 class FunctionActivation(Profile):
-    """Any callable ``t -> phi``; values are clipped to [0, 1] like every activation profile.
+    """Any callable ``t -> phi`` with values in [0, 1].
 
     Each value is checked as it is evaluated: a function that raises, or returns something other
-    than a finite number, stops the run with a :class:`ProfileError` (a ValueError) that names
-    the function and the time.
+    than a finite number in [0, 1], stops the run with a :class:`ProfileError` (a ValueError)
+    that names the function, the time and the value.
     """
 
     quantity = "activation"
@@ -256,7 +331,13 @@ class FunctionActivation(Profile):
         self.final = None
 
     def scalar(self, t: float) -> float:
-        return min(max(_call(self.func, t, "activation", " (0 to 1)"), 0.0), 1.0)
+        value = _call(self.func, t, "activation", " (0 to 1)")
+        if not 0.0 <= value <= 1.0:
+            raise ProfileError(
+                f"the activation function {_function_name(self.func)} returned "
+                f"{format_value(value, 0.0, 1.0)} at t = {t:.6g} s; an activation must lie in "
+                "[0, 1] (0 relaxed, 1 fully active)")
+        return value
 
     def __call__(self, t):
         return np.array([self.scalar(float(x)) for x in np.ravel(t)]).reshape(np.shape(t))
@@ -278,12 +359,44 @@ def ramp_activation(start: float, end: float, level: float = 1.0,
     return RampActivation(start, end, level, initial)
 
 
-def sampled_activation(t, phi) -> SampledProfile:
-    """Activation through samples ``(t [s], phi)``: PCHIP (no overshoot), clipped to [0, 1]
-    (``clipped_samples`` counts the samples outside; AnyBody's muscle activity exceeds 1 where
-    the muscle is too weak for the motion)."""
-    return SampledProfile(t, phi, name_t="activation times", name_y="activation values",
-                          clip=(0.0, 1.0), quantity="activation")
+def sampled_activation(t, phi, *, clip: bool = False) -> SampledProfile:
+    """Activation through samples ``(t [s], phi)``, PCHIP-interpolated (no overshoot) and held
+    constant beyond the first and the last sample.
+
+    Parameters
+    ----------
+    t, phi : array_like
+        Times (strictly increasing) and activations, at least 2 samples, numbers (not
+        booleans).
+    clip : bool, optional
+        False (default): a sample outside [0, 1] is refused. True: the interpolant is clipped
+        to [0, 1] (``clipped_samples`` counts the samples outside; AnyBody's muscle activity
+        exceeds 1 where the muscle is too weak for the motion), and a run says so.
+
+    Returns
+    -------
+    SampledProfile
+    """
+    _no_booleans("activation values", phi)
+    profile = SampledProfile(t, phi, name_t="activation times", name_y="activation values",
+                             clip=(0.0, 1.0) if clip else None, quantity="activation")
+    if not clip:
+        outside = np.flatnonzero((profile.y < 0.0) | (profile.y > 1.0))
+        if outside.size:
+            i = int(outside[0])
+            more = f" (and {outside.size - 1} more)" if outside.size > 1 else ""
+            raise ValueError(f"activation values must lie in [0, 1]; sample {i} (t = "
+                             f"{profile.t[i]:.6g} s) is {profile.y[i]:.6g}{more}. Pass "
+                             "clip=True to clip them to [0, 1] instead")
+        profile.clipped_samples = 0
+    return profile
+
+
+def _no_booleans(name: str, values) -> None:
+    """Refuse booleans where numbers are meant (``[True, False]`` is not an activation)."""
+    array = np.asarray(values, dtype=object) if not isinstance(values, np.ndarray) else values
+    if array.dtype == bool or any(isinstance(v, (bool, np.bool_)) for v in np.ravel(array)):
+        raise ValueError(f"{name} must be numbers, got booleans: {values!r}")
 
 
 def as_activation(activation) -> Profile:
@@ -390,6 +503,7 @@ def exponential_length(initial: float, final: float, rate: float = 8.0) -> Expon
 
 def sampled_length(t, length) -> SampledProfile:
     """Total length through samples ``(t [s], L [m])``, PCHIP-interpolated (no overshoot)."""
+    _no_booleans("total lengths", length)
     prof = SampledProfile(t, length, name_t="length times", name_y="total lengths",
                           quantity="length")
     if np.any(prof.y <= 0.0):

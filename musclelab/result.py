@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass, field
+from types import MappingProxyType
 
 import numpy as np
 
@@ -40,7 +41,20 @@ EVENTS = {
                      "state"),
     "domain_reached": ("outside the model", "the state left the domain of the formulation"),
     "force_limit_reached": ("force limit", "the tendon force reached 10 F0M"),
+    "load_changed": ("{label}", "{words}"),
 }
+
+
+@dataclass(frozen=True)
+class Measure:
+    """A figure of a run with its unit and what it means (``str``: all three in a line)."""
+
+    value: float
+    unit: str
+    meaning: str
+
+    def __str__(self):
+        return f"{self.value:.4g} {self.unit}: {self.meaning}"
 
 
 @dataclass(frozen=True)
@@ -54,17 +68,21 @@ class Event:
     time: float
     description: str
 
+    #: short label for a figure, e.g. "tendon taut" (default: the one of EVENTS)
+    short: str = ""
+
     @property
     def label(self) -> str:
         """Short label for a figure, e.g. "tendon taut"."""
-        return EVENTS[self.name][0]
+        return self.short or EVENTS[self.name][0]
 
     @classmethod
     def make(cls, name: str, time: float, **words) -> Event:
         """The event ``name`` at ``time``, described as "at t = 0.080 s the tendon ..."."""
-        text = EVENTS[name][1].format(**words)
+        label, text = EVENTS[name]
         prefix = "from" if name == "steady_state" else "at"
-        return cls(name, time, f"{prefix} t = {time:.3f} s {text}")
+        return cls(name, time, f"{prefix} t = {time:.3f} s {text.format(**words)}",
+                   label.format(**words) if "{" in label else "")
 
 
 @dataclass(frozen=True)
@@ -73,7 +91,9 @@ class Result:
 
     ``ok`` is False when the run had to stop early (``message`` says why in plain words); the
     arrays then hold the samples up to that point. ``events`` lists what happened and when;
-    ``model`` names the formulation (``"evolution"``, ``"elastic_hill"``, ``"rigid_hill"``).
+    ``model`` names the formulation (``"evolution"``, ``"elastic_hill"``, ``"rigid_hill"``);
+    ``measures`` holds the figures the experiment defines (name -> :class:`Measure`, e.g. the
+    quick release's length step).
 
     Every array is finite except ``virtual_activation``, which is ``inf`` where the tendon
     carries force but the muscle can deliver none (``FM`` below 1e-12 F0M while ``FT > 0``: e.g.
@@ -101,6 +121,8 @@ class Result:
     parameters: object = field(default=None, repr=False)
     stats: dict = field(default_factory=dict, repr=False)
     model: str = "evolution"
+    measures: MappingProxyType = field(default_factory=lambda: MappingProxyType({}),
+                                       repr=False)
 
     def __post_init__(self):
         for name in COLUMNS:
@@ -138,3 +160,34 @@ class Result:
 
     def replace(self, **changes) -> Result:
         return dataclasses.replace(self, **changes)
+
+
+def run_parameters(result, parameters=None, *, what: str = "this analysis"):
+    """The parameter set of the run ``result``, checked: ``result`` must be a :class:`Result`
+    and ``parameters``, if given, the run's own (another set's energies or curves applied to
+    this run's lengths mean nothing).
+
+    Parameters
+    ----------
+    result : Result
+        A run, as :func:`musclelab.simulate` returns it.
+    parameters : MuscleParameters, optional
+        The run's parameter set (default: ``result.parameters``).
+    what : str
+        Words for the caller, in the messages.
+
+    Returns
+    -------
+    MuscleParameters
+        ``result.parameters``.
+    """
+    if not isinstance(result, Result):
+        raise ValueError(f"{what} needs a run of musclelab (the Result that ml.simulate "
+                         f"returns), got {type(result).__name__}: {result!r:.60}")
+    if parameters is not None and parameters != result.parameters:
+        theirs = getattr(result.parameters, "name", "its own")
+        given = getattr(parameters, "name", None) or repr(parameters)
+        raise ValueError(f"parameters = {given!r:.60} are not the run's ({theirs}): {what} "
+                         "must use the parameter set the run was made with; leave parameters "
+                         "out to use it")
+    return result.parameters

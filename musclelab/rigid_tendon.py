@@ -15,7 +15,9 @@ does the same with open code and the same curves:
 
 Where ``phi3E`` leaves [0, 1] the rigid model cannot follow the run; the spans are reported
 (``outside``, ``message``), never clipped silently. The re-run takes ``phi3E`` clipped to
-[0, 1] there, as any activation is, and says so.
+[0, 1] there and says so. It starts where the run started (a classic model's run may start
+elsewhere than its experiment asked); where the evolution law cannot start there, the analysis
+says why and has no re-run.
 """
 
 from __future__ import annotations
@@ -28,25 +30,19 @@ import numpy as np
 
 from .comparison import external_work
 from .curves import curves_for
+from .domain import ModelDomainError
 from .profiles import sampled_activation
 from .response import integral, lag
-from .result import Result
+from .result import Measure, Result, run_parameters
+from .simulation import simulate
 
 #: phi3E this close outside [0, 1] counts as inside: at full activation the rigid model's steady
 #: state needs phi3E = 1 exactly, computed through the tendon's inverse and the curves.
 ACTIVATION_ROUNDING = 1e-6
 
 
-@dataclass(frozen=True)
-class LabelledValue:
-    """A figure with its unit and what it means."""
-
-    value: float
-    unit: str
-    meaning: str
-
-    def __str__(self):
-        return f"{self.value:.4g} {self.unit}: {self.meaning}"
+#: A figure with its unit and what it means (the name these figures had first).
+LabelledValue = Measure
 
 
 @dataclass(frozen=True)
@@ -59,10 +55,11 @@ class RigidTendonAnalysis:
     needs none and has none), ``muscle_length`` [m] and ``contraction_speed`` [m/s] of the
     rigid model (``L - LT(FT)`` and ``dL/dt``). ``outside``: the time spans ``(start, end)``
     [s] where phi3E is not in [0, 1]; ``message`` says so in words. ``rerun``: the evolution
-    law with phi3E (clipped to [0, 1]) as input; ``lag`` [s]: the delay of its response (the
-    tendon force, or the muscle length under a constant load) behind the run's at half
-    response (None if it does not change). ``figures``:
-    :class:`LabelledValue` by name.
+    law with phi3E (clipped to [0, 1]) as input, from the run's first state (None where the
+    law cannot start there; ``message`` says why); ``lag`` [s]: the delay of its response
+    (what the experiment leaves free, its description's ``response``) behind the run's at
+    half response (None if it does not change or there is no re-run). ``figures``:
+    :class:`~musclelab.result.Measure` by name.
     """
 
     t: np.ndarray
@@ -73,14 +70,28 @@ class RigidTendonAnalysis:
     contraction_speed: np.ndarray
     outside: tuple
     message: str
-    rerun: Result = field(repr=False)
+    rerun: Result | None = field(repr=False)
     lag: float | None
     figures: MappingProxyType
 
 
 def required_activation(result: Result, parameters=None):
-    """``(phi3E, LM, v)`` of the rigid-tendon model for the histories of ``result``."""
-    p = parameters if parameters is not None else result.parameters
+    """``(phi3E, LM, v)`` of the rigid-tendon model for the histories of ``result``.
+
+    Parameters
+    ----------
+    result : Result
+        A run.
+    parameters : MuscleParameters, optional
+        The run's parameter set (default: ``result.parameters``).
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        phi3E [1], the rigid model's muscle length ``L - LT(FT)`` [m] and its speed ``dL/dt``
+        [m/s] on the run's samples.
+    """
+    p = run_parameters(result, parameters, what="the rigid-tendon analysis")
     c = curves_for(p)
     FT = result.tendon_force
     LM = result.total_length - c.tendon.length(FT)
@@ -125,7 +136,20 @@ def _words(t, phi, outside) -> str:
 
 
 def rigid_tendon_analysis(result: Result, parameters=None) -> RigidTendonAnalysis:
-    """Recreate the thesis's comparison for ``result`` (a run of the evolution law).
+    """Recreate the thesis's comparison for ``result`` (model.md §9).
+
+    Parameters
+    ----------
+    result : Result
+        A run with at least 2 samples, usually of the evolution law (any formulation's works:
+        phi3E is what a rigid-tendon model needs to reproduce its histories).
+    parameters : MuscleParameters, optional
+        The run's parameter set (default: ``result.parameters``; another set is refused).
+
+    Returns
+    -------
+    RigidTendonAnalysis
+        phi3E, the virtual activation, the re-run and its lag, and the work figures.
 
     Examples
     --------
@@ -135,7 +159,7 @@ def rigid_tendon_analysis(result: Result, parameters=None) -> RigidTendonAnalysi
     >>> a.lag > 0, a.outside == ()
     (True, True)
     """
-    p = parameters if parameters is not None else result.parameters
+    p = run_parameters(result, parameters, what="the rigid-tendon analysis")
     if result.t.size < 2:
         raise ValueError("the run has fewer than 2 samples: nothing to compare")
     t = result.t
@@ -143,13 +167,19 @@ def rigid_tendon_analysis(result: Result, parameters=None) -> RigidTendonAnalysi
     outside = spans(t, ~((phi3 >= -ACTIVATION_ROUNDING) & (phi3 <= 1.0 + ACTIVATION_ROUNDING)))
     rerun_input = np.clip(np.nan_to_num(phi3, nan=0.0, posinf=1.0, neginf=0.0), 0.0, 1.0)
     experiment = dataclasses.replace(result.experiment,
-                                     activation=sampled_activation(t, rerun_input))
-    rerun = _simulate(experiment, p, float(t[-1]), int(t.size))
-    n = min(rerun.t.size, t.size)
-    free = ("tendon_force" if result.experiment.loading(p).controls == "length"
-            else "muscle_length")  # the response: what the experiment leaves free
-    y, y_rerun = getattr(result, free), getattr(rerun, free)
-    delay = lag(t[:n], y_rerun[:n], y[:n], float(y[0])) if n > 1 else None
+                                     activation=sampled_activation(t, rerun_input),
+                                     initial_muscle_length=float(result.muscle_length[0]))
+    message = _words(t, phi3, outside)
+    try:
+        rerun = simulate(experiment, p, duration=float(t[-1]), samples=int(t.size))
+    except ModelDomainError as err:
+        rerun, delay = None, None
+        message += f" The evolution law cannot be re-run from this run's start: {err}"
+    else:
+        n = min(rerun.t.size, t.size)
+        free = result.experiment.description.response  # what the experiment leaves free
+        y, y_rerun = getattr(result, free), getattr(rerun, free)
+        delay = lag(t[:n], y_rerun[:n], y[:n], float(y[0])) if n > 1 else None
     FT, speed = result.tendon_force, result.contraction_speed
     figures = {
         "work_on_unit": LabelledValue(
@@ -160,24 +190,18 @@ def rigid_tendon_analysis(result: Result, parameters=None) -> RigidTendonAnalysi
             "(positive while it shortens under load)"),
         "impulse": LabelledValue(
             integral(FT, t), "N·s", "force-time integral of the tendon force, ∫ FT dt"),
-        "rerun_impulse": LabelledValue(
-            integral(rerun.tendon_force, rerun.t), "N·s", "the same for the evolution law "
-            "re-run with the rigid model's activation"),
-        "rerun_muscle_work": LabelledValue(
-            -integral(rerun.tendon_force * rerun.contraction_speed, rerun.t), "J",
-            "mechanical work of the muscle in the re-run"),
-        "required_activation_integral": LabelledValue(
-            integral(rerun_input, t), "s", "∫ phi3E dt (clipped to [0, 1]) against "
-            f"∫ phi dt = {integral(result.activation, t):.4g} s of the run"),
     }
+    if rerun is not None:
+        figures["rerun_impulse"] = LabelledValue(
+            integral(rerun.tendon_force, rerun.t), "N·s", "the same for the evolution law "
+            "re-run with the rigid model's activation")
+        figures["rerun_muscle_work"] = LabelledValue(
+            -integral(rerun.tendon_force * rerun.contraction_speed, rerun.t), "J",
+            "mechanical work of the muscle in the re-run")
+    figures["required_activation_integral"] = LabelledValue(
+        integral(rerun_input, t), "s", "∫ phi3E dt (clipped to [0, 1]) against "
+        f"∫ phi dt = {integral(result.activation, t):.4g} s of the run")
     return RigidTendonAnalysis(
         t=t, activation=result.activation, virtual_activation=result.virtual_activation,
         required_activation=phi3, muscle_length=LM, contraction_speed=v, outside=outside,
-        message=_words(t, phi3, outside), rerun=rerun, lag=delay,
-        figures=MappingProxyType(figures))
-
-
-def _simulate(experiment, p, duration, samples):
-    from .simulation import simulate
-
-    return simulate(experiment, p, duration=duration, samples=samples)
+        message=message, rerun=rerun, lag=delay, figures=MappingProxyType(figures))

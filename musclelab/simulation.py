@@ -1,15 +1,27 @@
-"""``simulate``: one experiment, one parameter set, one formulation, sampled trajectory."""
+"""``simulate``: one experiment, one parameter set, one formulation, sampled trajectory.
+
+The experiment's loading is run phase by phase (most experiments have one; the quick release
+two): the formulation's solver for each phase's loading (:meth:`~musclelab.formulations.base.
+Formulation.for_loading`) continues from where the last one ended. The trajectories, their
+samples and the events in words become one :class:`~musclelab.result.Result`.
+"""
 
 from __future__ import annotations
 
+from dataclasses import dataclass, field
 from numbers import Integral
+from types import MappingProxyType
 
 import numpy as np
 
-from .experiments import Experiment, check_experiment, check_parameters
-from .formulation import get_formulation
-from .parameters import MuscleParameters
-from .result import Event, Result
+from .domain import ModelDomainError
+from .experiments import Experiment, check_experiment
+from .formulations import get_formulation
+from .loading import phase_spans
+from .parameters import MuscleParameters, check_parameters
+from .result import COLUMNS, Event, Result
+from .roots import NoBracket, brentq
+from .trajectory import PiecewiseTrajectory, StopReason
 from .validation import check_range
 
 #: |dLM/dt| below this fraction of vmax counts as "steady state reached".
@@ -21,6 +33,33 @@ TOUCH_FRACTION, TOUCH_TOLERANCE = 1e-2, 1e-7
 MAX_DURATION = 1e4  # s; a bound against typos (a day of muscle time is not a teaching case)
 #: Most output samples of one run (13 columns of 8 bytes: about 100 MB).
 MAX_SAMPLES = 1_000_000
+#: A solver that starts farther than this from the initial muscle length asked for [m] says
+#: so in the run's message (the rigid-tendon model starts in balance).
+MOVED_START = 1e-9
+
+
+@dataclass
+class SolvedPhase:
+    """One phase of a run: from ``start`` to ``end`` [s] under ``loading``, solved by
+    ``solver`` into ``trajectory`` (what an experiment's ``measures`` read; ``speed(t)`` is
+    the contraction speed in the phase)."""
+
+    start: float
+    end: float
+    loading: object
+    solver: object
+    trajectory: object
+    activation: object
+    _speed: object = field(default=None, repr=False)
+
+    @property
+    def speed(self):
+        """The contraction speed [m/s] at one time in this phase (its start included): a
+        function of the time."""
+        if self._speed is None:
+            self._speed = self.solver.speed_function(self.loading, self.activation,
+                                                     self.trajectory)
+        return self._speed
 
 
 def simulate(experiment: Experiment, parameters: MuscleParameters, duration: float = 1.0,
@@ -29,7 +68,7 @@ def simulate(experiment: Experiment, parameters: MuscleParameters, duration: flo
 
     Parameters
     ----------
-    experiment : Isometric, Isotonic or Generic
+    experiment : Isometric, Isotonic, Generic or another experiment of ``ml.EXPERIMENTS``
         What is held or prescribed (model.md §6).
     parameters : MuscleParameters
         The muscle–tendon unit, e.g. ``ml.soleus()``.
@@ -39,10 +78,10 @@ def simulate(experiment: Experiment, parameters: MuscleParameters, duration: flo
         Number of equally spaced output times from 0 to ``duration``, both included
         (``2 <= samples <= 1e6``).
     model : str or class, optional
-        The formulation (:mod:`musclelab.formulation`): ``"evolution"`` (the evolution law,
+        The formulation (:mod:`musclelab.formulations`): ``"evolution"`` (the evolution law,
         model.md §5, the default), ``"elastic_hill"`` or ``"rigid_hill"`` (the classic Hill
         models of model.md §9), or a class implementing
-        :class:`~musclelab.formulation.Formulation`.
+        :class:`~musclelab.formulations.base.Formulation`.
 
     Returns
     -------
@@ -76,49 +115,134 @@ def simulate(experiment: Experiment, parameters: MuscleParameters, duration: flo
     if not 2 <= samples <= MAX_SAMPLES:
         raise ValueError(f"samples = {samples} is out of range: allowed 2 <= samples <= "
                          f"{MAX_SAMPLES}")
-    law = get_formulation(model, parameters)
+    experiment.check_duration(duration)
+    formulation = get_formulation(model, parameters)
     loading = experiment.loading(parameters)
     LM0 = experiment.initial_muscle_length_for(parameters)
     activation = experiment.activation_profile
-    law.check_start(loading, activation, LM0)
 
     t = np.linspace(0.0, duration, samples)
-    traj = law.solve(loading, activation, LM0, duration, t)
-    if not traj.ok:
-        t = t[t <= traj.t_end]
-    out = law.outputs(t, traj(t), loading, activation)
-    events = _kink_events(traj)
-    events += _speed_events(t, out["contraction_speed"], law.vmax,
-                            law.speed_function(loading, activation, traj), traj.ok)
-    message = _summary(out, events, traj, law, loading, activation)
-    if not traj.ok:
-        name = ("force_limit_reached" if traj.reason == "stop" and traj.stop_index != 0
-                else "domain_reached")
-        events.append(Event(name, traj.t_end, message))
+    phases, refused = _solve(formulation, loading, activation, LM0, t, duration)
+    traj = PiecewiseTrajectory([phase.trajectory for phase in phases])
+    ok = traj.ok and refused is None
+    # the samples kept: all of them, those up to the stop, or those before a phase refused
+    end = traj.t_end if refused is None else phases[-1].end
+    kept = t if ok else t[t <= end] if refused is None else t[t < end]
+    columns = _columns(phases, kept, activation)
+    events = _kink_events(traj) + _phase_events(loading, end)
+    events += _speed_events(kept, columns["contraction_speed"], formulation.vmax,
+                            _speed_at(phases), ok)
+    if refused is not None:
+        message = refused
+    elif not traj.ok:
+        last = phases[-1]
+        message = last.solver.stop_message(last.loading, activation, last.trajectory)
+    else:
+        message = _summary(columns, events)
+    message += _notes(formulation, phases, LM0, activation)
+    if not ok:
+        name = "force_limit_reached" if traj.reason is StopReason.FORCE_LIMIT and \
+            refused is None else "domain_reached"
+        events.append(Event(name, end, message))
     events.sort(key=lambda e: e.time)
-    return Result(**out, t=t, ok=traj.ok, message=message, events=tuple(events),
-                  experiment=experiment, parameters=parameters, model=law.name,
+    return Result(**columns, t=kept, ok=ok, message=message, events=tuple(events),
+                  experiment=experiment, parameters=parameters, model=formulation.name,
                   stats={"steps": traj.steps, "rhs_evaluations": traj.n_rhs,
-                         "stiff_steps": traj.stiff_steps})
+                         "stiff_steps": traj.stiff_steps},
+                  measures=MappingProxyType(experiment.measures(phases)))
+
+
+def _solve(formulation, loading, activation, LM0, t, duration):
+    """Solve the phases of ``loading`` one after the other: the solved phases and, if a phase
+    after the first cannot start, why (else None). The first phase's start is checked too: a
+    refusal there raises :class:`ModelDomainError`."""
+    phases = []
+    LM = LM0
+    for k, (start, end, phase_loading) in enumerate(phase_spans(loading, duration)):
+        solver = formulation.for_loading(phase_loading)
+        try:
+            solver.check_start(phase_loading, activation, LM, start)
+        except ModelDomainError as err:
+            if k == 0:
+                raise
+            return phases, str(err)
+        traj = solver.solve(phase_loading, activation, LM, start, end, _inside(t, start, end,
+                                                                               end == duration))
+        phases.append(SolvedPhase(start, end, phase_loading, solver, traj, activation))
+        if not traj.ok:
+            break
+        LM = traj.y_end
+    return phases, None
+
+
+def _inside(t, start: float, end: float, last: bool):
+    """The times of ``t`` in the phase ``[start, end)`` (``[start, end]`` for the last)."""
+    if start == 0.0 and last:
+        return t[t <= end] if t[-1] > end else t
+    return t[(t >= start) & ((t <= end) if last else (t < end))]
+
+
+def _columns(phases, t, activation) -> dict:
+    """The output columns at the times ``t``, each phase's from its own solver."""
+    parts = []
+    for k, phase in enumerate(phases):
+        inside = _inside(t, phase.start, phase.end, k + 1 == len(phases))
+        parts.append(phase.solver.outputs(inside, phase.trajectory(inside), phase.loading,
+                                          activation))
+    if len(parts) == 1:
+        return parts[0]
+    return {name: np.concatenate([np.asarray(part[name], dtype=float) for part in parts])
+            for name in COLUMNS if name != "t"}
+
+
+def _speed_at(phases):
+    """The contraction speed at one time, from the phase that holds it."""
+    if len(phases) == 1:
+        return phases[0].speed
+    starts = [phase.start for phase in phases]
+
+    def speed(t):
+        k = max(int(np.searchsorted(starts, t, side="right")) - 1, 0)
+        return phases[k].speed(t)
+
+    return speed
+
+
+def _phase_events(loading, end: float) -> list:
+    """An event at every phase's start before ``end`` that says what changes."""
+    return [Event.make("load_changed", phase.start, label=phase.label, words=phase.words)
+            for phase in loading.phases[1:] if phase.start <= end and phase.words]
+
+
+def _notes(formulation, phases, LM0, activation) -> str:
+    """What the message adds: a start moved by the solver, activation samples clipped."""
+    notes = ""
+    if phases and phases[0].trajectory.steps:
+        start = float(phases[0].trajectory.scalar(0.0))
+        if abs(start - LM0) > MOVED_START:
+            notes += (f" The {formulation.title} starts at a muscle length of "
+                      f"{start * 1e3:.1f} mm, not at the {LM0 * 1e3:.1f} mm asked: its muscle "
+                      "is in balance with its tendon at every moment.")
+    if activation.clipped_samples:
+        notes += (f" {activation.clipped_samples} activation samples lay outside [0, 1] and "
+                  "were clipped to it.")
+    return notes
 
 
 def _kink_events(traj) -> list:
     names = {("tendon", 1): "tendon_taut", ("tendon", -1): "tendon_slack",
              ("parallel", 1): "parallel_taut", ("parallel", -1): "parallel_slack"}
-    return [Event.make(names[(traj.kink_names[c.kink], c.sign)], c.time)
-            for c in traj.crossings]
+    return [Event.make(names[(c.name, c.sign)], c.time) for c in traj.crossings]
 
 
 def _speed_events(t, v, vmax, speed_at, ok) -> list:
     """Speed limit (v = -vmax) crossings and the start of the steady state, refined in time."""
-    from scipy.optimize import brentq
-
     events = []
     margin = v + vmax
     for i in np.flatnonzero(np.sign(margin[:-1]) * np.sign(margin[1:]) < 0):
         try:
             tc = brentq(lambda tt: speed_at(tt) + vmax, t[i], t[i + 1], xtol=1e-12)
-        except ValueError:  # not a clean sign change at the resolution of the dense output
+        except NoBracket:  # not a clean sign change at the resolution of the dense output
             tc = t[i]
         events.append(Event.make("speed_limit_reached" if margin[i + 1] < 0
                                  else "speed_limit_left", tc))
@@ -164,10 +288,8 @@ def _golden_minimum(fun, lo, hi, xtol=1e-8):
     return x, fun(x)
 
 
-def _summary(out, events, traj, law, loading, activation) -> str:
-    """One plain-words sentence about how the run ended."""
-    if not traj.ok:
-        return law.stop_message(loading, activation, traj)
+def _summary(out, events) -> str:
+    """One plain-words sentence about how a run that reached its end ended."""
     LM, FT, v = out["muscle_length"][-1], out["tendon_force"][-1], out["contraction_speed"][-1]
     steady = any(e.name == "steady_state" for e in events)
     if steady:

@@ -17,7 +17,7 @@ def test_start_in_singular_region_raises_in_words(p):
 
 def test_singular_limit_is_where_fpe_reaches_a(p):
     from musclelab.curves import curves_for
-    from musclelab.evolution_law import EvolutionLaw
+    from musclelab.formulations import EvolutionLaw
     from musclelab.loading import IsometricLoading
 
     law = EvolutionLaw(p)

@@ -5,10 +5,8 @@ import pytest
 
 import musclelab as ml
 from musclelab.curves import curves_for
-from musclelab.domain import MIN_ACTIVE_FRACTION
-from musclelab.evolution_law import EvolutionLaw
-from musclelab.hill import ElasticHill
-from musclelab.integrator import StateOutOfDomain
+from musclelab.domain import MIN_ACTIVE_FRACTION, StateOutOfDomain
+from musclelab.formulations import ElasticHill, EvolutionLaw
 from musclelab.loading import GenericLoading, IsometricLoading, IsotonicLoading
 from musclelab.profiles import ConstantActivation, RampActivation
 
@@ -16,7 +14,7 @@ from musclelab.profiles import ConstantActivation, RampActivation
 @pytest.mark.parametrize("activation", [ConstantActivation(0.7), RampActivation(0.1, 0.5, 0.9)])
 @pytest.mark.parametrize("model", [EvolutionLaw, ElasticHill])
 def test_inline_rhs_equals_the_curves(p, activation, model):
-    """The right-hand side written out inline (formulation.hill_rhs) is the law of model.md
+    """The right-hand side written out inline (formulations.base.hill_rhs) is the law of model.md
     §5 (den = tau + a) or §9 (den = tau + A tau0) evaluated with the curves and the loading's
     own tendon force, on either side of the tendon's and the parallel element's kinks."""
     c = curves_for(p)
@@ -57,9 +55,3 @@ def test_speed_saturates_at_minus_vmax(p):
     assert float(law.speed(0.0, p.max_isometric_force)) == pytest.approx(-0.4, rel=1e-15)
     f = law.rhs(IsotonicLoading(0.0, curves_for(p).tendon), ConstantActivation(1.0))
     assert f(0.0, 0.04) == pytest.approx(-p.max_contraction_speed, rel=1e-15)
-
-
-def test_evolution_law_is_a_formulation(p):
-    from musclelab.formulation import Formulation
-
-    assert isinstance(EvolutionLaw(p), Formulation)

@@ -6,7 +6,11 @@ import numpy as np
 import pytest
 from scipy.integrate._ivp.rk import RK45
 
-from musclelab.integrator import DENSE_P, StateOutOfDomain, integrate
+from musclelab.domain import StateOutOfDomain
+from musclelab.integrator import integrate
+from musclelab.integrator.steps import rosenbrock_step
+from musclelab.integrator.tableaux import DENSE_P
+from musclelab.trajectory import Kink, Stop, StopReason
 
 KINK_LOCATION = 1e-8  # s; ten times the rtol of the kink test
 
@@ -28,10 +32,12 @@ def test_exponential_decay_dense_output():
 def test_kink_locking_lands_on_the_kink():
     # dy/dt = 1 + max(y - 1, 0): a kink at y = 1, reached at t = 1; then y = exp(t - 1)
     f = lambda t, y: 1.0 + max(y - 1.0, 0.0)  # noqa: E731
-    traj = integrate(f, 0.0, 0.0, 2.0, rtol=1e-9, atol=1e-12, kinks=(lambda t, y: y - 1.0,))
+    traj = integrate(f, 0.0, 0.0, 2.0, rtol=1e-9, atol=1e-12,
+                     kinks=(Kink("y = 1", lambda t, y: y - 1.0),))
     (c,) = traj.crossings
     # located on the dense output of the step that straddled it: good to about rtol
-    assert c.time == pytest.approx(1.0, abs=KINK_LOCATION) and c.sign == 1
+    assert c.time == pytest.approx(1.0, abs=KINK_LOCATION)
+    assert c.sign == 1 and c.name == "y = 1"
     assert np.any(np.isclose(traj.t0, c.time, atol=1e-15))  # a step starts on the kink
     t = np.linspace(0, 2, 201)
     exact = np.where(t < 1, t, np.exp(t - 1))
@@ -52,7 +58,7 @@ def test_out_of_domain_stops_cleanly():
         return 1.0
 
     traj = integrate(f, 0.0, 0.0, 1.0)
-    assert not traj.ok and traj.reason == "domain"
+    assert not traj.ok and traj.reason is StopReason.DOMAIN and traj.status == 1
     assert traj.t_end == pytest.approx(0.4, abs=1e-9)
     assert traj.y_end == pytest.approx(0.4, abs=1e-9)
 
@@ -62,8 +68,6 @@ def test_rodas4_has_order_four():
     (the coefficients are right; one wrong digit in them breaks the order)."""
     from scipy.integrate import solve_ivp
 
-    from musclelab.integrator import _rosenbrock_step
-
     def f(t, y):
         return -5.0 * y * y + math.cos(3.0 * t)
 
@@ -72,7 +76,7 @@ def test_rodas4_has_order_four():
     for n in (20, 40, 80):
         t, y, h = 0.0, 1.0, 1.0 / n
         for _ in range(n):
-            y = _rosenbrock_step(f, lambda t, y: -10.0 * y, t, y, h, f(t, y), 1e-6, 1e-10)[0]
+            y = rosenbrock_step(f, lambda t, y: -10.0 * y, t, y, h, f(t, y), 1e-6, 1e-10)[0]
             t += h
         errors.append(abs(y - ref.y[0, -1]))
     assert errors[0] / errors[1] > 12 and errors[1] / errors[2] > 12
@@ -102,6 +106,7 @@ def test_a_non_stiff_problem_stays_explicit():
 
 def test_a_stop_ends_the_integration_where_it_reaches_zero():
     # y = t; stop at y = 0.3 (the stop function y - 0.3 is negative at the start)
-    traj = integrate(lambda t, y: 1.0, 0.0, 0.0, 1.0, stops=(lambda t, y: y - 0.3,))
-    assert not traj.ok and traj.reason == "stop" and traj.stop_index == 0
+    traj = integrate(lambda t, y: 1.0, 0.0, 0.0, 1.0,
+                     stops=(Stop(StopReason.FORCE_LIMIT, lambda t, y: y - 0.3),))
+    assert not traj.ok and traj.reason is StopReason.FORCE_LIMIT and traj.status == 1
     assert traj.t_end == pytest.approx(0.3, abs=1e-9) and traj.y_end == pytest.approx(0.3)

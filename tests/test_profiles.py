@@ -26,7 +26,7 @@ def test_sampled_activation_pchip_no_overshoot_and_clipped():
     y = prof(tt)
     assert y.min() >= 0.0 and y.max() <= 1.0  # PCHIP: no overshoot past the data
     assert np.all(y[(tt >= 0.1) & (tt <= 0.2)] == pytest.approx(1.0))
-    over = ml.sampled_activation([0, 1, 2], [-0.5, 0.5, 1.5])  # clipped to [0, 1]
+    over = ml.sampled_activation([0, 1, 2], [-0.5, 0.5, 1.5], clip=True)  # clipped
     np.testing.assert_allclose(over(np.array([0.0, 2.0])), [0.0, 1.0])
     assert over.scalar(2.0) == 1.0 and over.final == 1.0
     assert prof.scalar(10.0) == pytest.approx(0.2)  # held after the last sample

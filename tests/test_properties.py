@@ -16,7 +16,7 @@ from hypothesis import example, given, note
 from strategies import settings
 
 import musclelab as ml
-from musclelab.formulation import get_formulation
+from musclelab.formulations import get_formulation
 from musclelab.response import integral
 
 #: The accuracy claim of simulate: every muscle length within 2e-6 m of a tight solve.

@@ -13,6 +13,7 @@ import html as html_module
 import re
 
 import bqplot as bq
+import independent as ind
 import ipywidgets as widgets
 import numpy as np
 import pytest
@@ -326,11 +327,11 @@ def test_trajectory_and_time_series_are_the_simulation(isometric):
 def test_curves_are_the_core_curves(isometric):
     isometric.activation.value = 0.4
     fl = isometric.fig_force_length
-    law = ml.EvolutionLaw(ml.soleus())
     x = np.asarray(fl.muscle.x) / MM
-    assert np.allclose(fl.muscle.y, law.steady_muscle_force(x, 0.4), rtol=1e-12)
-    assert np.allclose(fl.passive.y, law.curves.parallel(x), rtol=1e-12)
-    assert np.allclose(fl.active.y, 0.4 * 2830.0 * law.curves.force_length(x), rtol=1e-12)
+    # against tests/independent.py's statement of the curves (model.md §4)
+    assert np.allclose(fl.muscle.y, ind.fpe(x) + 0.4 * 2830.0 * ind.fl(x), rtol=1e-9)
+    assert np.allclose(fl.passive.y, ind.fpe(x), rtol=1e-9)
+    assert np.allclose(fl.active.y, 0.4 * 2830.0 * ind.fl(x), rtol=1e-9)
     marks = dict(zip(np.atleast_1d(fl.landmark_labels.text), fl.landmark_labels.x, strict=True))
     assert marks == {"LM_min": 20.0, "LM_opt": 40.0, "L0M": 48.0, "LM_max": 60.0}
 

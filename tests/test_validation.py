@@ -82,9 +82,30 @@ def test_passive_equilibrium_input(p):
         ml.passive_equilibrium(math.nan, p)
 
 
-def test_activation_callable_is_clipped_not_rejected(p):
-    res = ml.simulate(ml.Isometric(0.423, 0.048, activation=lambda t: 2.0 * t), p)
+@pytest.mark.parametrize("value", [2.0, -0.5, 1e300])
+def test_an_activation_function_outside_0_1_is_refused_in_words(p, value):
+    """One rule for every kind of activation: constants, steps and ramps outside [0, 1] are
+    refused, and so is a callable, at the time it leaves [0, 1] (it was clipped in silence)."""
+    with pytest.raises(ValueError, match=r"returned .* at t = .* an activation must lie in "
+                                         r"\[0, 1\]"):
+        ml.simulate(ml.Isometric(0.423, 0.048, activation=lambda t: value), p)
+    with pytest.raises(ValueError, match="activation"):
+        ml.Isometric(0.423, 0.048, activation=value)
+    late = ml.Isometric(0.423, 0.048, activation=lambda t: 1.0 if t < 0.5 else value)
+    with pytest.raises(ValueError, match=r"at t = 0\.5"):
+        ml.simulate(late, p)
+
+
+def test_sampled_activations_outside_0_1_are_refused_or_clipped_when_asked(p):
+    with pytest.raises(ValueError, match=r"activation values must lie in \[0, 1\]; sample 1 "
+                                         r"\(t = 0.5 s\) is 1.5 .*clip=True"):
+        ml.sampled_activation([0, 0.5, 1], [0.2, 1.5, -0.1])
+    with pytest.raises(ValueError, match="activation values must be numbers, got booleans"):
+        ml.sampled_activation([0, 1], [True, False])
+    clipped = ml.sampled_activation([0, 0.5, 1], [0.2, 1.5, -0.1], clip=True)
+    res = ml.simulate(ml.Isometric(0.423, 0.048, activation=clipped), p)
     assert res.activation.max() == 1.0 and res.activation.min() == 0.0
+    assert "2 activation samples lay outside [0, 1] and were clipped" in res.message
 
 
 # --- inputs that once got through or crashed (issue: "Inputs that get through or crash") ---

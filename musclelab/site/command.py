@@ -39,8 +39,6 @@ def add_command(subparsers) -> None:
 
 
 def run_export_html(args) -> int:
-    from musclelab.cli import CliError
-
     from .build import export_site
     from .errors import ExportError, InputError
 
@@ -50,8 +48,8 @@ def run_export_html(args) -> int:
     try:
         site = export_site(args.out, notebooks=args.notebooks, model=args.model,
                            node_modules=args.node_modules, log=say)
-    except InputError as err:
-        raise CliError(str(err)) from None
+    except InputError as err:  # invalid input: the command line says it in one line
+        raise ValueError(str(err)) from None
     except ExportError as err:
         print(f"musclelab: error: {err}", file=sys.stderr)
         return 1

@@ -21,7 +21,7 @@ import numpy as np
 
 import musclelab as ml
 from musclelab.comparison import summarise
-from musclelab.formulation import NAMES
+from musclelab.formulations import NAMES
 
 from .defaults import MM_PER_M
 from .snapshot import Snapshot, finite, snapshot_of

@@ -14,7 +14,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 import musclelab as ml
-from musclelab.formulation import get_formulation
+from musclelab.formulations import get_formulation
+from musclelab.statics import muscle_line
 
 from .defaults import MM_PER_M
 
@@ -28,9 +29,6 @@ CURVE_CLIP = 10.0
 #: Events marked on the time and speed plots (their labels: musclelab.result.EVENTS).
 MARKED_EVENTS = ("tendon_taut", "tendon_slack", "speed_limit_reached", "domain_reached",
                  "force_limit_reached")
-#: Legend words of the load line, by the loading's kind.
-LOAD_LABELS = {"isometric": "tendon FT(L − LM)", "isotonic": "load F = {load:.0f} N",
-               "generic": "tendon FT(L(t) − LM) at the state's time"}
 #: Room right of the rightmost equilibrium on the force-length plane, as a fraction of
 #: LM_max - LM_min: its label ("C 63.1 mm · stable, beyond LM_max") is written there.
 LABEL_ROOM = 0.45
@@ -199,7 +197,7 @@ def _collect(kind, experiment, p, duration, res, eqs, level, law) -> Snapshot:
     if right:
         hi = min(max(hi, max(right) + LABEL_ROOM * span), 2.0 * lmax)
     loading = experiment.loading(p)
-    load = loading.load if loading.controls == "force" else 0.0
+    load = loading.load or 0.0
     top = max(F0M, load, *(e.force for e in eqs if np.isfinite(e.force)), 1.0)
     forces = FT[np.isfinite(FT)]
     ft_max = float(forces.max()) if forces.size else 0.0
@@ -211,15 +209,17 @@ def _collect(kind, experiment, p, duration, res, eqs, level, law) -> Snapshot:
     clip = CURVE_CLIP * top
     passive = finite(c.parallel(xs), 0.0, clip)
     active = finite(level * F0M * c.force_length(xs), 0.0, clip)
-    muscle = finite(law.steady_muscle_force(xs, level), 0.0, clip)
+    muscle = finite(muscle_line(c, level).force(xs), 0.0, clip)
     load_x, load_y = load_curve(loading.load_line(0.0), (lo, hi), force_range)
-    load_label = LOAD_LABELS[loading.kind].format(load=load)
+    load_label = experiment.description.load_label.format(load=load)
     final_x = final_y = None
     final_label = ""
-    if loading.kind == "generic":  # the load line moves with L(t): its long-run place too
-        final_x, final_y = load_curve(loading.load_line(None), (lo, hi), force_range)
-        final_label = f"tendon at L∞ = {loading.load_line(None).total_length * MM_PER_M:.1f} mm" \
-                      " (long run)"
+    if loading.time_dependent:  # the load line moves in time: its long-run place too
+        final = loading.load_line(None)
+        final_x, final_y = load_curve(final, (lo, hi), force_range)
+        final_label = (f"tendon at L = {final.total_length * MM_PER_M:.1f} mm (long run)"
+                       if final.total_length is not None
+                       else f"load F = {final.scalar(0.0):.0f} N (long run)")
     marks = [
         EquilibriumMark(
             e.label, e.muscle_length * MM_PER_M, float(e.force), bool(e.stable),

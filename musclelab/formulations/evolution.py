@@ -7,15 +7,15 @@
 The law is singular at ``tau = -a``; for ``tau + a <= 0`` it has no physical speed (the
 "singular region", :mod:`musclelab.domain`). This module is the formulation only: the loading
 (which experiment) and the integrator are separate, and the classic Hill models of model.md §9
-sit beside it (:mod:`musclelab.hill`).
+sit beside it (:mod:`.elastic_hill`, :mod:`.rigid_hill`).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from . import domain
-from .formulation import OdeFormulation, hill_rhs
+from .. import domain
+from .base import OdeFormulation, hill_rhs
 
 
 class EvolutionLaw(OdeFormulation):
@@ -32,7 +32,7 @@ class EvolutionLaw(OdeFormulation):
 
     def rhs(self, loading, activation):
         """Scalar right-hand side ``f(t, LM)`` for the integrator
-        (:func:`~musclelab.formulation.hill_rhs`); raises
+        (:func:`~musclelab.formulations.base.hill_rhs`); raises
         :class:`~musclelab.domain.StateOutOfDomain` where ``tau + a <= 0``."""
         return hill_rhs(self, loading, activation, scaled_a=False)
 

@@ -1,0 +1,196 @@
+"""Following the rigid-tendon model's balance in time (model.md §9).
+
+With the tendon rigid in speed and the total length ``L(t)`` prescribed, the muscle length
+solves at each time the balance
+
+    g(L, c, LM) = FT(L - LM) - FPE(LM) - c fL(LM) = 0,    c = phi(t) F0M fV(dL/dt),
+
+the equilibria of model.md §7 with the activation scaled by ``fV``. :func:`follow` solves it
+on a grid of times, continuously from a chosen start: Newton's method on many times at once
+(:func:`newton`, from :func:`coarse_start`), and where a solution jumps to another branch or
+Newton's method fails, the root nearest the last one (:func:`near_root`) or the one the
+balance pushes towards (:func:`choose_root`, from the roots of :func:`musclelab.statics.
+intersections`). No ODE is integrated: the model has none where the length is prescribed.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .roots import brentq
+from .statics import intersections, muscle_line
+from .trajectory import Crossing
+
+#: A balance within this fraction of F0M counts as solved (and as pushing nowhere).
+BALANCE_TOLERANCE = 1e-9
+
+
+class NoBalance(Exception):
+    """No solution of the balance at grid index ``index``."""
+
+    def __init__(self, index: int):
+        super().__init__(index)
+        self.index = index
+
+
+class Balance:
+    """``g(L, c, LM)`` and its slope for one parameter set's curves (vectorised)."""
+
+    def __init__(self, curves):
+        self.curves = curves
+        self.F0M = curves.parameters.max_isometric_force
+        self.slack = curves.parameters.tendon_slack_length
+
+    def value(self, L, c, LM):
+        cv = self.curves
+        return cv.tendon(L - LM) - cv.parallel(LM) - c * cv.force_length(LM)
+
+    def value_and_slope(self, L, c, LM):
+        """``(g, dg/dLM)``, each curve's value and slope from one exponential."""
+        cv = self.curves
+        (FT, dFT), (FPE, dFPE), (fL, dfL) = (cv.tendon.value_and_slope(L - LM),
+                                             cv.parallel.value_and_slope(LM),
+                                             cv.force_length.value_and_slope(LM))
+        return FT - FPE - c * fL, -dFT - dFPE - c * dfL
+
+    def scalar(self, L: float, c: float):
+        """``g`` at ``(L, c)`` as a function of one muscle length."""
+        cv = self.curves
+        ft, pe, fl = cv.tendon.scalar, cv.parallel.scalar, cv.force_length.scalar
+        return lambda LM: ft(L - LM) - pe(LM) - c * fl(LM)
+
+
+def choose_root(balance: Balance, load_line, L: float, c: float, ref: float) -> float:
+    """The solution at ``(L, c)`` the muscle goes to from ``ref``: in the direction the
+    balance pushes it (lengthening where the tendon pulls harder than the muscle holds), the
+    nearest; ``ref`` itself inside an interval of rest. Raises :class:`NoBalance` (index -1)
+    if there is none."""
+    p = balance.curves.parameters
+    roots = []
+    for e in intersections(load_line, muscle_line(balance.curves, c / balance.F0M), p):
+        roots.extend(e.interval if e.interval is not None else (e.muscle_length,))
+    if not roots:
+        raise NoBalance(-1)
+    push = float(balance.value(L, c, np.asarray(ref)))
+    if abs(push) <= BALANCE_TOLERANCE * balance.F0M:
+        return ref
+    ahead = [r for r in roots if (r - ref) * push > 0]
+    return min(ahead or roots, key=lambda r: abs(r - ref))
+
+
+def near_root(balance: Balance, L: float, c: float, ref: float, reach: float) -> float | None:
+    """The solution at ``(L, c)`` nearest ``ref`` on the side the balance pushes it to,
+    within ``reach`` (a bracket widened from 1 um, then Brent's method); None if there is
+    none that near. Robust where Newton's method is not: at the kink of the tendon going
+    slack, and where the balance is flat."""
+    g = balance.scalar(L, c)
+    g_ref = g(ref)
+    if abs(g_ref) <= BALANCE_TOLERANCE * balance.F0M:
+        return ref
+    direction = 1.0 if g_ref > 0.0 else -1.0  # the tendon pulls harder: lengthening
+    width = 1e-6
+    while width <= reach:
+        end = min(max(ref + direction * width, 1e-9), L - 1e-9)
+        if g(end) * g_ref <= 0.0:
+            lo, hi = sorted((ref, end))
+            return brentq(g, lo, hi, xtol=1e-14)
+        width *= 2.0
+    return None
+
+
+def newton(balance: Balance, L, c, x, iterations=15):
+    """Newton's method on ``g(L, c, x) = 0`` for arrays of times at once: (roots, converged).
+
+    Each step is at most a tenth of the root's size (so it does not leap to another branch);
+    a zero within BALANCE_TOLERANCE F0M is a root, a flat zero (a rest interval) included.
+    Only the times not converged yet are iterated on. A muscle length where the tendon is
+    slack (beyond ``L - LsT``) and the balance negative holds no root (nothing but the
+    muscle's own forces, which do not vanish there): it moves to the tendon's kink, where
+    Newton's method on the flat side would only drift away. Fifteen steps reach a root from
+    any muscle length within a factor 2 of it; a time that needs more is left to the
+    caller's bracket."""
+    x = np.array(x, dtype=float)
+    L, c = np.broadcast_to(L, x.shape), np.broadcast_to(c, x.shape)
+    tol = BALANCE_TOLERANCE * balance.F0M
+    slack = balance.slack
+    done = np.zeros(x.shape, dtype=bool)
+    active = np.arange(x.size)
+    for _ in range(iterations):
+        La, ca, xa = L[active], c[active], x[active]
+        with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+            gx, slope = balance.value_and_slope(La, ca, xa)
+            close = np.abs(gx) <= tol
+            done[active[close]] = True
+            keep = ~close
+            active, La, xa, gx, slope = (active[keep], La[keep], xa[keep], gx[keep],
+                                         slope[keep])
+            if not active.size:
+                break
+            step = np.where(slope == 0.0, 0.0, -gx / slope)
+        cap = 0.1 * np.abs(xa) + 1e-6
+        step = np.minimum(np.maximum(step, -cap), cap)  # an infinite step too
+        step[np.isnan(step)] = 0.0
+        kink = La - slack
+        x[active] = np.where((xa >= kink) & (gx < 0.0), kink * (1.0 - 1e-12),
+                             np.clip(xa + step, 1e-9, La - 1e-9))
+    return x, done
+
+
+def coarse_start(balance: Balance, L, c, first: float, stride: int = 8) -> np.ndarray:
+    """Starting values for :func:`newton` on a stretch of times: the solution on every
+    ``stride``-th time (and the last), each from ``first``, interpolated linearly in between
+    from the times where it converged (Newton's method then needs a few steps at the other
+    times, not a dozen)."""
+    n = L.size
+    if n <= 2 * stride:
+        return np.full(n, first)
+    coarse = np.unique(np.append(np.arange(0, n, stride), n - 1))
+    x, ok = newton(balance, L[coarse], c[coarse], np.full(coarse.size, first))
+    if not ok.any():
+        return np.full(n, first)
+    return np.interp(np.arange(n), coarse[ok], x[ok])  # from the times it solved
+
+
+def follow(balance: Balance, L, c, first: float, jump: float, choose, out) -> float:
+    """Solve the balance at the times ``L``, ``c`` (arrays of one stretch) into ``out``,
+    starting from the solution ``first``: Newton's method on all the stretch's times at once,
+    from :func:`coarse_start`; at the first time whose solution jumps by more than ``jump``
+    (another branch) or does not converge, the solution nearest its predecessor
+    (:func:`near_root`, or ``choose(i, ref)`` if none is near), then the rest of the stretch
+    at once again from there. Returns the stretch's last muscle length."""
+    out[:], ok = newton(balance, L, c, coarse_start(balance, L, c, first))
+    steps = np.abs(np.diff(np.concatenate([[first], out])))
+    bad = np.flatnonzero(~ok | (steps > jump))
+    n = L.size
+    while bad.size:
+        i = int(bad[0])
+        ref = first if i == 0 else out[i - 1]
+        near = near_root(balance, float(L[i]), float(c[i]), ref, jump)
+        out[i] = near if near is not None else choose(i, ref)
+        if i + 1 == n:
+            break
+        rest = slice(i + 1, n)
+        out[rest], ok_rest = newton(balance, L[rest], c[rest],
+                                    coarse_start(balance, L[rest], c[rest], out[i]))
+        steps = np.abs(np.diff(out[i:]))
+        bad = i + 1 + np.flatnonzero(~ok_rest | (steps > jump))
+    return float(out[-1])
+
+
+def sign_crossings(t, values: dict) -> list[Crossing]:
+    """Sign changes of kink functions' ``values`` (name -> array along the times ``t``), at
+    linearly interpolated times (a function exactly at zero at the start counts as crossed
+    towards its first sign, as the integrator counts it)."""
+    out = []
+    for name, v in values.items():
+        signs = np.sign(v)
+        nonzero = np.flatnonzero(signs)
+        if nonzero.size == 0:
+            continue
+        if nonzero[0] > 0:
+            out.append(Crossing(name, float(t[0]), int(signs[nonzero[0]])))
+        change = np.flatnonzero(signs[nonzero[:-1]] != signs[nonzero[1:]])
+        for j, k in zip(nonzero[change], nonzero[change + 1]):
+            frac = v[j] / (v[j] - v[k])
+            out.append(Crossing(name, float(t[j] + frac * (t[k] - t[j])), int(signs[k])))
+    return sorted(out, key=lambda c: c.time)

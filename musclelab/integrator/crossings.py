@@ -1,0 +1,108 @@
+"""Where a step crosses a kink or reaches a stop: sign watches and location on the dense output.
+
+A kink or a stop is a function ``g(t, y)`` (:class:`~musclelab.trajectory.Kink`,
+:class:`~musclelab.trajectory.Stop`). :class:`Watch` keeps each kink function's sign and
+tells which changed sign over a step and which stop functions reached zero.
+:func:`locate` finds the fraction of the step where a function changes sign, on the step's
+dense output (Illinois regula falsi).
+"""
+
+from __future__ import annotations
+
+from ..trajectory import Crossing
+from .steps import dense_value
+
+
+def sign(v: float) -> int:
+    return (v > 0) - (v < 0)
+
+
+def locate(g, t0, y0, h, q, s_old, x_hi=1.0):
+    """Fraction x in (0, x_hi] of the step where ``g`` leaves the sign ``s_old``."""
+    lo, hi = 0.0, x_hi
+    g_lo = g(t0, y0)
+    g_hi = g(t0 + hi * h, dense_value(y0, h, q, hi))
+    if g_lo == 0.0:
+        return 0.0
+    side = 0
+    for _ in range(60):
+        x = (lo * g_hi - hi * g_lo) / (g_hi - g_lo) if g_hi != g_lo else 0.5 * (lo + hi)
+        if not lo < x < hi:
+            x = 0.5 * (lo + hi)
+        gx = g(t0 + x * h, dense_value(y0, h, q, x))
+        if (gx > 0) == (s_old > 0) and gx != 0.0:
+            lo, g_lo = x, gx
+            if side == -1:
+                g_hi *= 0.5
+            side = -1
+        else:
+            hi, g_hi = x, gx
+            if side == 1:
+                g_lo *= 0.5
+            side = 1
+        if (hi - lo) * abs(h) < 1e-14 * max(1.0, abs(t0)):
+            break
+    return hi
+
+
+class Watch:
+    """The kink functions' signs and the stop functions of a run: what a step crossed or
+    reached, and the crossings so far.
+
+    A kink function that is zero where the watch starts takes the sign it first has after a
+    step (recorded as a crossing at that step's start).
+    """
+
+    def __init__(self, kinks, stops):
+        self.kinks = tuple(kinks)
+        self.stops = tuple(stops)
+        self._kink_functions = tuple(k.function for k in self.kinks)
+        self._stop_functions = tuple(s.function for s in self.stops)
+        self.signs = [None] * len(self.kinks)
+        self.crossings: list[Crossing] = []
+
+    def start(self, t: float, y: float) -> None:
+        """Take the kinks' signs at the start of a segment where they are still unknown."""
+        for i, g in enumerate(self._kink_functions):
+            if self.signs[i] is None:
+                self.signs[i] = sign(g(t, y)) or None
+
+    def after(self, t: float, t_new: float, y_new: float):
+        """What the step from time ``t`` to ``(t_new, y_new)`` crossed: None, or the indices of
+        the kinks whose function changed sign and of the stops whose function reached zero
+        (two lists)."""
+        changed = reached = None
+        signs = self.signs
+        for i, g in enumerate(self._kink_functions):
+            v = g(t_new, y_new)
+            s_new = (v > 0) - (v < 0)
+            s_old = signs[i]
+            if s_old is None:
+                if s_new:
+                    signs[i] = s_new
+                    self.crossings.append(Crossing(self.kinks[i].name, t, s_new))
+            elif s_new and s_new != s_old:
+                changed = [*(changed or ()), i]
+        for i, g in enumerate(self._stop_functions):
+            if g(t_new, y_new) >= 0.0:
+                reached = [*(reached or ()), i]
+        if changed is None and reached is None:
+            return None
+        return changed or [], reached or []
+
+    def locate_kink(self, i: int, t, y, h, q) -> float:
+        """Fraction of the step where kink ``i`` is crossed."""
+        return locate(self._kink_functions[i], t, y, h, q, self.signs[i])
+
+    def locate_stop(self, i: int, t, y, h, q) -> float:
+        """Fraction of the step where stop ``i`` is reached."""
+        return locate(self._stop_functions[i], t, y, h, q, -1)
+
+    def still_past(self, i: int, t_new: float, y_new: float) -> bool:
+        """True if a step ending at ``(t_new, y_new)`` still ends past kink ``i``."""
+        return sign(self._kink_functions[i](t_new, y_new)) == -self.signs[i]
+
+    def cross(self, i: int, time: float) -> None:
+        """Kink ``i`` is crossed at ``time``: flip its sign and record it."""
+        self.signs[i] = -self.signs[i]
+        self.crossings.append(Crossing(self.kinks[i].name, time, self.signs[i]))

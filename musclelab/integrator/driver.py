@@ -1,0 +1,224 @@
+"""``integrate``: the adaptive loop that drives the steps, segment by segment.
+
+A run is cut into segments at the breakpoints of its inputs (activation steps, ramp corners,
+sampled knots). In each, steps are taken (:mod:`.steps`) by the method the stiffness switch
+chooses (:mod:`.stiffness`); a rejected step is retried shorter; a step that crosses a kink is
+redone so that it ends on the kink, and a step that reaches a stop ends the run there
+(:mod:`.crossings`); the accepted steps become the trajectory (:mod:`.assembly`).
+"""
+
+from __future__ import annotations
+
+import math
+
+from ..domain import StateOutOfDomain
+from ..trajectory import DenseTrajectory, StopReason
+from .assembly import StepLog
+from .crossings import Watch
+from .steps import ARITHMETIC_ERRORS, dense_coefficients, dopri_step, initial_step, rosenbrock_step
+from .stiffness import StiffnessSwitch
+
+SAFETY, MIN_FACTOR, MAX_FACTOR = 0.9, 0.2, 10.0
+ROSENBROCK_MAX_FACTOR = 6.0
+MAX_STEPS = 200_000  # a bound so no input can make a run hang
+#: A step redone up to a kink is redone again, up to this many times in all, while it still
+#: ends past the kink (the straddling step's dense output carries stages from beyond it).
+KINK_PASSES = 3
+
+DOMAIN_ERRORS = (StateOutOfDomain, *ARITHMETIC_ERRORS)
+
+
+def _left_of(f, jac, seg_end: float, t_stop: float):
+    """``f`` and ``jac`` evaluated at times nudged left of ``seg_end`` inside a segment, so that
+    a step in an input at ``seg_end`` (an activation switched on) acts only after it."""
+    if seg_end == t_stop:
+        return f, jac
+    t_left = seg_end - 1e-12 * max(1.0, abs(seg_end))
+
+    def fs(tt, yy):
+        return f(tt if tt < t_left else t_left, yy)
+
+    if jac is None:
+        return fs, None
+    return fs, lambda tt, yy: jac(tt if tt < t_left else t_left, yy)
+
+
+def integrate(f, t_start, y_start, t_stop, *, rtol=1e-7, atol=1e-10, jac=None, kinks=(),
+              breakpoints=(), corners=(), stops=(), max_step=math.inf,
+              first_step=None) -> DenseTrajectory:
+    """Integrate ``dy/dt = f(t, y)`` from ``t_start`` to ``t_stop`` (scalar ``y``).
+
+    Parameters
+    ----------
+    f : callable
+        ``f(t, y)``; it may raise :class:`~musclelab.domain.StateOutOfDomain` (or
+        ``OverflowError``) for a state outside the model's domain: the step is shrunk and
+        retried, and if no step longer than 1e-12 s stays inside the domain the run stops
+        there (:attr:`StopReason.DOMAIN`).
+    t_start, y_start, t_stop : float
+        Start time and state, end time.
+    rtol, atol : float
+        Tolerances of the error control.
+    jac : callable, optional
+        ``df/dy(t, y)``; without it the integrator never switches to RODAS4.
+    kinks : sequence of Kink
+        Kinks of ``f``; no step straddles one.
+    breakpoints : sequence of float
+        Times where an input of ``f`` may jump: segment ends, after which the step size is
+        estimated afresh.
+    corners : sequence of float
+        Times where an input of ``f`` is continuous but a derivative jumps (the knots of a
+        sampled profile): segment ends, the step size carried over.
+    stops : sequence of Stop
+        Stop conditions; the run ends where one reaches zero, with its reason.
+    max_step, first_step : float, optional
+        Longest step; first step (default: estimated).
+
+    Returns
+    -------
+    DenseTrajectory
+        The accepted steps with their dense output, the crossings and how the run ended.
+    """
+    restarts = {b for b in breakpoints if t_start < b < t_stop}
+    seg_ends = sorted(restarts | {c for c in corners if t_start < c < t_stop} | {t_stop})
+    log = StepLog()
+    log_explicit = log.explicit
+    watch = Watch(kinks, stops)
+    after = watch.after
+    switch = StiffnessSwitch(jac is not None)
+    t, y = t_start, y_start
+    n_rhs = n_steps = 0
+    h = first_step
+    reason = StopReason.COMPLETED
+    for seg_end in seg_ends:
+        fs, js = _left_of(f, jac, seg_end, t_stop)
+        try:
+            k1 = fs(t, y)
+        except DOMAIN_ERRORS:
+            reason = StopReason.DOMAIN
+            break
+        n_rhs += 1
+        watch.start(t, y)
+        if h is None or t in restarts:  # a step carried over a breakpoint knows nothing of it
+            h_start, extra = initial_step(fs, t, y, k1, seg_end - t, rtol, atol, DOMAIN_ERRORS)
+            h = h_start if h is None else min(h, h_start)
+            n_rhs += extra
+        while t < seg_end:
+            if n_steps >= MAX_STEPS:
+                reason = StopReason.MAX_STEPS
+                break
+            h = min(h, max_step, seg_end - t)
+            if seg_end - (t + h) < 1e-12 * max(1.0, abs(seg_end)):
+                h = seg_end - t
+            stiff = switch.stiff
+            try:
+                if stiff:
+                    y_new, err, q, hj, f1 = rosenbrock_step(fs, js, t, y, h, k1, rtol, atol)
+                    n_rhs += 8
+                else:
+                    k, y_new, err, hl = dopri_step(fs, t, y, h, k1, rtol, atol)
+                    n_rhs += 6
+                    q = None
+            except DOMAIN_ERRORS:
+                n_rhs += 6
+                h *= 0.25
+                if h < 1e-12:
+                    reason = StopReason.DOMAIN
+                    break
+                continue
+            if not err <= 1.0:  # also rejects a NaN error estimate
+                if not stiff:
+                    switch.rejected(hl)
+                if err != err:
+                    h *= MIN_FACTOR
+                else:
+                    h *= max(MIN_FACTOR, SAFETY * err ** (-0.25 if stiff else -0.2))
+                if h < 1e-14 * max(1.0, abs(t)):
+                    reason = StopReason.DOMAIN
+                    break
+                continue
+            # a kink crossed: redo the step up to it; a stop reached: the step (and the run)
+            # ends there
+            kink = stop = None
+            crossed = after(t, t + h, y_new)
+            if crossed is not None:
+                if q is None:  # the dense output of a Dormand-Prince step, when needed
+                    q = dense_coefficients(k)
+                changed, reached = crossed
+                for i in changed:
+                    x = watch.locate_kink(i, t, y, h, q)
+                    if kink is None or x < kink[1]:
+                        kink = (i, x)
+                for i in reached:
+                    x = watch.locate_stop(i, t, y, h, q)
+                    if stop is None or x < stop[1]:
+                        stop = (i, x)
+                if stop is not None and kink is not None:
+                    if stop[1] <= kink[1]:
+                        kink = None  # the stop comes first: no kink is crossed before it
+                    else:
+                        stop = None  # the step now ends on the kink, before the stop
+            h_used = h
+            if kink is not None or stop is not None:
+                x = kink[1] if kink is not None else stop[1]
+                redo = x * h > 1e-12 * max(1.0, abs(t)) and x < 1.0
+                if redo:
+                    try:
+                        h_used, y_new, err, q, k, hj, hl, f1, calls = _redo_short(
+                            fs, js, t, y, x * h, k1, rtol, atol, stiff, watch,
+                            None if kink is None else kink[0])
+                    except DOMAIN_ERRORS:
+                        h = 0.5 * x * h
+                        continue
+                    n_rhs += calls
+                if kink is not None:
+                    watch.cross(kink[0], t + h_used if redo else t + x * h)
+            if stiff:
+                log.rosenbrock(t, h_used, y, q)
+            else:
+                log_explicit(t, h_used, y, k)
+            n_steps += 1
+            t = t + h_used if (seg_end - (t + h_used)) > 0 else seg_end
+            y = y_new
+            if stop is not None:
+                reason = watch.stops[stop[0]].reason
+                break
+            if stiff:
+                k1 = f1
+                factor = (ROSENBROCK_MAX_FACTOR if err == 0.0
+                          else min(ROSENBROCK_MAX_FACTOR, SAFETY * err**-0.25))
+                switch.accepted_implicit(hj * max(factor, MIN_FACTOR))
+            else:
+                k1 = k[6]
+                factor = MAX_FACTOR if err == 0.0 else min(MAX_FACTOR, SAFETY * err**-0.2)
+                switch.accepted_explicit(hl)
+            if kink is None:
+                h = h * max(factor, MIN_FACTOR)
+        if reason is not StopReason.COMPLETED:
+            break
+    return log.trajectory(t_start, y_start, t, y, reason, watch.crossings, n_rhs)
+
+
+def _redo_short(fs, js, t, y, h_k, k1, rtol, atol, stiff, watch, kink):
+    """The step from ``(t, y)`` redone with the length ``h_k`` up to a kink (``kink``: its
+    index, or None for a stop), and again on its own dense output while it still ends past the
+    kink. Returns the step's length, state, error, dense coefficients (RODAS4) or stages
+    (Dormand–Prince), ``h |df/dy|`` estimates, last stage and the evaluations it took."""
+    q = k = hj = hl = f1 = None
+    calls = 0
+    for attempt in range(KINK_PASSES):
+        if stiff:
+            y_new, err, q, hj, f1 = rosenbrock_step(fs, js, t, y, h_k, k1, rtol, atol)
+        else:
+            k, y_new, err, hl = dopri_step(fs, t, y, h_k, k1, rtol, atol)
+        calls += 6
+        if kink is None or attempt + 1 == KINK_PASSES or \
+                not watch.still_past(kink, t + h_k, y_new):
+            break
+        if not stiff:
+            q = dense_coefficients(k)
+        x_k = watch.locate_kink(kink, t, y, h_k, q)
+        if not 1e-12 * max(1.0, abs(t)) < x_k * h_k < h_k:
+            break
+        h_k *= x_k
+    return h_k, y_new, err, q, k, hj, hl, f1, calls
