@@ -7,6 +7,7 @@ allowed range, so the command line and the dashboard can show it to a user as it
 from __future__ import annotations
 
 import math
+import re
 from numbers import Real
 
 import numpy as np
@@ -27,6 +28,28 @@ def _fmt(value, *others) -> str:
     if isinstance(value, float):
         return format_value(value, *others)
     return repr(value)
+
+
+#: A number as people type it: ASCII digits, an optional sign, point and exponent. Python's
+#: float() also takes "1_0" (10) and other scripts' digits ("\u0661" is 1): not here.
+NUMBER = re.compile(r"[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?")
+
+
+def parse_number(text: str) -> float | None:
+    """``text`` (stripped) as a float if it is a plain decimal number, else None.
+
+    Parameters
+    ----------
+    text : str
+        What a user typed or a file holds.
+
+    Returns
+    -------
+    float or None
+        None for anything else: words, "1_0", digits of other scripts, "inf" or "nan".
+    """
+    text = text.strip()
+    return float(text) if NUMBER.fullmatch(text) else None
 
 
 def check_real(name: str, value, unit: str = "") -> float:
