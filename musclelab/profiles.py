@@ -225,8 +225,9 @@ class SampledProfile(Profile):
                 def cubic(x, c=self._coefficients[i], bound=bound):
                     return ((c[0] * x + c[1]) * x + c[2]) * x + c[3] - bound
 
-                dx = brentq(cubic, 0.0, self._knots[i + 1] - self._knots[i], xtol=1e-15)
-                out.append(self._knots[i] + dx)
+                h = self._knots[i + 1] - self._knots[i]
+                if cubic(0.0) * cubic(h) < 0.0:  # else it meets the bound at a knot (rounding)
+                    out.append(self._knots[i] + brentq(cubic, 0.0, h, xtol=1e-15))
         return tuple(sorted(out))
 
     def value_range(self) -> tuple[float, float]:

@@ -271,12 +271,31 @@ def passive_equilibrium(L, P=SOLEUS):
     return brentq(lambda lm: float(ft(L - lm, P) - fpe(lm, P)), P.L0M, L - P.LST, xtol=1e-15)
 
 
-def solve_experiment(experiment, parameters, t_end, samples, law="evolution"):
-    """The muscle length at ``samples`` times over ``[0, t_end]`` for a musclelab experiment,
-    read as numbers only (its length, load, exponential L(t), constant/step/ramp activation):
-    the experiment as this module states it, solved tightly."""
-    P = numbers_of(parameters)
-    act = experiment.activation
+def _pchip(t, y, clip=None):
+    """scipy's PCHIP through the samples, held beyond the first and last one (model.md §6),
+    clipped to ``clip`` if given, and the times where it is not smooth: its inner knots and
+    where it crosses a clip bound."""
+    from scipy.interpolate import PchipInterpolator
+
+    t, y = np.asarray(t, dtype=float), np.asarray(y, dtype=float)
+    pchip = PchipInterpolator(t, y, extrapolate=False)
+
+    def value(s):
+        v = float(pchip(min(max(s, t[0]), t[-1])))
+        return v if clip is None else min(max(v, clip[0]), clip[1])
+
+    breaks = list(t)
+    if clip is not None:
+        for bound in clip:
+            breaks += [float(r) for r in np.atleast_1d(pchip.solve(bound, extrapolate=False))
+                       if t[0] < r < t[-1]]
+    return value, breaks
+
+
+def _activation_of(act):
+    """(phi(t), breakpoints) of a musclelab activation, read as numbers: a level, a step or a
+    ramp (start, end, level, initial), samples (t, y: PCHIP; clipped to [0, 1] if any sample
+    lies outside, the only way musclelab accepts such samples) or a function of time."""
     if hasattr(act, "start") and hasattr(act, "end"):  # a step or a ramp
         start, end, level, initial = act.start, act.end, act.level, act.initial
 
@@ -287,9 +306,25 @@ def solve_experiment(experiment, parameters, t_end, samples, law="evolution"):
                 return level
             return initial + (level - initial) * (t - start) / (end - start)
 
-        breakpoints = (start, end)
-    else:
-        phi, breakpoints = float(act), ()
+        return phi, (start, end)
+    if hasattr(act, "t") and hasattr(act, "y"):  # samples
+        outside = np.any((act.y < 0.0) | (act.y > 1.0))
+        return _pchip(act.t, act.y, (0.0, 1.0) if outside else None)
+    if hasattr(act, "level"):  # a constant profile
+        return (lambda t, _level=float(act.level): _level), ()
+    if hasattr(act, "func"):  # a function of time, as a profile
+        return act.func, ()
+    if callable(act):  # a function of time
+        return act, ()
+    return (lambda t, _level=float(act): _level), ()
+
+
+def solve_experiment(experiment, parameters, t_end, samples, law="evolution"):
+    """The muscle length at ``samples`` times over ``[0, t_end]`` for a musclelab experiment,
+    read as numbers only (its length, load, exponential or sampled L(t), its activation: see
+    _activation_of): the experiment as this module states it, solved tightly."""
+    P = numbers_of(parameters)
+    phi, breakpoints = _activation_of(experiment.activation)
     kind, length, value = experiment.kind, None, None
     lm0 = experiment.initial_muscle_length
     if kind == "isometric":
@@ -297,12 +332,16 @@ def solve_experiment(experiment, parameters, t_end, samples, law="evolution"):
     elif kind == "isotonic":
         value = experiment.load
     else:
-        L0, Linf, C = (experiment.total_length.initial, experiment.total_length.final,
-                       experiment.total_length.rate)
+        profile = experiment.total_length
+        if hasattr(profile, "rate"):  # L(t) = (L0 - Linf) exp(-C t) + Linf
+            L0, Linf, C = profile.initial, profile.final, profile.rate
 
-        def length(t):
-            return (L0 - Linf) * math.exp(-C * t) + Linf
-
+            def length(t):
+                return (L0 - Linf) * math.exp(-C * t) + Linf
+        else:  # samples of L(t)
+            length, knots = _pchip(profile.t, profile.y)
+            L0 = length(0.0)
+            breakpoints = (*breakpoints, *knots)
         if lm0 is None:
             lm0 = passive_equilibrium(L0, P)
     _, lm = tight_solve(kind, value, lm0, phi, t_end=t_end, samples=samples, length=length,

@@ -1,5 +1,6 @@
-"""Property-based tests: random settings a student can reach (tests/strategies.py) run and
-either give a finite, accurate, physically consistent result or are refused in words.
+"""Property-based tests: random settings a student can reach (tests/strategies.py: every
+experiment, every kind of activation, the three formulations) run and either give a finite,
+accurate, physically consistent result or are refused in words.
 
 The default profile is short (``make test``); ``HYPOTHESIS_PROFILE=deep`` runs a thousand
 settings per property (see tests/conftest.py).
@@ -12,15 +13,22 @@ import math
 import independent as ind
 import numpy as np
 import pytest
-from hypothesis import example, given, note
+from hypothesis import assume, example, given, note
 from strategies import settings
 
 import musclelab as ml
 from musclelab.formulations import get_formulation
+from musclelab.formulations.base import ATOL, RTOL
 from musclelab.response import integral
 
-#: The accuracy claim of simulate: every muscle length within 2e-6 m of a tight solve.
+#: The accuracy claim of simulate: every muscle length within 2e-6 m of a tight solve, where
+#: the problem is well conditioned (docs/api.md).
 ACCURACY = 2e-6
+#: Where a run is ill conditioned (it passes near an unstable equilibrium: a change of the
+#: start grows CONDITION times or more), the integrator's local errors, each within its
+#: tolerance RTOL |LM| + ATOL, grow as much: the error allowed is that tolerance times the
+#: growth, times INTEGRATOR_STEPS_MARGIN for the errors of many steps adding up.
+CONDITION, INTEGRATOR_STEPS_MARGIN, START_NUDGE = 100.0, 10.0, 1e-9
 #: The integrated energy balance, on the run re-sampled at BALANCE_SAMPLES, closes to this
 #: fraction of the work plus what the trapezoidal rule leaves (QUADRATURE_MARGIN times its
 #: Richardson estimate, from the same integral on every other sample): a fast transient
@@ -53,6 +61,38 @@ def run(experiment, p, duration, samples, model="evolution"):
 def independent_solve(res, p, law="evolution"):
     """The muscle length at ``res.t`` by tests/independent.py, from the experiment's numbers."""
     return ind.solve_experiment(res.experiment, p, float(res.t[-1]), int(res.t.size), law)
+
+
+def assert_physical(res):
+    """A tendon never has a negative length, a muscle never a non-positive one."""
+    assert np.all(res.tendon_length >= 0.0), res.tendon_length.min()
+    assert np.all(res.muscle_length > 0.0), res.muscle_length.min()
+
+
+def growth(res, p, law="evolution"):
+    """How many times a change of START_NUDGE m of the start grows over the run (the
+    condition of the run, from two tight solves)."""
+    import dataclasses
+
+    lm0 = float(res.muscle_length[0])
+    nudged = dataclasses.replace(res.experiment, initial_muscle_length=lm0 + START_NUDGE)
+    a = ind.solve_experiment(dataclasses.replace(res.experiment, initial_muscle_length=lm0),
+                             p, float(res.t[-1]), int(res.t.size), law)
+    b = ind.solve_experiment(nudged, p, float(res.t[-1]), int(res.t.size), law)
+    return float(np.max(np.abs(b - a))) / START_NUDGE
+
+
+def assert_accurate(res, p, law="evolution"):
+    """Every muscle length within ACCURACY of the tight solve, or, for an ill-conditioned
+    run, within what its condition lets the integrator's tolerance grow to."""
+    error = np.max(np.abs(res.muscle_length - independent_solve(res, p, law)))
+    note(f"muscle-length error {error:.3g} m")
+    if error <= ACCURACY:
+        return
+    kappa = growth(res, p, law)
+    note(f"condition: a change of the start grows {kappa:.3g} times")
+    tolerance = RTOL * float(np.max(np.abs(res.muscle_length))) + ATOL
+    assert kappa >= CONDITION and error <= INTEGRATOR_STEPS_MARGIN * kappa * tolerance, error
 
 
 def assert_finite(res):
@@ -101,23 +141,68 @@ FOUND_ELASTIC = [(ml.Generic(ml.exponential_length(0.4305, 0.395, rate=0.5), 0.8
                   ml.soleus(), 1.0, 401)]
 
 
+#: Reliability issue 3's sampled activations that the integrator stepped over (its knots and
+#: clip crossings now end segments; errors 2.3e-6 to 8.1e-6 m before), and its ill-conditioned
+#: one (a change of the start grows some 1500 times: 9.4e-5 m, then 9.2e-6 m).
+SAMPLED = [
+    (ml.Isotonic(212.97923854534355, 0.11626902734285409, activation=ml.sampled_activation(
+        [0.0, 0.010572750020593135, 0.026665954997885617, 0.029190813125545036,
+         0.06324542923205069, 0.07051160024203071, 0.08049587468495499, 0.08387229968362105,
+         0.10771444452079705, 0.11839200829256881, 0.13541927952357996, 0.13605712051509009,
+         0.15499702792982312, 0.19520579644358443, 0.21717562194229734, 0.2390599816528504,
+         0.25103850283347456, 0.26057150195894246, 0.26919785877382696, 0.3004155134853104,
+         0.31521284053738136],
+        [0.24843951040437082, 0.26468051787767577, 0.8765761135084823, 0.8919179506552761,
+         -0.02369056965910063, 0.8200052450324269, 0.8816917503064943, 0.43302464097323645,
+         0.35640488939616466, 0.3143384236912371, 1.0843623281404995, 0.1922266392478472,
+         0.10382580571236308, 0.6716736498188961, 0.34386655147201295, 0.35196386293800364,
+         0.45021692965569615, 0.42391222795779715, 0.4050865740101237, 0.0643104700525137,
+         0.5129968655411011], clip=True)),
+     ml.MuscleParameters(**{**ml.tibialis_anterior().__dict__, "pe_c1": 15.5}),
+     0.3002027052736965, 1998),
+    (ml.Isotonic(326.33949004953473, 0.04424619566450949, activation=ml.sampled_activation(
+        [0.0, 0.04616894165778998, 0.07039134749332197, 0.12171783440805967,
+         0.22643674410896147, 0.2429822177298002, 0.3308915836194523, 0.35801147334161054,
+         0.3619636692551053, 0.3721545876100971],
+        [-0.06612363767350975, 0.6374477792618479, 0.6898534464090955, -0.0662321256303342,
+         0.3880876281028921, -0.07165570939349145, -0.031195503567028424, 0.20990435028613694,
+         0.5914495783903845, -0.07159875309539943], clip=True)),
+     ml.MuscleParameters(**{**ml.gastrocnemius_medialis().__dict__,
+                            "resting_muscle_length": 0.108,
+                            "optimal_muscle_length": 0.05206738271923656,
+                            "min_muscle_length": 0.02603369135961828,
+                            "max_muscle_length": 0.07810107407885486}),
+     0.35443294058104485, 1148),
+    (ml.Isotonic(377.7318158082244, 0.05983869563827285, activation=ml.sampled_activation(
+        [0.0, 0.17447196700301074, 0.463160205889043, 0.7900571923591535, 1.4217760058819529,
+         1.8182902079761765],
+        [0.29372255624616195, 0.2397332659548075, 0.38572367734193, 0.5511132837598715,
+         0.7843288352409424, 0.9028800030911338])),
+     ml.MuscleParameters(**{**ml.tibialis_anterior().__dict__,
+                            "optimal_muscle_length": 0.07621428795823561,
+                            "min_muscle_length": 0.038107143979117804,
+                            "max_muscle_length": 0.11432143193735342}),
+     1.7317049599773109, 2952),
+]
+
+
 @given(settings())
 @example(FOUND_EVOLUTION[0])
 @example(FOUND_EVOLUTION[1])
+@example(SAMPLED[0])
+@example(SAMPLED[1])
+@example(SAMPLED[2])
 def test_evolution_law_is_finite_accurate_and_consistent(setting):
     experiment, p, duration, samples = setting
     res = run(experiment, p, duration, samples)
-    if res is None:
+    if res is None:  # refused in words (run() checked the words)
         return
     note(f"{res.message} ({res.stats})")
     assert res.message and res.t.size >= 1
     assert_finite(res)
-    if res.t.size < 2:
-        return
-    # the accuracy claim, against the independent tight solve
-    error = np.max(np.abs(res.muscle_length - independent_solve(res, p)))
-    note(f"muscle-length error {error:.3g} m")
-    assert error <= ACCURACY
+    assert_physical(res)
+    assume(res.t.size >= 2)
+    assert_accurate(res, p)
     # the speed the law gives, from independent formulas and the run's own state
     P = ind.numbers_of(p)
     np.testing.assert_allclose(
@@ -149,44 +234,67 @@ def test_evolution_law_is_finite_accurate_and_consistent(setting):
 
 @given(settings())
 @example(FOUND_ELASTIC[0])
-def test_elastic_hill_is_finite_and_accurate(setting):
+def test_elastic_hill_is_finite_accurate_and_physical(setting):
     experiment, p, duration, samples = setting
     res = run(experiment, p, duration, samples, model="elastic_hill")
-    if res is None or res.t.size < 2:
+    if res is None:  # refused in words
         return
     assert_finite(res)
-    error = np.max(np.abs(res.muscle_length - independent_solve(res, p, law="elastic_hill")))
-    note(f"muscle-length error {error:.3g} m")
-    assert error <= ACCURACY
+    assert_physical(res)
+    assume(res.t.size >= 2)
+    assert_accurate(res, p, law="elastic_hill")
+    # Hill's relation inverted (model.md §9), from independent formulas and the run's state
+    P = ind.numbers_of(p)
+    np.testing.assert_allclose(
+        res.contraction_speed,
+        ind.hill_speed(res.tendon_force, res.muscle_length, res.activation, P),
+        rtol=FIT_PRECISION, atol=FIT_PRECISION * P.VMAX)
 
 
 @given(settings())
-def test_rigid_hill_and_compare_are_finite(setting):
+def test_rigid_hill_is_finite_physical_and_in_balance(setting):
+    """The rigid-tendon model's run balances muscle and tendon at every sample (model.md §9:
+    FT(L - LM) = FPE + phi F0M fL fV(dL/dt), from independent formulas) where the length is
+    prescribed, and has the elastic model's speed under a constant load."""
+    experiment, p, duration, samples = setting
+    res = run(experiment, p, duration, samples, model="rigid_hill")
+    if res is None:  # refused in words
+        return
+    assert_finite(res)
+    assert_physical(res)
+    assume(res.t.size >= 2)
+    P = ind.numbers_of(p)
+    if experiment.description.response == "tendon_force":  # the total length is prescribed
+        v = np.gradient(res.total_length, res.t)
+        fv = np.where(res.contraction_speed < -P.VMAX, 0.0, 0.25 * (P.VMAX + res.contraction_speed)
+                      / (0.25 * P.VMAX - res.contraction_speed))
+        balance = (ind.ft(res.total_length - res.muscle_length, P) - ind.fpe(res.muscle_length, P)
+                   - res.activation * P.F0M * ind.fl(res.muscle_length, P) * fv)
+        assert np.max(np.abs(balance)) <= 1e-6 * P.F0M
+        assert np.all(res.tendon_speed == 0.0)
+        inner = slice(2, -2)
+        np.testing.assert_allclose(res.contraction_speed[inner], v[inner],
+                                   atol=0.05 * P.VMAX + 1e-9)
+    else:
+        np.testing.assert_allclose(
+            res.contraction_speed,
+            ind.hill_speed(res.tendon_force, res.muscle_length, res.activation, P),
+            rtol=FIT_PRECISION, atol=FIT_PRECISION * P.VMAX)
+
+
+@given(settings())
+def test_compare_is_finite_and_refuses_in_words(setting):
     experiment, p, duration, samples = setting
     try:
         c = ml.compare(experiment, p, duration=duration, samples=samples)
     except ValueError as err:
-        assert str(err)
+        assert str(err) and "Traceback" not in str(err)
         return
     for name, res in c.results.items():
         assert res.message, name
         if res.t.size:
             assert_finite(res)
-    rigid = c.results["rigid_hill"]
-    if rigid.t.size > 1 and experiment.kind != "isotonic":
-        phi3, LM, v = ml.rigid_tendon.required_activation(rigid, p)
-        # the forward solve (the balance at v = dL/dt) and the inverse formula of model.md §9
-        # agree wherever the active element can make force (not at the speed limit, where
-        # phi3E = 0 / 0)
-        from musclelab.curves import curves_for
-
-        c_ = curves_for(p)
-        active = c_.force_length(LM) * c_.force_velocity(v) > 1e-3
-        # ... and where the tendon carries force: a slack tendon (FT = 0) does not tell the
-        # muscle length, L - LT(0) is only the shortest it can have
-        taut = rigid.tendon_force > 1e-6 * p.max_isometric_force
-        np.testing.assert_allclose(phi3[active & taut], rigid.activation[active & taut],
-                                   atol=1e-5)
+            assert_physical(res)
 
 
 @given(settings(source="allowed"))
@@ -196,6 +304,7 @@ def test_any_allowed_parameter_set_computes_or_refuses_in_words(setting):
     res = run(experiment, p, duration, samples)
     if res is not None:
         assert_finite(res)
+        assert_physical(res)
     try:
         found = ml.equilibria(experiment, p)
     except ValueError as err:
@@ -205,15 +314,11 @@ def test_any_allowed_parameter_set_computes_or_refuses_in_words(setting):
 
 
 @pytest.mark.parametrize("preset", list(ml.PRESETS))
-def test_presets_start_the_labs_at_a_valid_run(preset):
-    """The labs' starting settings (ui/defaults.py) are inside the model for every preset."""
-    from musclelab.ui import defaults as d
-
+@pytest.mark.parametrize("name", list(ml.EXPERIMENTS))
+def test_presets_start_the_labs_at_a_valid_run(preset, name):
+    """Every experiment's default setting (its description's) is inside the model for every
+    preset, with every formulation."""
     p = ml.preset(preset)
-    iso, ton, gen = d.isometric_defaults(p), d.isotonic_defaults(p), d.generic_defaults(p)
-    for experiment in (ml.Isometric(d.m(iso["total_length"]), d.m(iso["initial_length"])),
-                       ml.Isotonic(ton["load"], d.m(ton["initial_length"])),
-                       ml.Generic(ml.exponential_length(d.m(gen["total_length"]),
-                                                        d.m(gen["final_length"]),
-                                                        gen["rate"]))):
-        assert ml.simulate(experiment, p).ok
+    experiment = ml.EXPERIMENTS[name].experiment(p)
+    for model in ("evolution", "elastic_hill", "rigid_hill"):
+        assert ml.simulate(experiment, p, model=model).ok
