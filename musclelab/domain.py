@@ -76,12 +76,12 @@ def force_limit_message(p, force: float, t: float, at_start: bool) -> str:
             "length, or make its change slower or smaller.")
 
 
-def zero_tendon_length_message(total_length: float, t: float) -> str:
-    """Why a run whose prescribed total length fell to the muscle's length stops."""
-    return (f"Stopped at t = {t:.3f} s: the total length fell to {total_length * 1e3:.1f} mm, "
-            "as short as the muscle itself: the tendon's length reached 0 mm, which no "
-            "tendon can have. Keep the prescribed total length longer than the muscle (a "
-            "total length below the tendon's slack length already leaves the tendon slack).")
+def zero_tendon_length_message(muscle_length: float, t: float) -> str:
+    """Why a run whose prescribed total length fell to the muscle's length [m] stops."""
+    return (f"Stopped at t = {t:.3f} s: the prescribed total length fell to the muscle's own "
+            f"length ({muscle_length * 1e3:.1f} mm): the tendon's length would reach 0 mm, "
+            "which no tendon can have. Keep the total length longer than the muscle (a total "
+            "length below the tendon's slack length already leaves the tendon slack).")
 
 
 def zero_length_message(title: str, t: float) -> str:

@@ -186,8 +186,9 @@ def run_parameters(result, parameters=None, *, what: str = "this analysis"):
                          f"returns), got {type(result).__name__}: {result!r:.60}")
     if parameters is not None and parameters != result.parameters:
         theirs = getattr(result.parameters, "name", "its own")
-        given = getattr(parameters, "name", None) or repr(parameters)
-        raise ValueError(f"parameters = {given!r:.60} are not the run's ({theirs}): {what} "
+        name = getattr(parameters, "name", None)
+        given = repr(name) if isinstance(name, str) else repr(parameters)[:60]
+        raise ValueError(f"parameters = {given} are not the run's ({theirs}): {what} "
                          "must use the parameter set the run was made with; leave parameters "
                          "out to use it")
     return result.parameters

@@ -72,9 +72,12 @@ def test_api_md_formulations_comparison_energy_and_files(p, tmp_path):
     assert c.refused == {}
     r = ml.rigid_tendon_analysis(res)
     assert isinstance(r, ml.RigidTendonAnalysis)
-    for name in ("required_activation", "virtual_activation", "rerun", "lag", "outside",
-                 "message", "figures"):
-        assert hasattr(r, name)
+    for name in ("required_activation", "virtual_activation"):
+        assert getattr(r, name).shape == res.t.shape
+    assert isinstance(r.rerun, ml.Result) and np.array_equal(r.rerun.t, res.t)
+    assert r.lag > 0 and r.outside == () and r.message
+    assert {str(f) for f in r.figures.values()} and all(
+        isinstance(f, ml.Measure) and f.unit in ("J", "N·s", "s") for f in r.figures.values())
     a = ml.energy_audit(res, p)
     assert isinstance(a, ml.EnergyAudit)
     for name in ("stored_energy", "input_power", "dissipation", "violated"):

@@ -86,16 +86,16 @@ def test_vectorised_equals_scalar(p):
                                      ("tendon", np.linspace(0.35, 0.41, 61)),
                                      ("force_length", np.linspace(0.0, 0.08, 61))])
 def test_slopes_are_the_derivatives(p, which, x):
-    """slope, slope_scalar and value_and_slope give the curve's derivative (central
-    differences away from the kink) and the curve's own value, on either side of the kink."""
+    """The vectorised slope (value_and_slope's) and the scalar one (slope_scalar, a formula of
+    its own) are the curve's derivative: central differences of the curve away from the kink,
+    on either side of it; value_and_slope's value is the curve's."""
     curve = getattr(curves_for(p), which)
     x = x[np.abs(x - getattr(curve, "kink", -1.0)) > 1e-6]
     h = 1e-7
     numeric = (curve(x + h) - curve(x - h)) / (2 * h)
     scale = float(np.max(np.abs(numeric)))
-    np.testing.assert_allclose(curve.slope(x), numeric, rtol=1e-6, atol=1e-7 * scale)
-    np.testing.assert_allclose([curve.slope_scalar(float(v)) for v in x], curve.slope(x),
-                               rtol=1e-13, atol=1e-12 * scale)
     value, slope = curve.value_and_slope(x)
+    np.testing.assert_allclose(slope, numeric, rtol=1e-6, atol=1e-7 * scale)
+    np.testing.assert_allclose([curve.slope_scalar(float(v)) for v in x], numeric,
+                               rtol=1e-6, atol=1e-7 * scale)
     np.testing.assert_allclose(value, curve(x), rtol=1e-13, atol=1e-12 * float(np.max(curve(x))))
-    np.testing.assert_allclose(slope, curve.slope(x), rtol=1e-13, atol=1e-12 * scale)

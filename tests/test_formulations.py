@@ -84,11 +84,16 @@ def test_the_rigid_tendon_model_has_no_equilibria_of_its_own(p):
         ml.equilibria(ml.Isometric(0.423, 0.048), p, model="rigid_hill")
 
 
-def test_under_a_constant_load_rigid_and_elastic_tendon_are_the_same_model(p):
+def test_under_a_constant_load_the_rigid_model_moves_as_hill_s_relation_says(p):
+    """Under a constant load the tendon length is constant, so a tendon rigid in speed changes
+    nothing: the rigid model's muscle follows Hill's relation inverted (model.md §9), here
+    against an independent tight solve of it, with a ramp of activation."""
     experiment = ml.Isotonic(1300.0, 0.025, ml.ramp_activation(0.1, 0.3, 0.9, initial=0.5))
     rigid = ml.simulate(experiment, p, model="rigid_hill")
-    elastic = ml.simulate(experiment, p, model="elastic_hill")
-    np.testing.assert_array_equal(rigid.muscle_length, elastic.muscle_length)
+    assert rigid.ok
+    lm = ind.solve_experiment(experiment, p, 1.0, rigid.t.size, law="elastic_hill")
+    assert np.max(np.abs(rigid.muscle_length - lm)) < ACCURACY
+    assert np.all(rigid.tendon_speed == 0.0)
 
 
 @pytest.mark.parametrize("experiment", [

@@ -164,7 +164,7 @@ class OdeFormulation:
             return force_limit_message(p, loading.tendon_force_scalar(t, traj.y_end), t,
                                        at_start=False)
         if reason is StopReason.ZERO_TENDON_LENGTH:
-            return zero_tendon_length_message(loading.total_length_scalar(t), t)
+            return zero_tendon_length_message(traj.y_end, t)
         if reason is StopReason.MAX_STEPS:
             return f"The simulation needed too many steps and was stopped at t = {t:.3f} s."
         # no step of the integrator stays inside the domain: the state is at its edge

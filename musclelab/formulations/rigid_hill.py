@@ -143,15 +143,16 @@ class PrescribedLength:
         except NoBalance as stop:
             no_balance = stop.index
         # where the run must stop: no balance, lengthening at b or faster, a tendon beyond
-        # the force limit
-        force = self.curves.tendon(L[:no_balance] - y[:no_balance])
-        beyond = np.flatnonzero((rate[:no_balance] >= self.b)
-                                | (force > force_limit(self.parameters)))
+        # the force limit, a total length down to the muscle's (a tendon of zero length)
+        tendon = L[:no_balance] - y[:no_balance]
+        beyond = np.flatnonzero((rate[:no_balance] >= self.b) | (tendon <= 0.0)
+                                | (self.curves.tendon(tendon) > force_limit(self.parameters)))
         i = int(beyond[0]) if beyond.size else no_balance
         reason = StopReason.COMPLETED
         if i < grid.size:
             reason = (StopReason.NO_BALANCE if i == no_balance and not beyond.size
                       else StopReason.ECCENTRIC_LIMIT if rate[i] >= self.b
+                      else StopReason.ZERO_TENDON_LENGTH if L[i] - y[i] <= 0.0
                       else StopReason.FORCE_LIMIT)
             t_stop = float(grid[i]) if i == 0 else float(grid[i - 1])
             grid, y, L = grid[:max(i, 1)], y[:max(i, 1)], L[:max(i, 1)]
@@ -172,6 +173,8 @@ class PrescribedLength:
             return force_limit_message(p, max(FT, force_limit(p)), t, False)
         if traj.reason is StopReason.NO_BALANCE:
             return domain.no_balance_message(p, loading.total_length_scalar(t), t, False)
+        if traj.reason is StopReason.ZERO_TENDON_LENGTH:
+            return domain.zero_tendon_length_message(traj.y_end, t)
         return domain.eccentric_message(p, loading.total_length_rate_scalar(t), t, False)
 
     def outputs(self, t, LM, loading, activation) -> dict:

@@ -17,8 +17,10 @@ def sign(v: float) -> int:
     return (v > 0) - (v < 0)
 
 
-def locate(g, t0, y0, h, q, s_old, x_hi=1.0):
-    """Fraction x in (0, x_hi] of the step where ``g`` leaves the sign ``s_old``."""
+def locate(g, t0, y0, h, q, s_old, x_hi=1.0, *, before=False):
+    """Fraction x in (0, x_hi] of the step where ``g`` leaves the sign ``s_old``: the first
+    fraction found past it, or with ``before`` the last one found still inside (where ``g``
+    jumps there, the two differ by more than rounding)."""
     lo, hi = 0.0, x_hi
     g_lo = g(t0, y0)
     g_hi = g(t0 + hi * h, dense_value(y0, h, q, hi))
@@ -42,7 +44,7 @@ def locate(g, t0, y0, h, q, s_old, x_hi=1.0):
             side = 1
         if (hi - lo) * abs(h) < 1e-14 * max(1.0, abs(t0)):
             break
-    return hi
+    return lo if before else hi
 
 
 class Watch:
@@ -95,8 +97,8 @@ class Watch:
         return locate(self._kink_functions[i], t, y, h, q, self.signs[i])
 
     def locate_stop(self, i: int, t, y, h, q) -> float:
-        """Fraction of the step where stop ``i`` is reached."""
-        return locate(self._stop_functions[i], t, y, h, q, -1)
+        """Fraction of the step where stop ``i`` is reached (the last one still inside)."""
+        return locate(self._stop_functions[i], t, y, h, q, -1, before=True)
 
     def still_past(self, i: int, t_new: float, y_new: float) -> bool:
         """True if a step ending at ``(t_new, y_new)`` still ends past kink ``i``."""
