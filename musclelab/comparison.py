@@ -37,6 +37,14 @@ class ComparisonSummary:
     speed. ``external_work`` [J]: ``∫ FT dL``, the work done on the muscle–tendon unit by
     whatever moves or loads it. A value is None where it cannot be measured (the force does
     not change, or the formulation could not run).
+
+    Parameters
+    ----------
+    response : str
+        The Result column measured.
+    final_muscle_length, final_tendon_force, steady, rise_time, lag, peak_shortening_speed, \
+peak_lengthening_speed, external_work : mapping
+        Formulation name -> the figure (see above), read-only.
     """
 
     response: str
@@ -59,6 +67,15 @@ class Comparison:
     (the elastic-tendon Hill model without active force, say) has a Result with ``ok=False``,
     no samples and the reason in ``message``; one that stopped mid-way has the samples up to
     that point. ``summary`` holds the figures of :class:`ComparisonSummary`.
+
+    Parameters
+    ----------
+    results : mapping
+        Formulation name -> :class:`~musclelab.Result`.
+    summary : ComparisonSummary
+        The figures of how they differ.
+    experiment, parameters : object, optional
+        What was run.
     """
 
     results: MappingProxyType

@@ -51,6 +51,21 @@ class EnergyAudit:
     ``dissipated`` = ∫ D dt and ``residual`` = work_in - stored_change - dissipated (small
     for a consistent run; :attr:`relative_residual` relates it to the largest of the three).
     ``clamped``: whether the contractile force is eq. 2.9's, clamped at -vmax.
+
+    Parameters
+    ----------
+    t : numpy.ndarray
+        The run's sample times [s].
+    stored_energy : numpy.ndarray
+        Psi [J].
+    input_power, external_power, motor_power, stored_power, dissipation : numpy.ndarray
+        P_int, FT dL/dt, FCE vmax, dPsi/dt and D = P_int - dPsi/dt [W].
+    violated : numpy.ndarray
+        Bool, True where D < 0.
+    work_in, stored_change, dissipated, residual : float
+        The integrated balance [J].
+    clamped : bool, optional
+        Whether FCE is clamped at -vmax (eq. 2.9).
     """
 
     t: np.ndarray

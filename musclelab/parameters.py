@@ -35,6 +35,31 @@ class MuscleParameters:
     max_muscle_length``. A bad value raises :class:`ValueError` naming the field, the value and
     the allowed range. Nothing is adjusted silently.
 
+    Parameters
+    ----------
+    max_isometric_force : float
+        F0M [N].
+    min_muscle_length, optimal_muscle_length, max_muscle_length : float
+        LM_min, LM_opt, LM_max [m]: where the force-length curve is fitted to 0.01, 1, 0.01.
+    resting_muscle_length : float
+        L0M [m]: the parallel element is slack below it.
+    tendon_slack_length : float
+        LsT [m]: the tendon is slack below it.
+    tendon_strain_at_max_force : float
+        eps0 [1]: the tendon's strain at FT = F0M.
+    tendon_shape : float
+        J [1]: the shape factor of the tendon curve.
+    pe_c1 : float
+        c1 [N m]: the parallel element's strain-energy factor.
+    pe_c2 : float
+        c2 [1]: the parallel element's strain-energy exponent.
+    fibre_twitch : float
+        vmax / LM_opt [1/s].
+    name : str, optional
+        A label of the set (not compared).
+
+    Examples
+    --------
     >>> import musclelab as ml
     >>> p = ml.soleus()
     >>> round(p.max_contraction_speed, 6), round(p.hill_a, 3), round(p.hill_b, 6)
@@ -158,7 +183,19 @@ def check_parameters(parameters) -> MuscleParameters:
 
 
 def parameter_info(name: str) -> dict:
-    """Metadata of one field of :class:`MuscleParameters` (symbol, unit, meaning, ranges)."""
+    """Metadata of one field of :class:`MuscleParameters`.
+
+    Parameters
+    ----------
+    name : str
+        The field's name, e.g. ``"max_isometric_force"``.
+
+    Returns
+    -------
+    dict
+        ``symbol``, ``unit``, ``meaning``, ``allowed`` (the range the model accepts) and
+        ``slider`` (the range and step the dashboard offers), SI units.
+    """
     for f in dataclasses.fields(MuscleParameters):
         if f.name == name:
             return dict(f.metadata)
@@ -171,7 +208,13 @@ PARAMETER_NAMES = tuple(
 
 
 def soleus() -> MuscleParameters:
-    """Generic soleus of the thesis (Rodríguez Roca 2019, §3.3; model.md §3)."""
+    """The generic soleus of the thesis (Rodríguez Roca 2019, §3.3; model.md §3).
+
+    Returns
+    -------
+    MuscleParameters
+        A fresh, validated set, named "soleus".
+    """
     return MuscleParameters(
         max_isometric_force=2830.0,
         min_muscle_length=0.02,
@@ -216,28 +259,43 @@ def _scaled_from_soleus(name, max_isometric_force, optimal_muscle_length, tendon
 
 
 def gastrocnemius_medialis() -> MuscleParameters:
-    """Medial gastrocnemius: F0M = 1113 N, LM_opt = 0.045 m, LsT = 0.408 m.
+    """The medial gastrocnemius: F0M = 1113 N, LM_opt = 0.045 m, LsT = 0.408 m.
 
     Core values from Delp et al. (1990), "An interactive graphics-based model of the lower
     extremity to study orthopaedic surgical procedures", IEEE Trans. Biomed. Eng. 37(8), Table I;
     the other values scaled as for the soleus (see ``_scaled_from_soleus``).
+
+    Returns
+    -------
+    MuscleParameters
+        A fresh, validated set.
     """
     return _scaled_from_soleus("gastrocnemius medialis", 1113.0, 0.045, 0.408)
 
 
 def tibialis_anterior() -> MuscleParameters:
-    """Tibialis anterior: F0M = 905 N, LM_opt = 0.098 m, LsT = 0.223 m.
+    """The tibialis anterior: F0M = 905 N, LM_opt = 0.098 m, LsT = 0.223 m.
 
     Core values from Delp et al. (1990), IEEE Trans. Biomed. Eng. 37(8), Table I; the other
     values scaled as for the soleus (see ``_scaled_from_soleus``).
+
+    Returns
+    -------
+    MuscleParameters
+        A fresh, validated set.
     """
     return _scaled_from_soleus("tibialis anterior", 905.0, 0.098, 0.223)
 
 
 def soleus_delp1990() -> MuscleParameters:
-    """Soleus with Delp et al. (1990) core values: F0M = 2830 N, LM_opt = 0.030 m, LsT = 0.268 m.
+    """The soleus of Delp et al. (1990): F0M = 2830 N, LM_opt = 0.030 m, LsT = 0.268 m.
 
     Same source as :func:`tibialis_anterior`; the shape values scaled as for the thesis soleus.
+
+    Returns
+    -------
+    MuscleParameters
+        A fresh, validated set.
     """
     return _scaled_from_soleus("soleus (Delp 1990)", 2830.0, 0.030, 0.268)
 
@@ -252,7 +310,18 @@ PRESETS = {
 
 
 def preset(name: str) -> MuscleParameters:
-    """Parameter set by preset name (see :data:`PRESETS`)."""
+    """A parameter set by its preset name.
+
+    Parameters
+    ----------
+    name : str
+        A key of :data:`PRESETS` ("soleus", "gastrocnemius medialis", ...).
+
+    Returns
+    -------
+    MuscleParameters
+        A fresh, validated set.
+    """
     if not isinstance(name, str) or name not in PRESETS:
         raise ValueError(f"unknown preset {name!r}; choose one of: {', '.join(PRESETS)}")
     return PRESETS[name]()

@@ -345,18 +345,59 @@ class FunctionActivation(Profile):
 
 
 def constant_activation(level: float) -> ConstantActivation:
-    """Activation held at ``level`` (in [0, 1])."""
+    """Activation held at one level.
+
+    Parameters
+    ----------
+    level : float
+        phi, in [0, 1].
+
+    Returns
+    -------
+    ConstantActivation
+        The profile (a float in an experiment means the same).
+    """
     return ConstantActivation(level)
 
 
 def step_activation(time: float, level: float = 1.0, initial: float = 0.0) -> RampActivation:
-    """Activation ``initial`` before ``time`` [s] and ``level`` from then on."""
+    """Activation that steps from one level to another.
+
+    Parameters
+    ----------
+    time : float
+        When it steps [s], >= 0.
+    level : float, optional
+        phi from ``time`` on, in [0, 1] (default 1).
+    initial : float, optional
+        phi before ``time``, in [0, 1] (default 0).
+
+    Returns
+    -------
+    RampActivation
+        A ramp of zero length (``breakpoints`` is ``(time,)``).
+    """
     return RampActivation(time, time, level, initial)
 
 
 def ramp_activation(start: float, end: float, level: float = 1.0,
                     initial: float = 0.0) -> RampActivation:
-    """Activation rising linearly from ``initial`` at ``start`` to ``level`` at ``end`` [s]."""
+    """Activation rising (or falling) linearly from one level to another.
+
+    Parameters
+    ----------
+    start, end : float
+        The ramp's first and last time [s], ``0 <= start <= end``.
+    level : float, optional
+        phi from ``end`` on, in [0, 1] (default 1).
+    initial : float, optional
+        phi before ``start``, in [0, 1] (default 0).
+
+    Returns
+    -------
+    RampActivation
+        The profile; its corners ``start`` and ``end`` are breakpoints.
+    """
     return RampActivation(start, end, level, initial)
 
 
@@ -377,6 +418,8 @@ def sampled_activation(t, phi, *, clip: bool = False) -> SampledProfile:
     Returns
     -------
     SampledProfile
+        The interpolant; its knots (and clip crossings) are corners the integrator steps
+        onto.
     """
     _no_booleans("activation values", phi)
     profile = SampledProfile(t, phi, name_t="activation times", name_y="activation values",
@@ -498,12 +541,40 @@ class FunctionLength(Profile):
 
 
 def exponential_length(initial: float, final: float, rate: float = 8.0) -> ExponentialLength:
-    """Total length relaxing from ``initial`` to ``final`` [m] at ``rate`` C [1/s]."""
+    """Total length relaxing exponentially, ``L(t) = (L0 - Linf) exp(-C t) + Linf`` (model.md §6).
+
+    Parameters
+    ----------
+    initial : float
+        L0 [m], > 0.
+    final : float
+        Linf [m], > 0.
+    rate : float, optional
+        C [1/s], > 0 (default 8, as in the thesis).
+
+    Returns
+    -------
+    ExponentialLength
+        The profile, with its derivative in closed form.
+    """
     return ExponentialLength(initial, final, rate)
 
 
 def sampled_length(t, length) -> SampledProfile:
-    """Total length through samples ``(t [s], L [m])``, PCHIP-interpolated (no overshoot)."""
+    """Total length through samples, PCHIP-interpolated (no overshoot), held beyond them.
+
+    Parameters
+    ----------
+    t : array_like
+        Times [s], strictly increasing, at least 2.
+    length : array_like
+        Total lengths L [m], all > 0.
+
+    Returns
+    -------
+    SampledProfile
+        The interpolant; its knots are corners the integrator steps onto.
+    """
     _no_booleans("total lengths", length)
     prof = SampledProfile(t, length, name_t="length times", name_y="total lengths",
                           quantity="length")

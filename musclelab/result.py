@@ -47,7 +47,17 @@ EVENTS = {
 
 @dataclass(frozen=True)
 class Measure:
-    """A figure of a run with its unit and what it means (``str``: all three in a line)."""
+    """A figure of a run with its unit and what it means (``str``: all three in a line).
+
+    Parameters
+    ----------
+    value : float
+        The figure, in ``unit``.
+    unit : str
+        Its unit ("J", "N·s", "m", ...).
+    meaning : str
+        What it is, in words.
+    """
 
     value: float
     unit: str
@@ -61,7 +71,16 @@ class Measure:
 class Event:
     """Something a student cares about happened at ``time`` [s].
 
-    ``name`` is a key of :data:`EVENTS`; ``description`` says it in words, with the time.
+    Parameters
+    ----------
+    name : str
+        A key of :data:`EVENTS` ("tendon_taut", "speed_limit_reached", ...).
+    time : float
+        When [s].
+    description : str
+        What happened, in words, with the time.
+    short : str, optional
+        A label for a figure where the event's own differs (default: the one of EVENTS).
     """
 
     name: str
@@ -99,6 +118,34 @@ class Result:
     carries force but the muscle can deliver none (``FM`` below 1e-12 F0M while ``FT > 0``: e.g.
     a passive muscle below its resting length on a taut tendon) and 0 where both are zero; the
     CSV writes ``inf``.
+
+    Parameters
+    ----------
+    t : numpy.ndarray
+        The sample times [s].
+    muscle_length, tendon_length, total_length : numpy.ndarray
+        LM, LT, L = LM + LT [m].
+    tendon_force, parallel_force, contractile_force, damper_force, available_force : \
+numpy.ndarray
+        FT, FPE, FCE, FD = FT - FCE - FPE, FM = FPE + FCE [N].
+    contraction_speed, tendon_speed : numpy.ndarray
+        v = dLM/dt, vT = dL/dt - v [m/s].
+    activation, virtual_activation : numpy.ndarray
+        phi, and FT / FM (force needed over force available) [1].
+    ok : bool, optional
+        False if the run stopped early.
+    message : str, optional
+        How the run ended, in words.
+    events : tuple of Event, optional
+        What happened, in time order.
+    experiment, parameters : object, optional
+        What was run.
+    stats : dict, optional
+        Steps, right-hand-side evaluations and implicit steps of the solver.
+    model : str, optional
+        The formulation.
+    measures : mapping, optional
+        Name -> :class:`Measure`: the figures the experiment defines.
     """
 
     t: np.ndarray

@@ -60,6 +60,22 @@ class RigidTendonAnalysis:
     (what the experiment leaves free, its description's ``response``) behind the run's at
     half response (None if it does not change or there is no re-run). ``figures``:
     :class:`~musclelab.result.Measure` by name.
+
+    Parameters
+    ----------
+    t, activation, virtual_activation, required_activation, muscle_length, \
+contraction_speed : numpy.ndarray
+        As above, on the run's samples.
+    outside : tuple
+        ``(start, end)`` spans [s] where phi3E leaves [0, 1].
+    message : str
+        The comparison in words.
+    rerun : Result or None
+        The evolution law with phi3E as input.
+    lag : float or None
+        The re-run's delay at half response [s].
+    figures : mapping
+        Name -> Measure.
     """
 
     t: np.ndarray

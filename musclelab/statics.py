@@ -34,7 +34,7 @@ ZERO_FORCE = 1e-9
 class Equilibrium:
     """One steady state (SI units).
 
-    Attributes
+    Parameters
     ----------
     muscle_length : float
         LM [m]; the lower end of ``interval`` for an interval of rest.

@@ -36,7 +36,13 @@ from .base import OdeFormulation, hill_rhs
 
 
 class ElasticHill(OdeFormulation):
-    """Classic Hill with an elastic tendon: ``v = b (tau - tau0) / (tau + a phi fL)``."""
+    """Classic Hill with an elastic tendon: ``v = b (tau - tau0) / (tau + a phi fL)``.
+
+    Parameters
+    ----------
+    p : MuscleParameters
+        The parameter set (its curves are shared, :func:`~musclelab.curves.curves_for`).
+    """
 
     name = "elastic_hill"
     title = "classic Hill model with an elastic tendon"

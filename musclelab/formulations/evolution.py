@@ -19,7 +19,13 @@ from .base import OdeFormulation, hill_rhs
 
 
 class EvolutionLaw(OdeFormulation):
-    """The evolution-law muscle model for one parameter set."""
+    """The evolution-law muscle model for one parameter set.
+
+    Parameters
+    ----------
+    p : MuscleParameters
+        The parameter set (its curves are shared, :func:`~musclelab.curves.curves_for`).
+    """
 
     name = "evolution"
     title = "evolution law"

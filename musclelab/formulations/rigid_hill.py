@@ -34,6 +34,11 @@ class RigidHill:
 
     ``for_loading`` gives :class:`PrescribedLength` where the total length is prescribed and
     the elastic-tendon model under a constant load.
+
+    Parameters
+    ----------
+    p : MuscleParameters
+        The parameter set.
     """
 
     name = "rigid_hill"
