@@ -1,11 +1,11 @@
 """Every public name has a numpydoc docstring with its Parameters and Returns, as numpydoc's
 own validation (``numpydoc.validate``) reads it.
 
-The public names are those of ``musclelab.__all__`` that are functions or classes. The checks kept are those that say
-whether the docstring documents the call (numpydoc's codes: no docstring, no or a bad summary,
-a parameter missing or unknown or without a type or description, no Returns or a Returns
-without a description); the style checks (a See Also section, examples everywhere, the
-summary's mood and length) are left to review.
+The public names are those of the modules in MODULES' ``__all__`` that are functions or
+classes. The checks kept are those that say whether the docstring documents the call
+(numpydoc's codes: no docstring, no or a bad summary, a parameter missing or unknown or without
+a type or description, no Returns or a Returns without a description); the style checks (a See
+Also section, examples everywhere, the summary's mood and length) are left to review.
 """
 
 from __future__ import annotations
