@@ -38,7 +38,7 @@ def test_every_name_written_in_api_md_exists():
 
                 assert name in module_ui.__all__, f"{prefix}.{name}"
             else:
-                assert hasattr(module, name), f"{prefix}.{name} is in docs/api.md but not in musclelab"
+                assert hasattr(module, name), f"{prefix}.{name} is in docs/api.md, not in musclelab"
 
 
 @pytest.fixture(scope="module")
@@ -60,7 +60,8 @@ BOTH_WAYS = ("res", "e", "c", "s", "r", "a")
 def _public_attributes(obj) -> set[str]:
     names = {f.name for f in dataclasses.fields(obj)} if dataclasses.is_dataclass(obj) else set()
     for name, member in inspect.getmembers(type(obj)):
-        if not name.startswith("_") and (isinstance(member, property) or inspect.isfunction(member)):
+        public = not name.startswith("_")
+        if public and (isinstance(member, property) or inspect.isfunction(member)):
             names.add(name)
     return names
 
