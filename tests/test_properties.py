@@ -272,8 +272,15 @@ def test_rigid_hill_is_finite_physical_and_in_balance(setting):
                    - res.activation * P.F0M * ind.fl(res.muscle_length, P) * fv)
         assert np.max(np.abs(balance)) <= 1e-6 * P.F0M
         assert np.all(res.tendon_speed == 0.0)
-        inner = slice(2, -2)
-        np.testing.assert_allclose(res.contraction_speed[inner], v[inner],
+        # v = dL/dt: central differences, away from the ends and the corners of L(t)
+        corners = np.array([*getattr(experiment.total_length, "breakpoints", ()),
+                            *getattr(experiment.total_length, "corners", ())])
+        dt = res.t[1] - res.t[0]
+        smooth = np.ones(res.t.size, dtype=bool)
+        smooth[:2] = smooth[-2:] = False
+        for corner in corners:
+            smooth &= np.abs(res.t - corner) > 1.5 * dt
+        np.testing.assert_allclose(res.contraction_speed[smooth], v[smooth],
                                    atol=0.05 * P.VMAX + 1e-9)
     else:
         np.testing.assert_allclose(
