@@ -320,6 +320,34 @@ def test_bad_isometric_input(capsys, extra, words, tmp_path, monkeypatch):
     assert not (tmp_path / "x.txt").exists()
 
 
+#: Numbers Python's float() reads but a person did not mean (finding 9 of the reliability
+#: issue): each is refused in one line with the option, the value as typed and what is allowed.
+NOT_PLAIN_NUMBERS = [
+    (ISOMETRIC, ["--duration", "1_0"],
+     ["argument --duration: duration must be a plain decimal number", "'1_0'", "value > 0 s"]),
+    (ISOMETRIC, ["--duration", "\u0661"],  # ARABIC-INDIC DIGIT ONE
+     ["argument --duration:", "plain decimal number", "'\u0661'", "value > 0 s"]),
+    (ISOMETRIC, ["--activation", "\uff11"],  # FULLWIDTH DIGIT ONE
+     ["argument --activation:", "plain decimal number", "0 <= value <= 1"]),
+    (ISOTONIC, ["--load", "1e400"],
+     ["argument --load: load must be a finite number (in N), got '1e400'", "e.g. 1300"]),
+    (ISOMETRIC[:2], ["--total-length", "nan", "--initial-length", "0.048"],
+     ["argument --total-length: total length must be a finite number (in m), got 'nan'"]),
+    (ISOMETRIC, ["--samples", "1_001"], ["argument --samples:", "whole number", "'1_001'"]),
+    (ISOMETRIC, ["--param", "pe_c1=1_5"],
+     ["argument --param: pe_c1 must be a plain decimal number", "'1_5'",
+      "0.001 <= value <= 100000 N m"]),
+    (ISOMETRIC, ["--activation-step", "inf"], ["argument --activation-step:", "finite", "'inf'"]),
+]
+
+
+@pytest.mark.parametrize("argv, extra, words", NOT_PLAIN_NUMBERS,
+                         ids=[" ".join(b[1]) for b in NOT_PLAIN_NUMBERS])
+def test_numbers_are_plain_decimal_numbers(capsys, argv, extra, words):
+    status, out, err = run(capsys, *argv, *extra)
+    assert_one_error_line(status, out, err, *words)
+
+
 def test_singular_start(capsys):
     status, out, err = run(capsys, "simulate", "isometric", "--total-length", "0.4349",
                            "--initial-length", "0.0602")
@@ -412,6 +440,12 @@ def test_module_simulates_to_csv(tmp_path):
     assert header[0] == "t [s]" and header[4] == "tendon_force [N]"
     assert table.shape[0] == 1001 and round(table[-1, 4]) == 1434
 
+
+def test_python_m_musclelab_is_the_command_line(tmp_path):
+    r = _proc([sys.executable, "-m", "musclelab", "equilibria", "isotonic", "--load", "1300"],
+              tmp_path)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.startswith("A: muscle length 31.8 mm, force 1300 N, stable, physical")
 
 def test_module_errors_are_one_line(tmp_path):
     r = _proc([sys.executable, "-m", "musclelab.cli", "simulate", "isometric",
