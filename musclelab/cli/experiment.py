@@ -5,9 +5,9 @@ experiment module appears on the command line with nothing written here:
 
 - each :class:`~musclelab.experiments.Input` is an option (``Input.option``) with its meaning
   and unit as help, an example value from the soleus preset, and ``required`` unless it is
-  optional (``Input.optional`` says what it then is), replaced by a file, or has a default
-  that is the same for every preset (the generic experiment's rate C = 8 1/s, the thesis's):
-  a default scaled to the muscle is only an example, a constant one is the experiment's own;
+  optional (``Input.optional`` says what it then is), replaced by a file, or has a standard
+  default (``Input.standard``: the generic experiment's rate C = 8 1/s, the thesis's); a
+  default scaled to the muscle is only an example;
 - each :class:`~musclelab.experiments.FileInput` is an option ``FILE`` that replaces some
   inputs: given, none of them may be; not given, those it replaces are needed;
 - ``start=False`` (equilibria) leaves out the start state (``Input.start``); the experiment is
@@ -55,10 +55,9 @@ def _replaced_by(description) -> dict:
     return {name: f for f in description.files for name in f.replaces}
 
 
-def constant_default(item):
-    """The default of ``item`` if it is the same for every preset, else None."""
-    values = {item.default(make()) for make in ml.PRESETS.values()}
-    return values.pop() if len(values) == 1 else None
+def standard_default(item):
+    """The standard default of ``item`` (``Input.standard``), else None."""
+    return item.default(ml.soleus()) if item.standard else None
 
 
 def _offered(description, start: bool):
@@ -93,7 +92,7 @@ def add_options(parser, description, *, start: bool = True) -> None:
     soleus = ml.soleus()
     for item in _offered(description, start):
         example = f"{item.default(soleus):.4g}"
-        constant = constant_default(item)
+        constant = standard_default(item)
         file = replaced_by.get(item.name)
         group.add_argument(
             item.option, dest=_dest(item), metavar=item.symbol,
@@ -123,7 +122,7 @@ def _read_files(args, description, options: Options) -> tuple[dict, dict]:
         quantity = file.name.replace("_", " ")
         if path is None:
             needed = [i.option for i in replaced
-                      if not i.optional and constant_default(i) is None]
+                      if not i.optional and standard_default(i) is None]
             missing = [i.option for i in replaced
                        if i.option in needed and getattr(args, _dest(i)) is None]
             if missing:
@@ -164,7 +163,7 @@ def from_args(args, description, parameters, activation, *, start: bool = True) 
             continue
         value = getattr(args, _dest(item))
         if value is None and not item.optional:
-            value = constant_default(item)
+            value = standard_default(item)
         values[item.name] = value
         options.set(item.name, item.option)
         options.set(item.label, item.option)

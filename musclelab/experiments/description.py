@@ -45,6 +45,11 @@ class Input:
         passive equilibrium at L(0)"): the experiment then takes None.
     start : bool
         True for the start state (the initial muscle length): not needed for equilibria.
+    standard : bool
+        True where the default is the experiment's own value, the same for every muscle (the
+        thesis's rate C = 8 1/s): it is used where the input is not given (a command line
+        without the option). Other defaults are the thesis's case scaled to the muscle: where
+        a lab starts.
     """
 
     name: str
@@ -59,6 +64,7 @@ class Input:
     step: float
     optional: str = ""
     start: bool = False
+    standard: bool = False
 
     @property
     def css(self) -> str:

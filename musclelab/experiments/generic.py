@@ -105,7 +105,7 @@ DESCRIPTION = ExperimentDescription(
               lambda p: p.tendon_slack_length + 0.75 * p.optimal_muscle_length,
               total_length_range, LENGTH_STEP),
         Input("rate", "C", "1/s", "rate", "how fast L(t) moves from L0 to Linf", "--rate",
-              "rate", lambda p: 8.0, lambda p: (0.5, 40.0), 0.5),
+              "rate", lambda p: 8.0, lambda p: (0.5, 40.0), 0.5, standard=True),
         dataclasses.replace(initial_muscle_length(lambda p: 1.3 * p.optimal_muscle_length),
                             optional="the passive equilibrium at L(0), where FT = FPE"),
     ),
