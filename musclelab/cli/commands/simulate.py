@@ -83,8 +83,15 @@ def _force(value: float) -> str:
     return f"{value:9.1f}" if abs(value) < 1e7 else f"{value:9.3g}"
 
 
+def _measure(m) -> str:
+    """A measure in the units the summaries show (lengths in mm, speeds in mm/s)."""
+    scale, unit = {"m": (1e3, "mm"), "m/s": (1e3, "mm/s")}.get(m.unit, (1.0, m.unit))
+    return f"{m.value * scale:9.2f} {unit}: {m.meaning}"
+
+
 def summary(res, c) -> str:
-    """The run in words: the setting, the message, the final state and the events."""
+    """The run in words: the setting, the message, the final state, the figures the experiment
+    defines (its measures) and the events."""
     lines = [f"{c.title} experiment with {c.parameters.name}: {c.words}; "
              f"{res.t[-1] if res.t.size else 0:g} s, {res.t.size} samples.",
              one_line(res.message)]
@@ -103,6 +110,10 @@ def summary(res, c) -> str:
             + ("" if not moving else " (shortening)" if v < 0 else " (lengthening)"),
             f"  activation         {res.activation[-1]:9.3f}",
         ]
+    if res.measures:
+        lines.append("Measures:")
+        lines += [f"  {name.replace('_', ' '):18s} {_measure(m)}" for name, m in
+                  res.measures.items()]
     if res.events:
         lines.append("Events:")
         for e in res.events:
