@@ -15,9 +15,17 @@ Accepted layout (:func:`read_two_column`):
 - at most :data:`MAX_FILE_BYTES` bytes and :data:`~musclelab.profiles.MAX_KNOTS` rows.
 
 Nothing in a file is evaluated: every field is parsed as a number by :func:`float` or rejected.
-Every error is a :class:`ValueError` whose message starts with the file name and the line number
-and says what is wrong, so the command line and the dashboard can show it as it is. A missing
-file raises the usual :class:`FileNotFoundError` (an :class:`OSError`).
+
+Errors, of every reader and writer here and of :meth:`musclelab.Result.to_csv` and
+:meth:`~musclelab.Result.to_anybody` (:mod:`musclelab.files`): each refusal is a
+:class:`ValueError` whose message starts with the file's path (and the line number, for what is
+in it), names the file and says what is wrong and what to do, so the command line and the
+dashboard can show it as it is. A path is a ``str`` or a :class:`pathlib.Path` (an int is not a
+file descriptor, bytes are not a path; the writers also take a text file open for writing); the
+contents given to ``parse_*`` are bytes; what is written is a :class:`musclelab.Result`. When the
+system refuses the file (missing, a folder, under a file, no permission), the error is a
+:class:`FileAccessError`, also an :class:`OSError` with the system's ``errno`` and the path as
+``filename``.
 
 Writing: :func:`write_anybody` writes AnyBody's two input files of a run, ``timepos.txt`` (time,
 total length) and ``timeforce.txt`` (time, tendon force); :meth:`musclelab.Result.to_csv`
@@ -34,11 +42,12 @@ from pathlib import Path
 
 import numpy as np
 
+from .files import FileAccessError, as_path, open_to_read
 from .profiles import MAX_KNOTS, SampledProfile, sampled_activation, sampled_length
 from .validation import check_samples
 
-__all__ = ["parse_two_column", "read_activation", "read_length", "read_two_column",
-           "write_anybody", "write_csv", "write_two_column"]
+__all__ = ["FileAccessError", "parse_activation", "parse_two_column", "read_activation",
+           "read_length", "read_two_column", "write_anybody", "write_csv", "write_two_column"]
 
 COMMENT = "#"
 #: The largest file read (a 100 000-row two-column export is about 3 MB).
@@ -50,9 +59,25 @@ ANYBODY_FILES = {"timepos.txt": "total_length", "timeforce.txt": "tendon_force"}
 def read_two_column(path, *, names: tuple[str, str] = ("time", "value")):
     """Read ``(t, values)`` as two float arrays from a two-column text file (layout above).
 
-    ``names`` are the words used for the two columns in error messages.
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file.
+    names : tuple of str
+        The words used for the two columns in error messages.
+
+    Returns
+    -------
+    t, values : numpy.ndarray
+        The two columns, ``t`` strictly increasing.
+
+    Raises
+    ------
+    ValueError
+        If ``path`` is not a path or the file breaks the layout (the message names the line);
+        :class:`FileAccessError` if the system refuses the file.
     """
-    t, y, _ = _read(path, names)
+    t, y, _ = _read(path, names, "two-column file")
     return t, y
 
 
@@ -60,18 +85,42 @@ def read_activation(path, *, clip: bool = False) -> SampledProfile:
     """Activation profile ``phi(t)`` from a two-column file (``t`` [s], ``phi`` [1]).
 
     The samples are interpolated with PCHIP (no overshoot) and held constant before the first
-    and after the last time, as :func:`musclelab.sampled_activation` does. A value outside
-    [0, 1] is refused (a ValueError naming the line) unless ``clip=True``, which clips it:
-    AnyBody's muscle activity exceeds 1 where the muscle is too weak for the motion, and the
-    model then works at full activation (the profile's ``clipped_samples`` counts them).
+    and after the last time, as :func:`musclelab.sampled_activation` does.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file (layout above).
+    clip : bool
+        Clip values outside [0, 1] to it instead of refusing them: AnyBody's muscle activity
+        exceeds 1 where the muscle is too weak for the motion, and the model then works at full
+        activation (the profile's ``clipped_samples`` counts them).
+
+    Returns
+    -------
+    SampledProfile
+
+    Raises
+    ------
+    ValueError
+        If ``path`` is not a path, the file breaks the layout, or a value is outside [0, 1]
+        and ``clip`` is false (the message names the line); :class:`FileAccessError` if the
+        system refuses the file.
     """
-    t, phi, lines = _read(path, ("time", "activation"))
-    return _activation(t, phi, lines, _label(path), clip)
+    t, phi, lines = _read(path, ("time", "activation"), "activation file",
+                           "parse_activation")
+    return _activation(t, phi, lines, os.fspath(path), clip)
 
 
 def parse_activation(data: bytes, name: str, *, clip: bool = False) -> SampledProfile:
-    """:func:`read_activation` for the contents of an uploaded file called ``name``."""
-    t, phi, lines = _parse(data, name, ("time", "activation"))
+    """:func:`read_activation` for the contents ``data`` of an uploaded file called ``name``.
+
+    Raises
+    ------
+    ValueError
+        If ``data`` is not bytes, ``name`` not a str, or the contents are refused.
+    """
+    t, phi, lines = _parse(_contents(data, name), name, ("time", "activation"))
     return _activation(t, phi, lines, name, clip)
 
 
@@ -91,13 +140,28 @@ def read_length(path) -> SampledProfile:
 
     PCHIP-interpolated (no overshoot), held constant outside the sampled times, as
     :func:`musclelab.sampled_length` does.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file (layout above).
+
+    Returns
+    -------
+    SampledProfile
+
+    Raises
+    ------
+    ValueError
+        If ``path`` is not a path, the file breaks the layout or a length is not > 0 (the
+        message names the line); :class:`FileAccessError` if the system refuses the file.
     """
-    t, L, lines = _read(path, ("time", "total length"))
+    t, L, lines = _read(path, ("time", "total length"), "total-length file")
     bad = np.flatnonzero(L <= 0.0)
     if bad.size:
         i = int(bad[0])
-        raise ValueError(f"{_label(path)}, line {lines[i]}: total length {L[i]:.6g} m must be "
-                         "> 0 m (lengths are in metres)")
+        raise ValueError(f"{os.fspath(path)}, line {lines[i]}: total length {L[i]:.6g} m must "
+                         "be > 0 m (lengths are in metres)")
     return sampled_length(t, L)
 
 
@@ -130,25 +194,44 @@ def write_anybody(result, folder) -> dict:
 # --- parsing ------------------------------------------------------------------------------
 
 
-def _label(path) -> str:
-    return os.fspath(path) if isinstance(path, (str, os.PathLike)) else repr(path)
-
-
-def _read(path, names):
-    label = _label(path)
-    size = os.path.getsize(path)
-    if size > MAX_FILE_BYTES:
-        raise ValueError(f"{label}: the file has {size} bytes; at most {MAX_FILE_BYTES} are "
-                         "read (resample the data more coarsely)")
-    with open(path, "rb") as fh:
-        raw = fh.read(MAX_FILE_BYTES + 1)
+def _read(path, names, what, parser="parse_two_column"):
+    label = as_path(path, what, instead=f"; for the contents of a file use {parser}(data, name)")
+    with open_to_read(label, what) as fh:
+        size = os.fstat(fh.fileno()).st_size
+        if size > MAX_FILE_BYTES:
+            raise ValueError(f"{label}: the file has {size} bytes; at most {MAX_FILE_BYTES} "
+                             "are read (resample the data more coarsely)")
+        try:
+            raw = fh.read(MAX_FILE_BYTES + 1)
+        except OSError as err:
+            raise FileAccessError(f"{label}: cannot read the {what}: "
+                                  f"{err.strerror or err}", err, label) from err
     return _parse(raw, label, names)
 
 
 def parse_two_column(data: bytes, name: str, names: tuple[str, str] = ("time", "value")):
-    """:func:`read_two_column` for the contents ``data`` of a file called ``name``."""
-    t, y, _ = _parse(data, name, names)
+    """:func:`read_two_column` for the contents ``data`` of a file called ``name``.
+
+    Raises
+    ------
+    ValueError
+        If ``data`` is not bytes, ``name`` not a str, or the contents are refused.
+    """
+    t, y, _ = _parse(_contents(data, name), name, names)
     return t, y
+
+
+def _contents(data, name) -> bytes:
+    if not isinstance(name, str):
+        raise ValueError(f"name must be the file's name (a str), got {name!r}")
+    if isinstance(data, (bytearray, memoryview)):
+        return bytes(data)
+    if not isinstance(data, bytes):
+        hint = ("; encode the text (text.encode()), or read a file by its path with read_*"
+                if isinstance(data, str) else "")
+        raise ValueError(f"the contents of {name} must be bytes, got {type(data).__name__}"
+                         f"{hint}")
+    return data
 
 
 def _parse(raw: bytes, label: str, names):

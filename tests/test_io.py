@@ -1,9 +1,14 @@
 """musclelab.io: two-column text files (AnyBody's exchange format)."""
 
+import errno
+import os
 import re
+import threading
 
 import numpy as np
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
 import musclelab as ml
 from musclelab import io as mlio
@@ -106,9 +111,103 @@ def test_binary_file(tmp_path):
         mlio.read_two_column(path)
 
 
-def test_missing_file(tmp_path):
-    with pytest.raises(FileNotFoundError):
-        mlio.read_two_column(tmp_path / "nope.txt")
+# --- paths the system refuses, and arguments that are not paths (finding 5) -----------------
+
+
+@pytest.mark.parametrize("reader", [mlio.read_two_column, mlio.read_activation, mlio.read_length])
+def test_a_missing_file_is_a_value_error_naming_it_and_what_to_do(tmp_path, reader):
+    path = tmp_path / "nope.txt"
+    with pytest.raises(ValueError, match=rf"^{re.escape(str(path))}: cannot read the .* file: "
+                                         r"no such file; check the name and the folder") as info:
+        reader(path)
+    # also an OSError that carries the system's errno and the path (except OSError still works)
+    assert isinstance(info.value, OSError) and isinstance(info.value, mlio.FileAccessError)
+    assert info.value.errno == errno.ENOENT and info.value.filename == str(path)
+
+
+def test_a_folder_or_a_path_through_a_file_is_refused_in_words(tmp_path):
+    with pytest.raises(mlio.FileAccessError, match=r"is a folder, not a file; give the path "
+                                                   r"of the activation file in it"):
+        mlio.read_activation(tmp_path)
+    inside_a_file = write(tmp_path, "0 0\n1 1\n", name="act.txt") / "sub.txt"
+    with pytest.raises(mlio.FileAccessError, match=rf"{re.escape(str(tmp_path / 'act.txt'))} "
+                                                   r"is a file, not a folder"):
+        mlio.read_length(inside_a_file)
+
+
+def test_an_empty_path_is_refused_in_words():
+    with pytest.raises(ValueError, match=r"^activation file: the path is empty; give the "
+                                         r"path of the file"):
+        mlio.read_activation("")
+
+
+@pytest.mark.skipif(not hasattr(os, "mkfifo"), reason="no named pipes on this system")
+def test_a_pipe_is_not_read(tmp_path):
+    """A named pipe (like read_activation(0), standard input) is not a file: it is refused
+    before it is opened. A writer is waiting on it: read, it would give a valid profile."""
+    fifo = tmp_path / "fifo"
+    os.mkfifo(fifo)
+
+    def feed():
+        with open(fifo, "w") as pipe:  # blocks until the pipe is opened for reading
+            pipe.write("0 0\n1 1\n")
+
+    writer = threading.Thread(target=feed, daemon=True)
+    writer.start()
+    try:
+        with pytest.raises(ValueError, match=r"fifo: cannot read the activation file: it is "
+                                             r"not a regular file \(a pipe, device or socket\)"):
+            mlio.read_activation(fifo)
+    finally:  # let the writer finish: open the pipe for reading until it has written
+        reader = os.open(fifo, os.O_RDONLY | os.O_NONBLOCK)
+        writer.join()
+        os.close(reader)
+
+
+NOT_PATHS = [0, 1, True, False, None, 3.5, b"act.txt", ["act.txt"], object()]
+
+
+@pytest.mark.parametrize("reader", [mlio.read_two_column, mlio.read_activation, mlio.read_length])
+@pytest.mark.parametrize("value", NOT_PATHS, ids=repr)
+def test_a_reader_refuses_what_is_not_a_path(reader, value):
+    """Finding 6: an int was taken as a file descriptor (0 read standard input)."""
+    with pytest.raises(ValueError, match=r"file must be a path \(a str or pathlib\.Path\), "
+                                         rf"got {re.escape(repr(value))}"):
+        reader(value)
+
+
+NON_PATHS = st.one_of(st.integers(), st.booleans(), st.none(), st.floats(), st.binary(),
+                     st.lists(st.text(max_size=5), max_size=2),
+                     st.dictionaries(st.text(), st.none()))
+
+
+@given(value=NON_PATHS)
+def test_no_reader_takes_a_value_that_is_not_a_path(value):
+    for reader in (mlio.read_two_column, mlio.read_activation, mlio.read_length):
+        with pytest.raises(ValueError, match=r"file must be a path \(a str or pathlib\.Path\), "
+                                             r"got "):
+            reader(value)
+
+
+@given(name=st.text(st.characters(blacklist_characters="/\x00", blacklist_categories=("Cs",)),
+                    min_size=1, max_size=300))
+def test_any_name_in_an_empty_folder_is_refused_in_words_naming_it(tmp_path_factory, name):
+    """Missing, ".", "..", too long for the system: always a FileAccessError naming the path."""
+    folder = tmp_path_factory.getbasetemp() / "an-empty-folder"
+    folder.mkdir(exist_ok=True)
+    path = str(folder / name)
+    with pytest.raises(mlio.FileAccessError, match=rf"^{re.escape(path)}: cannot read the "
+                                                   r"activation file: "):
+        mlio.read_activation(path)
+
+
+@pytest.mark.parametrize("parse", [mlio.parse_two_column, mlio.parse_activation])
+def test_parsers_refuse_what_is_not_bytes(parse):
+    with pytest.raises(ValueError, match=r"the contents of upload\.txt must be bytes, got str; "
+                                         r"encode the text"):
+        parse("0 0\n1 1\n", "upload.txt")
+    with pytest.raises(ValueError, match=r"name must be the file's name \(a str\), got 7"):
+        parse(b"0 0\n1 1\n", 7)
 
 
 def test_column_names_in_messages(tmp_path):
@@ -241,3 +340,4 @@ def test_write_csv(tmp_path):
     assert len(lines) == 22
     table = np.loadtxt(path, delimiter=",", skiprows=1)
     np.testing.assert_allclose(table[:, 1], res.muscle_length, rtol=1e-9)
+
