@@ -38,12 +38,12 @@ from __future__ import annotations
 
 import math
 import os
-from pathlib import Path
 
 import numpy as np
 
-from .files import FileAccessError, as_path, open_to_read
+from .files import FileAccessError, as_path, making_folder, open_to_read
 from .profiles import MAX_KNOTS, SampledProfile, sampled_activation, sampled_length
+from .result import Result
 from .validation import check_samples
 
 __all__ = ["FileAccessError", "parse_activation", "parse_two_column", "read_activation",
@@ -166,29 +166,86 @@ def read_length(path) -> SampledProfile:
 
 
 def write_csv(result, path) -> None:
-    """Write every output array of ``result`` as a CSV column (same as ``result.to_csv``)."""
-    result.to_csv(path)
+    """Write every output array of ``result`` as a CSV column (same as ``result.to_csv``).
+
+    Parameters
+    ----------
+    result : Result
+        The run.
+    path : str, os.PathLike or text file
+        The file (replaced), or a text file open for writing.
+
+    Raises
+    ------
+    ValueError
+        If ``result`` is not a :class:`~musclelab.Result` or ``path`` not a path or open file;
+        :class:`FileAccessError` if the system refuses the file.
+    """
+    _check_result(result).to_csv(path)
 
 
 def write_two_column(result, path, quantity: str = "activation") -> None:
     """Write ``t`` and one quantity of ``result`` as two columns, no header.
 
     Same as ``result.to_anybody(path, quantity)``; :func:`read_two_column` reads it back.
+
+    Parameters
+    ----------
+    result : Result
+        The run.
+    path : str, os.PathLike or text file
+        The file (replaced), or a text file open for writing.
+    quantity : str
+        An output column of ``result`` other than ``t``.
+
+    Raises
+    ------
+    ValueError
+        If ``result`` is not a :class:`~musclelab.Result`, ``path`` not a path or open file,
+        or ``quantity`` unknown; :class:`FileAccessError` if the system refuses the file.
     """
-    result.to_anybody(path, quantity)
+    _check_result(result).to_anybody(path, quantity)
 
 
 def write_anybody(result, folder) -> dict:
-    """Write AnyBody's input files of ``result`` into ``folder`` (created if needed):
+    """Write AnyBody's input files of ``result`` into ``folder`` (created if needed).
+
     ``timepos.txt`` (time [s], total length [m]) and ``timeforce.txt`` (time [s], tendon
-    force [N]), ASCII, two columns, one row per sample; returns name -> path."""
-    folder = Path(folder)
-    folder.mkdir(parents=True, exist_ok=True)
+    force [N]): ASCII, two columns, one row per sample.
+
+    Parameters
+    ----------
+    result : Result
+        The run.
+    folder : str or os.PathLike
+        The folder; files of those names in it are replaced.
+
+    Returns
+    -------
+    dict
+        File name -> :class:`pathlib.Path` written.
+
+    Raises
+    ------
+    ValueError
+        If ``result`` is not a :class:`~musclelab.Result` or ``folder`` not a path;
+        :class:`FileAccessError` if ``folder`` is a file, lies under a file or the system
+        refuses to create it or its files.
+    """
+    _check_result(result)
+    folder = making_folder(folder, "AnyBody's files")
     written = {}
     for name, quantity in ANYBODY_FILES.items():
         written[name] = folder / name
         result.to_anybody(written[name], quantity)
     return written
+
+
+def _check_result(result) -> Result:
+    if not isinstance(result, Result):
+        raise ValueError(f"result must be a musclelab.Result (what ml.simulate returns), got "
+                         f"{result!r}")
+    return result
 
 
 # --- parsing ------------------------------------------------------------------------------

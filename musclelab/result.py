@@ -7,6 +7,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .files import writing
+
 #: Output arrays of a :class:`Result`, in column order, with their units.
 COLUMNS = {
     "t": "s",
@@ -122,19 +124,47 @@ class Result:
         return {name: getattr(self, name) for name in COLUMNS}
 
     def to_csv(self, path) -> None:
-        """Write every output array as a CSV column (header ``name [unit]``)."""
+        """Write every output array as a CSV column (header ``name [unit]``).
+
+        Parameters
+        ----------
+        path : str, os.PathLike or text file
+            The file (replaced), or a text file open for writing.
+
+        Raises
+        ------
+        ValueError
+            If ``path`` is not a path or open file (:mod:`musclelab.files`);
+            :class:`~musclelab.io.FileAccessError` if the system refuses the file.
+        """
         header = ",".join(f"{n} [{u}]" for n, u in COLUMNS.items())
         table = np.column_stack([getattr(self, n) for n in COLUMNS])
-        np.savetxt(path, table, delimiter=",", header=header, comments="", fmt="%.10g")
+        with writing(path, "CSV file") as fh:
+            np.savetxt(fh, table, delimiter=",", header=header, comments="", fmt="%.10g")
 
     def to_anybody(self, path, quantity: str = "activation") -> None:
-        """Write ``t`` and one quantity as AnyBody's two-column text (no header)."""
+        """Write ``t`` and one quantity as AnyBody's two-column text (no header).
+
+        Parameters
+        ----------
+        path : str, os.PathLike or text file
+            The file (replaced), or a text file open for writing.
+        quantity : str
+            An output column other than ``t``.
+
+        Raises
+        ------
+        ValueError
+            If ``quantity`` is unknown or ``path`` not a path or open file;
+            :class:`~musclelab.io.FileAccessError` if the system refuses the file.
+        """
         if quantity not in COLUMNS or quantity == "t":
             raise ValueError(
                 f"quantity must be one of {', '.join(n for n in COLUMNS if n != 't')}; "
                 f"got {quantity!r}"
             )
-        np.savetxt(path, np.column_stack([self.t, getattr(self, quantity)]), fmt="%.10g")
+        with writing(path, "two-column file") as fh:
+            np.savetxt(fh, np.column_stack([self.t, getattr(self, quantity)]), fmt="%.10g")
 
     def replace(self, **changes) -> Result:
         return dataclasses.replace(self, **changes)

@@ -341,3 +341,86 @@ def test_write_csv(tmp_path):
     table = np.loadtxt(path, delimiter=",", skiprows=1)
     np.testing.assert_allclose(table[:, 1], res.muscle_length, rtol=1e-9)
 
+
+# --- writing: paths the system refuses, and arguments that are not what is written ---------
+
+
+@pytest.fixture(scope="module")
+def short_run():
+    return ml.simulate(ml.Isometric(0.423, 0.048), ml.soleus(), duration=0.1, samples=11)
+
+
+def _writers(res):
+    """Each writer of a run, as a function of its path (or folder)."""
+    return {
+        "write_csv": lambda path: mlio.write_csv(res, path),
+        "write_two_column": lambda path: mlio.write_two_column(res, path, "tendon_force"),
+        "to_csv": res.to_csv,
+        "to_anybody": lambda path: res.to_anybody(path, "tendon_force"),
+        "write_anybody": lambda path: mlio.write_anybody(res, path),
+    }
+
+
+FILE_WRITERS = ["write_csv", "write_two_column", "to_csv", "to_anybody"]
+
+
+def test_write_anybody_onto_a_file_or_under_a_file_is_refused_in_words(tmp_path, short_run):
+    """Finding 5: FileExistsError and NotADirectoryError came out as they were."""
+    a_file = write(tmp_path, "keep me\n", name="results")
+    with pytest.raises(ValueError, match=rf"^{re.escape(str(a_file))}: cannot write AnyBody's "
+                                         r"files: it is a file, not a folder; give the path of "
+                                         r"a folder") as info:
+        mlio.write_anybody(short_run, a_file)
+    assert isinstance(info.value, OSError) and info.value.filename == str(a_file)
+    with pytest.raises(ValueError, match=rf"{re.escape(str(a_file))} is a file, not a folder"):
+        mlio.write_anybody(short_run, a_file / "sub")
+    assert a_file.read_text() == "keep me\n"
+
+
+@pytest.mark.parametrize("writer", FILE_WRITERS)
+def test_a_file_writer_names_the_missing_folder_the_folder_and_the_file_in_the_way(
+        tmp_path, short_run, writer):
+    write_to = _writers(short_run)[writer]
+    missing = tmp_path / "no-such-folder" / "r.txt"
+    with pytest.raises(mlio.FileAccessError,
+                       match=rf"^{re.escape(str(missing))}: cannot write the .* file: the folder "
+                             rf"{re.escape(str(missing.parent))} does not exist; create it"):
+        write_to(missing)
+    with pytest.raises(mlio.FileAccessError, match=r"is a folder; give the path of a file in "
+                                                   r"it"):
+        write_to(tmp_path)
+    a_file = write(tmp_path, "x\n", name="a_file")
+    with pytest.raises(mlio.FileAccessError, match=rf"{re.escape(str(a_file))} is a file, not a "
+                                                   r"folder"):
+        write_to(a_file / "r.txt")
+
+
+@pytest.mark.parametrize("writer", [*FILE_WRITERS, "write_anybody"])
+@pytest.mark.parametrize("value", [v for v in NOT_PATHS if v is not None] + [None, ""], ids=repr)
+def test_a_writer_refuses_what_is_not_a_path(tmp_path, monkeypatch, short_run, writer, value):
+    monkeypatch.chdir(tmp_path)
+    with pytest.raises(ValueError, match=r"must be a path \(a str or pathlib\.Path\)|the path "
+                                         r"is empty"):
+        _writers(short_run)[writer](value)
+    assert list(tmp_path.iterdir()) == []  # nothing written, no folder made
+
+
+@pytest.mark.parametrize("writer", [mlio.write_csv, mlio.write_two_column, mlio.write_anybody])
+@pytest.mark.parametrize("value", [None, "a result", {"t": [0, 1]}], ids=repr)
+def test_a_writer_refuses_what_is_not_a_result(tmp_path, writer, value):
+    """Finding 5: write_anybody(None, "d") raised AttributeError, after making the folder."""
+    target = tmp_path / "out"
+    with pytest.raises(ValueError, match=rf"result must be a musclelab\.Result \(what "
+                                         rf"ml\.simulate returns\), got {re.escape(repr(value))}"):
+        writer(value, target)
+    assert not target.exists()
+
+
+def test_writers_still_write_to_an_open_text_file(short_run):
+    import io
+
+    for write_to in (lambda fh: mlio.write_csv(short_run, fh),
+                     lambda fh: mlio.write_two_column(short_run, fh, "tendon_force")):
+        buffer = io.StringIO()
+        write_to(buffer)
+        assert len(buffer.getvalue().splitlines()) in (11, 12)
