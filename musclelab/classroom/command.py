@@ -9,7 +9,9 @@ import re
 import socket
 from pathlib import Path
 
-DEFAULT_NOTEBOOK = Path(__file__).resolve().parents[2] / "notebooks" / "app.ipynb"
+from .. import resources
+
+DEFAULT_NOTEBOOK = resources.app_notebook()
 DEFAULT_PORT = 8866
 DEFAULT_IP = "127.0.0.1"
 DEFAULT_CLASS_SIZE = 30
@@ -111,7 +113,8 @@ def add_command(subparsers, formatter_class=argparse.HelpFormatter) -> argparse.
                    help=f"longest a cell of the app may run while a kernel is prepared "
                         f"(default {DEFAULT_TIMEOUT_S:g} s)")
     p.add_argument("--notebook", type=Path, default=DEFAULT_NOTEBOOK, metavar="PATH",
-                   help="the notebook to serve (default: the repository's notebooks/app.ipynb)")
+                   help="the notebook to serve (default: the app, notebooks/app.ipynb as "
+                        "installed with musclelab)")
     p.set_defaults(handler=run_serve)
     return p
 

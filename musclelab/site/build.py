@@ -14,6 +14,7 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from .. import resources
 from . import api_page, model_page, notebook_page
 from .assets import STATIC, all_assets, copy_assets
 from .errors import InputError
@@ -23,8 +24,9 @@ from .pages import API_PAGE, INDEX, MODEL_PAGE, SITE_CSS, Link, index_page, site
 #: A file that says a folder is a site this exporter wrote (and may replace).
 MARKER = ".musclelab-site"
 DEFAULT_OUT = Path("site")
-DEFAULT_NOTEBOOKS = Path("notebooks")
-DEFAULT_MODEL = Path("docs/model.md")
+#: The notebooks and the model page installed with musclelab (:mod:`musclelab.resources`).
+DEFAULT_NOTEBOOKS = resources.notebooks_dir()
+DEFAULT_MODEL = resources.model_markdown()
 DEFAULT_NODE_MODULES = Path("build/web/node_modules")
 
 
