@@ -15,9 +15,12 @@ import musclelab as ml  # noqa: E402
 
 
 def pytest_collection_modifyitems(config, items):
-    """Browser tests last, the Binder tests (a venv install) after them: the quick unit tests
-    report first."""
-    items.sort(key=lambda item: (item.get_closest_marker("binder") is not None,
+    """Browser tests last, the Binder and wheel tests (each a venv install) after them: the
+    quick unit tests report first."""
+    def venv_install(item) -> bool:
+        return any(item.get_closest_marker(name) for name in ("binder", "wheel"))
+
+    items.sort(key=lambda item: (venv_install(item),
                                  "tests/browser/" in item.nodeid.replace("\\", "/")))
 
 
