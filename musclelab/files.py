@@ -1,8 +1,9 @@
 """The paths that the readers and writers of :mod:`musclelab.io` and :class:`musclelab.Result`
 are given: checked before anything is opened, and the system's refusals said in words.
 
-The rule: every refusal is a :class:`ValueError` whose message starts with the path, names the
-file (the activation file, the CSV file, ...) and says what is wrong and what to do. A path must
+The rule: every refusal is a :class:`ValueError` whose message starts with the path and names
+the file (the activation file, the CSV file, ...), or, for a value that is no path, names the
+argument and the value, and says what is wrong and what to do. A path must
 be a ``str`` or an :class:`os.PathLike` (an int is not taken as a file descriptor, bytes not as
 a path); an empty path is refused; a reader reads regular files only (not a folder, a pipe or a
 device). When the system refuses the file (missing, a folder, under a file, no permission, disk

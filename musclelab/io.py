@@ -19,13 +19,13 @@ Nothing in a file is evaluated: every field is parsed as a number by :func:`floa
 Errors, of every reader and writer here and of :meth:`musclelab.Result.to_csv` and
 :meth:`~musclelab.Result.to_anybody` (:mod:`musclelab.files`): each refusal is a
 :class:`ValueError` whose message starts with the file's path (and the line number, for what is
-in it), names the file and says what is wrong and what to do, so the command line and the
-dashboard can show it as it is. A path is a ``str`` or a :class:`pathlib.Path` (an int is not a
-file descriptor, bytes are not a path; the writers also take a text file open for writing); the
-contents given to ``parse_*`` are bytes; what is written is a :class:`musclelab.Result`. When the
-system refuses the file (missing, a folder, under a file, no permission), the error is a
-:class:`FileAccessError`, also an :class:`OSError` with the system's ``errno`` and the path as
-``filename``.
+in it) or names the argument and the value given, and says what is wrong and what to do, so the
+command line and the dashboard can show it as it is. A path is a ``str`` or a
+:class:`pathlib.Path` (an int is not a file descriptor, bytes are not a path; the writers also
+take a text file open for writing); the contents given to ``parse_*`` are bytes; what is written
+is a :class:`musclelab.Result`. When the system refuses the file (missing, a folder, under a
+file, no permission), the error is a :class:`FileAccessError`, also an :class:`OSError` with the
+system's ``errno`` and the path as ``filename``.
 
 Writing: :func:`write_anybody` writes AnyBody's two input files of a run, ``timepos.txt`` (time,
 total length) and ``timeforce.txt`` (time, tendon force); :meth:`musclelab.Result.to_csv`
