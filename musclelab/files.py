@@ -28,6 +28,15 @@ class FileAccessError(OSError, ValueError):
 
     Both a :class:`ValueError` (bad input: the path) and an :class:`OSError` with the system's
     ``errno`` and ``strerror``; ``filename`` is the path as given (a ``str``).
+
+    Parameters
+    ----------
+    message : str
+        What is wrong and what to do, starting with the path.
+    cause : OSError, optional
+        The system's error (its ``errno`` and ``strerror`` are kept).
+    path : str, optional
+        The path as given.
     """
 
     def __init__(self, message: str, cause: OSError | None = None, path: str | None = None):

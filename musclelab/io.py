@@ -44,7 +44,7 @@ import numpy as np
 from .files import FileAccessError, as_path, making_folder, open_to_read
 from .profiles import MAX_KNOTS, SampledProfile, sampled_activation, sampled_length
 from .result import Result
-from .validation import check_samples
+from .validation import check_samples, parse_number
 
 __all__ = ["FileAccessError", "parse_activation", "parse_two_column", "read_activation",
            "read_length", "read_two_column", "write_anybody", "write_csv", "write_two_column"]
@@ -99,6 +99,7 @@ def read_activation(path, *, clip: bool = False) -> SampledProfile:
     Returns
     -------
     SampledProfile
+        The activation, for an experiment's ``activation``.
 
     Raises
     ------
@@ -114,6 +115,20 @@ def read_activation(path, *, clip: bool = False) -> SampledProfile:
 
 def parse_activation(data: bytes, name: str, *, clip: bool = False) -> SampledProfile:
     """:func:`read_activation` for the contents ``data`` of an uploaded file called ``name``.
+
+    Parameters
+    ----------
+    data : bytes
+        The file's contents.
+    name : str
+        Its name, in the messages.
+    clip : bool, optional
+        As for :func:`read_activation`.
+
+    Returns
+    -------
+    SampledProfile
+        The activation, for an experiment's ``activation``.
 
     Raises
     ------
@@ -149,6 +164,7 @@ def read_length(path) -> SampledProfile:
     Returns
     -------
     SampledProfile
+        The total length, for ``ml.Generic(total_length=...)``.
 
     Raises
     ------
@@ -269,6 +285,20 @@ def _read(path, names, what, parser="parse_two_column"):
 def parse_two_column(data: bytes, name: str, names: tuple[str, str] = ("time", "value")):
     """:func:`read_two_column` for the contents ``data`` of a file called ``name``.
 
+    Parameters
+    ----------
+    data : bytes
+        The file's contents.
+    name : str
+        Its name, in the messages.
+    names : tuple of str, optional
+        The words for the two columns in the messages.
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        ``(t, values)``.
+
     Raises
     ------
     ValueError
@@ -365,11 +395,14 @@ def _split(content: str) -> list[str]:
     return content.split()
 
 
+#: Words float() reads as a non-finite number: kept, so that the message says "finite".
+NON_FINITE = {"inf", "infinity", "nan"}
+
+
 def _number(field: str) -> float | None:
-    """The field as a float, or None if it is not a number (underscores are not numbers)."""
-    if not field or "_" in field:
-        return None
-    try:
+    """The field as a float if it is a plain decimal number (validation.parse_number: no
+    underscores, no digits of other scripts), inf or nan; else None."""
+    value = parse_number(field)
+    if value is None and field.strip().lstrip("+-").lower() in NON_FINITE:
         return float(field)
-    except ValueError:
-        return None
+    return value

@@ -31,7 +31,7 @@ REQUIRED = {
     "RT01": "no Returns section",
     "RT03": "a return value without a description",
 }
-MODULES = ("musclelab",)
+MODULES = ("musclelab", "musclelab.io")
 
 
 def public_names():
