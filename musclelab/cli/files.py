@@ -13,10 +13,10 @@ def read(option: str, path, reader):
     """``reader(path)``; a file that cannot be read or parsed is a CliError naming ``option``."""
     try:
         return reader(path)
+    except ValueError as err:  # ml.io.FileAccessError too: the path and what to do
+        raise CliError(f"{option}: {err}") from None
     except OSError as err:
         raise CliError(f"{option}: cannot read {path!r}: {err.strerror or err}") from None
-    except ValueError as err:
-        raise CliError(f"{option}: {err}") from None
 
 
 def reader_of(reads: str):

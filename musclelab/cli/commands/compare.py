@@ -114,5 +114,7 @@ def _write(c, analysis, folder) -> None:
         np.savetxt(path / "required_activation.csv", table, delimiter=",", fmt="%.10g",
                    header="t [s],activation [1],required_activation [1],"
                           "virtual_activation [1]", comments="")
+    except ValueError as err:  # ml.io.FileAccessError too: the path and what to do
+        raise CliError(f"--out: {err}") from None
     except OSError as err:
         raise CliError(f"--out: cannot write to {folder!r}: {err.strerror or err}") from None

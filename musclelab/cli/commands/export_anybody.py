@@ -28,6 +28,8 @@ def run(args) -> int:
                          samples=args.samples)
     try:
         written = mlio.write_anybody(res, args.out)
+    except ValueError as err:  # ml.io.FileAccessError too: the path and what to do
+        raise CliError(f"--out: {err}") from None
     except OSError as err:
         raise CliError(f"--out: cannot write to {args.out!r}: {err.strerror or err}") from None
     print(f"Wrote {res.t.size} samples to {', '.join(str(p) for p in written.values())}. "

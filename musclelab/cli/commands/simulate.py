@@ -75,6 +75,8 @@ def _write(res, args) -> None:
             mlio.write_csv(res, target)
     except BrokenPipeError:
         raise
+    except ValueError as err:  # ml.io.FileAccessError too: the path and what to do
+        raise CliError(f"--out: {err}") from None
     except OSError as err:
         raise CliError(f"--out: cannot write {args.out!r}: {err.strerror or err}") from None
 
