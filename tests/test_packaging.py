@@ -1,11 +1,13 @@
 """The package as an instructor installs it: the notebooks and the model page come with it.
 
 The quick tests check pyproject.toml's package list and where musclelab/resources.py finds the
-shipped files. The ``wheel`` tests (slow: a build and a venv install with the app extras, ~1-2
-min with pip's cache warm; they run last, with the Binder tests) build the wheel with
-``python -m build`` (an sdist, then the wheel from it) from a copy of the files git would
+shipped files. The ``wheel`` tests (slow; they run last, with the Binder tests) build the wheel
+with ``python -m build`` (an sdist, then the wheel from it) from a copy of the files git would
 commit, install it in a fresh venv outside the checkout, and from there run ``musclelab serve``
-and ``musclelab export-html`` with their default notebooks and model page.
+and ``musclelab export-html`` with their default notebooks and model page. The venv gets the
+wheel alone; its dependencies are this test environment's (the paths of its packages, not its
+``.pth`` files: the checkout's editable musclelab stays out, which a test checks), so that no
+download stands between the test and what it tests (tests/test_binder.py installs from PyPI).
 """
 
 from __future__ import annotations
@@ -15,6 +17,7 @@ import json
 import os
 import subprocess
 import sys
+import sysconfig
 import time
 import urllib.error
 import urllib.request
@@ -120,22 +123,31 @@ def wheel(tmp_path_factory) -> Path:
 
 @pytest.fixture(scope="module")
 def installed(wheel, tmp_path_factory):
-    """A fresh venv with the wheel and its app extras (pinned as Binder's environment is, so
-    that pip's cache serves them), and a folder outside the checkout to work in."""
+    """A fresh venv with the wheel (its dependencies: this environment's packages, see the
+    module docstring), and a folder outside the checkout to work in."""
     base = tmp_path_factory.mktemp("installed")
     venv = base / "venv"
     log = ARTIFACTS / "wheel-pip.log"
     log.unlink(missing_ok=True)
     _run([sys.executable, "-m", "venv", str(venv)], log=log, timeout=PIP_TIMEOUT_S, cwd=base)
-    _run([str(venv / "bin" / "python"), "-m", "pip", "install", *binder_env.PIP_QUICK,
-          f"{wheel}[app]", "-c", str(binder_env.CONSTRAINTS)],
+    python = str(venv / "bin" / "python")
+    _run([python, "-m", "pip", "install", *binder_env.PIP_QUICK, "--no-deps", str(wheel)],
          log=log, timeout=PIP_TIMEOUT_S, cwd=base)
+    site_packages = Path(subprocess.run(
+        [python, "-c", "import sysconfig; print(sysconfig.get_paths()['purelib'])"],
+        capture_output=True, text=True, check=True).stdout.strip())
+    (site_packages / "test-dependencies.pth").write_text(
+        "".join(f"{path}\n" for path in {sysconfig.get_paths()["purelib"],
+                                         sysconfig.get_paths()["platlib"]}))
     work = base / "elsewhere"
     work.mkdir()
     env = isolated_jupyter_env(base / "jupyter")
     env.pop("PYTHONPATH", None)
     env["PATH"] = f"{venv / 'bin'}{os.pathsep}{env.get('PATH', '')}"
     env["VIRTUAL_ENV"] = str(venv)
+    # the dependencies' Jupyter data (Voila's and nbconvert's templates, the widgets' lab
+    # extensions) after the venv's own (the wheel's Voila template)
+    env["JUPYTER_PATH"] = str(Path(sys.prefix) / "share" / "jupyter")
     return {"venv": venv, "work": work, "env": env}
 
 
