@@ -10,7 +10,7 @@ import time
 import pytest
 
 from musclelab.classroom.cpu import CpuMeter, default_busy_limit, read_cpu_times
-from musclelab.classroom.pool import ClassPool, PoolBusy, PoolSettings
+from musclelab.classroom.pool import ClassPool, PoolBusy, PoolSettings, TooManyPages
 
 # A fake kernel start takes this long; real ones take 1-2 s.
 START_S = 0.02
@@ -93,7 +93,7 @@ def test_fills_to_class_size_one_kernel_at_a_time():
         await until(lambda: len(pool.ready) == 4, what="4 ready kernels")
         await asyncio.sleep(SETTLE_S)
         assert pool.counts() == {"ready": 4, "starting": 0, "in_use": 0, "waiting": 0,
-                                 "size": 4}
+                                 "size": 4, "kernel_cap": 8, "refused": 0}
         assert len(kernels.started_at) == 4  # no more than the class needs
         assert kernels.most_at_once == 1
         await pool.close()
@@ -132,9 +132,116 @@ def test_kernels_started_ahead_stop_at_max_kernels():
         # two in use, one ready: three in all, no further start ahead of demand
         assert pool.counts()["ready"] == 1
         assert len(kernels.started_at) == 3
-        # but a page that finds none ready still gets one
         kid, _ = await pool.take()
         assert kid in kernels.running
+        await pool.close()
+
+    run(scenario)
+
+
+def test_waiting_pages_never_take_the_pool_past_max_kernels():
+    """A crowd of pages (a script, a reload loop, many students at once) waits for kernels to
+    be freed once max_kernels run; it does not start more."""
+    kernels = FakeKernels()
+    clock = Clock()
+
+    async def scenario():
+        pool = make_pool(kernels, size=2, max_kernels=4, clock=clock, connect_timeout_s=60.0,
+                         handout_timeout_s=5.0)
+        pool.open()
+        await until(lambda: len(pool.ready) == 2)
+        pages = [asyncio.create_task(pool.take()) for _ in range(10)]
+        await until(lambda: sum(p.done() for p in pages) == 4, what="4 pages served")
+        await asyncio.sleep(SETTLE_S)
+        assert len(kernels.running) == 4 and len(kernels.started_at) == 4
+        assert pool.counts()["waiting"] == 6 and pool.demand() <= 0
+        # the pages that never connected are shut down: as many more are served, no more
+        clock.now += 60.0
+        assert len(await pool.sweep()) == 4
+        await until(lambda: sum(p.done() for p in pages) == 8, what="8 pages served")
+        await asyncio.sleep(SETTLE_S)
+        assert len(kernels.running) == 4 and pool.counts()["waiting"] == 2
+        for page in pages:
+            page.cancel()
+        await asyncio.gather(*pages, return_exceptions=True)
+        await pool.close()
+
+    run(scenario)
+
+
+# --- one client's share ---------------------------------------------------------------------
+
+
+def test_a_client_holds_at_most_per_client_kernels_and_others_are_served():
+    kernels = FakeKernels()
+    clock = Clock()
+
+    async def scenario():
+        pool = make_pool(kernels, size=3, per_client=2, clock=clock, connect_timeout_s=60.0)
+        pool.open()
+        await until(lambda: len(pool.ready) == 3)
+        a1, _ = await pool.take(client="10.0.0.1")
+        await pool.take(client="10.0.0.1")
+        with pytest.raises(TooManyPages) as refused:
+            await pool.take(client="10.0.0.1")
+        assert (refused.value.held, refused.value.limit) == (2, 2)
+        assert pool.held_by("10.0.0.1") == 2 and pool.counts()["refused"] == 1
+        # other clients, and callers that name none, are served as before
+        await pool.take(client="10.0.0.2")
+        await pool.take(client="10.0.0.2")
+        await pool.take()
+        # one of the first client's kernels shut down: it may have another
+        pool.connected(a1)
+        pool.disconnected(a1)
+        clock.now += pool.settings.grace_s
+        await pool.sweep()
+        assert pool.held_by("10.0.0.1") == 1
+        await pool.take(client="10.0.0.1")
+        await pool.close()
+
+    run(scenario)
+
+
+def test_a_clients_waiting_pages_count_and_a_page_that_gave_up_does_not():
+    kernels = FakeKernels()
+
+    async def scenario():
+        pool = make_pool(kernels, size=1, per_client=2)
+        pool.open()
+        await until(lambda: len(pool.ready) == 1)
+        kernels.block = asyncio.Event()  # no further kernel for now
+        await pool.take(client="flood")
+        waiting = asyncio.create_task(pool.take(client="flood"))
+        await until(lambda: pool.counts()["waiting"] == 1)
+        with pytest.raises(TooManyPages):  # one in use, one waiting: that is two
+            await pool.take(client="flood")
+        student = asyncio.create_task(pool.take(client="student"))
+        await until(lambda: pool.counts()["waiting"] == 2)
+        waiting.cancel()  # the flooder's page went away
+        await asyncio.gather(waiting, return_exceptions=True)
+        assert pool.held_by("flood") == 1 and pool.counts()["waiting"] == 1
+        kernels.block.set()
+        kid, _ = await student  # the next kernel goes to the student, not to the page gone
+        assert pool.held_by("student") == 1 and kid in pool.in_use()
+        await pool.close()
+
+    run(scenario)
+
+
+def test_pages_of_one_client_asking_at_once_get_at_most_per_client():
+    """The check and the handout are one step: pages asking at the same moment, while the
+    pool checks its ready kernels, cannot together take more."""
+    kernels = FakeKernels()
+
+    async def scenario():
+        pool = make_pool(kernels, size=4, per_client=2)
+        pool.open()
+        await until(lambda: len(pool.ready) == 4)
+        outcomes = await asyncio.gather(*(pool.take(client="flood") for _ in range(6)),
+                                        return_exceptions=True)
+        served = [o for o in outcomes if not isinstance(o, BaseException)]
+        assert len(served) == 2
+        assert all(isinstance(o, TooManyPages) for o in outcomes if o not in served)
         await pool.close()
 
     run(scenario)
@@ -201,7 +308,7 @@ def test_waiting_pages_are_served_in_order_of_arrival():
     kernels = FakeKernels()
 
     async def scenario():
-        pool = make_pool(kernels, size=1)
+        pool = make_pool(kernels, size=1, max_kernels=4)
         pool.open()
         await until(lambda: len(pool.ready) == 1)
         kernels.block = asyncio.Event()  # hold the next starts
@@ -418,6 +525,7 @@ def test_a_kernel_shut_down_elsewhere_is_forgotten():
     ("handout_timeout_s", 0.0, "handout_timeout_s must be a number > 0"),
     ("busy_limit", 1.5, r"busy_limit must be in \[0, 1\], got 1.5"),
     ("max_kernels", 2, r"max_kernels must be >= size \(30\), got 2"),
+    ("per_client", 0, "per_client must be a whole number > 0, got 0"),
 ])
 def test_settings_are_checked(field, value, words):
     with pytest.raises(ValueError, match=words):

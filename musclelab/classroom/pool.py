@@ -6,12 +6,17 @@ The rules:
 
 * ``size`` kernels are kept ready (started, the app already run in them). They are started one
   at a time (``concurrency``): a start keeps one processor busy for 1-2 s.
+* There are never more than ``max_kernels`` kernels in all (ready, starting and handed out;
+  default 2 x ``size``), whoever asks: the machine is sized for that many.
 * While students work, a kernel is started ahead of demand only when the machine was at most
-  ``busy_limit`` busy over the last ``look_s`` seconds (or once ``max_defer_s`` has passed),
-  and only while there are fewer than ``max_kernels`` kernels in all. With nobody working, the
-  pool fills at once.
+  ``busy_limit`` busy over the last ``look_s`` seconds (or once ``max_defer_s`` has passed).
+  With nobody working, the pool fills at once.
 * A page that finds no ready kernel waits for the next one started (at once, not paced, and in
-  order of arrival), at most ``handout_timeout_s``.
+  order of arrival; at ``max_kernels``, for the next one freed), at most ``handout_timeout_s``.
+* One client (a page's address, ``take(client=...)``) holds at most ``per_client`` kernels
+  (handed out and not yet shut down, plus its pages still waiting for one): a further page
+  from it is refused at once (``TooManyPages``), so that a script or a reload loop cannot take
+  the class's kernels or queue ahead of arriving students.
 * A kernel that has been handed out is shut down ``grace_s`` after its last websocket closed
   (page closed, tab gone, network lost for longer than that), or ``connect_timeout_s`` after
   it was handed out if its page never connected.
@@ -40,6 +45,16 @@ class PoolBusy(Exception):
     """No kernel could be handed out in time (or the pool is closed)."""
 
 
+class TooManyPages(PoolBusy):
+    """The client already holds ``per_client`` kernels (``held``: how many)."""
+
+    def __init__(self, client: str, held: int, limit: int):
+        super().__init__(f"{client} already holds {held} kernels (at most {limit})")
+        self.client = client
+        self.held = held
+        self.limit = limit
+
+
 def _positive(name: str, value: float, *, whole: bool = False, zero: bool = False) -> None:
     ok = value >= 0 if zero else value > 0
     if whole and value != int(value):
@@ -56,6 +71,7 @@ class PoolSettings:
 
     size: int = 30
     max_kernels: int | None = None  # None: 2 * size
+    per_client: int | None = None  # None: no limit per client
     concurrency: int = 1
     grace_s: float = 30.0
     connect_timeout_s: float = 60.0
@@ -74,6 +90,8 @@ class PoolSettings:
             if self.max_kernels < self.size:
                 raise ValueError(f"max_kernels must be >= size ({self.size}), "
                                  f"got {self.max_kernels}")
+        if self.per_client is not None:
+            _positive("per_client", self.per_client, whole=True)
         for name in ("grace_s", "connect_timeout_s", "look_s", "max_defer_s", "retry_s"):
             _positive(name, getattr(self, name), zero=True)
         for name in ("handout_timeout_s", "sweep_s"):
@@ -88,12 +106,21 @@ class PoolSettings:
 
 @dataclass
 class _Handout:
-    """A kernel handed out to a page: when, its open websockets, when the last one closed."""
+    """A kernel handed out to a page: when, to whom, its open websockets, when the last one
+    closed."""
 
     since: float
+    client: str | None = None
     connections: int = 0
     ever_connected: bool = False
     left_at: float | None = None
+
+
+@dataclass(eq=False)
+class _Ticket:
+    """A page asking for a kernel, from the moment it asks until it has one or gives up."""
+
+    client: str | None
 
 
 StartFn = Callable[[], Awaitable[tuple[str, Any]]]
@@ -125,6 +152,9 @@ class ClassPool:
         self.started = 0  # kernels started successfully since open()
         self._handed: dict[str, _Handout] = {}
         self._waiters: deque[asyncio.Future] = deque()
+        self._asking: set[_Ticket] = set()
+        self._waiter_ticket: dict[asyncio.Future, _Ticket] = {}
+        self.refused = 0  # pages refused for their client's limit since open()
         self._wake = asyncio.Event()
         self._tasks: list[asyncio.Task] = []
         self._opened_at: float | None = None
@@ -134,10 +164,19 @@ class ClassPool:
     # --- what the pool holds ------------------------------------------------------------------
 
     def counts(self) -> dict[str, int]:
-        """ready, starting, in_use (handed out, not yet shut down), waiting (pages), size."""
+        """ready, starting, in_use (handed out, not yet shut down), waiting (pages), size,
+        kernel_cap (the most kernels in all), refused (pages refused for their client's
+        limit)."""
         return {"ready": len(self.ready), "starting": self.starting,
                 "in_use": len(self._handed), "waiting": self._waiting(),
-                "size": self.settings.size}
+                "size": self.settings.size, "kernel_cap": self.settings.kernel_cap,
+                "refused": self.refused}
+
+    def held_by(self, client: str) -> int:
+        """Kernels handed out to ``client`` and not yet shut down, plus its pages still asking
+        for one."""
+        handed = sum(1 for h in self._handed.values() if h.client == client)
+        return handed + sum(1 for t in self._asking if t.client == client)
 
     def is_ready(self, kernel_id: str) -> bool:
         return any(kid == kernel_id for kid, _ in self.ready)
@@ -150,13 +189,10 @@ class ClassPool:
 
     def demand(self) -> int:
         """How many more kernels should be starting now: enough for every waiting page and
-        ``size`` ready ones, but ahead of demand only up to ``kernel_cap`` kernels in all."""
-        waiting = self._waiting()
-        need = self.settings.size + waiting - len(self.ready) - self.starting
-        if waiting == 0:
-            total = len(self.ready) + self.starting + len(self._handed)
-            need = min(need, self.settings.kernel_cap - total)
-        return need
+        ``size`` ready ones, but never more than ``kernel_cap`` kernels in all."""
+        need = self.settings.size + self._waiting() - len(self.ready) - self.starting
+        total = len(self.ready) + self.starting + len(self._handed)
+        return min(need, self.settings.kernel_cap - total)
 
     # --- life cycle ---------------------------------------------------------------------------
 
@@ -258,7 +294,7 @@ class ClassPool:
         while self._waiters:
             fut = self._waiters.popleft()
             if not fut.done():
-                self._hand_out(kernel_id)
+                self._hand_out(kernel_id, self._waiter_ticket.pop(fut, None))
                 fut.set_result((kernel_id, content))
                 self._poke()
                 return
@@ -271,16 +307,33 @@ class ClassPool:
 
     # --- handing out --------------------------------------------------------------------------
 
-    def _hand_out(self, kernel_id: str) -> None:
-        self._handed[kernel_id] = _Handout(since=self._clock())
+    def _hand_out(self, kernel_id: str, ticket: _Ticket | None) -> None:
+        self._asking.discard(ticket)
+        client = ticket.client if ticket is not None else None
+        self._handed[kernel_id] = _Handout(since=self._clock(), client=client)
 
-    async def take(self) -> tuple[str, Any]:
-        """A ready kernel for a page (the first one still alive), or the next one started;
+    async def take(self, client: str | None = None) -> tuple[str, Any]:
+        """A ready kernel for a page from ``client`` (the first one still alive), or the next
+        one started; TooManyPages at once if ``client`` holds ``per_client`` kernels already,
         PoolBusy after handout_timeout_s."""
+        limit = self.settings.per_client
+        if client is not None and limit is not None:
+            held = self.held_by(client)
+            if held >= limit:
+                self.refused += 1
+                raise TooManyPages(client, held, limit)
+        ticket = _Ticket(client)
+        self._asking.add(ticket)  # counted for its client from now on
+        try:
+            return await self._take(ticket)
+        finally:
+            self._asking.discard(ticket)
+
+    async def _take(self, ticket: _Ticket) -> tuple[str, Any]:
         while self.ready:
             kernel_id, content = self.ready.popleft()
             if await self._is_alive(kernel_id):
-                self._hand_out(kernel_id)
+                self._hand_out(kernel_id, ticket)
                 self._poke()
                 return kernel_id, content
             self.log.warning("class pool: ready kernel %s had died; replacing it", kernel_id)
@@ -289,6 +342,7 @@ class ClassPool:
             raise PoolBusy("the server is shutting down")
         fut = asyncio.get_running_loop().create_future()
         self._waiters.append(fut)
+        self._waiter_ticket[fut] = ticket
         self._poke()
         try:
             return await asyncio.wait_for(fut, self.settings.handout_timeout_s)
@@ -296,6 +350,7 @@ class ClassPool:
             raise PoolBusy(f"no kernel free within {self.settings.handout_timeout_s:.0f} s") \
                 from None
         finally:
+            self._waiter_ticket.pop(fut, None)
             with contextlib.suppress(ValueError):
                 self._waiters.remove(fut)
 
