@@ -121,7 +121,7 @@ def main():
         app.lab(kind)
     from musclelab.ui.app import freeze_heap
 
-    freeze_heap()  # as App does inside a kernel once its labs are built
+    freeze_heap()  # as the app notebook and the class server do once the app is built
     print("update: the runs and the force-length plane; redraw: the other figures (a block "
           "of its own); total: both")
     print(f"{'lab':22s} {'control':16s} {'updates':>7s} {'update ms (median/p90/max)':>27s} "

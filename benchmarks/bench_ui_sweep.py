@@ -71,7 +71,7 @@ def main(argv=None) -> int:
 
     for k, cls in enumerate(labs):
         lab = cls()
-        freeze_heap()  # as App does inside a kernel once a lab is built
+        freeze_heap()  # as the app notebook and the class server do once the app is built
         lab.cache = SnapshotCache(size=0)
         for j, preset in enumerate(ml.PRESETS):
             times, redraws, drawn = [], [], 0

@@ -41,7 +41,10 @@ def test_app_notebook_is_the_app_and_a_title():
     kinds = [c.cell_type for c in nb.cells]
     assert kinds == ["markdown", "code"]
     assert nb.cells[0].source.startswith("# ")
-    assert "App()" in nb.cells[1].source
+    code = nb.cells[1].source
+    assert "App()" in code
+    # the heap is frozen where the process is prepared, once the app is built
+    assert code.index("App()") < code.index("gc.freeze()")
 
 
 @pytest.mark.parametrize("name", TUTORIALS)

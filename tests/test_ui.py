@@ -173,22 +173,22 @@ def test_the_environment_asks_for_every_lab(monkeypatch, value, built):
     assert mui.App(build_all=False).built() == ("isometric",)
 
 
-def test_inside_a_kernel_the_labs_are_frozen_out_of_the_collector(monkeypatch):
-    """In a kernel, App moves the labs' objects into the collector's permanent generation
-    once each lab is built (a full collection then no longer walks them); in scripts and
-    tests it leaves the collector alone."""
+def test_the_app_leaves_the_collector_alone_even_in_a_kernel(monkeypatch):
+    """Freezing the heap acts on the whole process: the app notebook and the class server do
+    it where they prepare the process (freeze_heap), never App while it builds a lab."""
     import gc
 
+    from musclelab.ui.labs import base as labs_base
+
     gc.unfreeze()
-    mui.App()
+    for module in (labs_base, app_module):  # wherever App might ask
+        monkeypatch.setattr(module, "_in_running_kernel", lambda: True, raising=False)
+    app = mui.App()
+    app.lab("comparison")
     assert gc.get_freeze_count() == 0
-    monkeypatch.setattr(app_module, "_in_running_kernel", lambda: True)
     try:
-        app = mui.App()
-        frozen = gc.get_freeze_count()
-        assert frozen > 0
-        app.lab("comparison")
-        assert gc.get_freeze_count() > frozen
+        app_module.freeze_heap()
+        assert gc.get_freeze_count() > 0
     finally:
         gc.unfreeze()
 

@@ -9,7 +9,6 @@ import os
 import ipywidgets as widgets
 
 from .labs import ComparisonLab, GenericLab, IsometricLab, IsotonicLab
-from .labs.base import _in_running_kernel
 
 TAB_TITLES = ("Isometric", "Isotonic", "Generic", "Rigid vs elastic")
 KINDS = ("isometric", "isotonic", "generic", "comparison")
@@ -59,8 +58,6 @@ class App(widgets.VBox):
             children = list(self.tabs.children)
             children[KINDS.index(kind)] = lab
             self.tabs.children = children
-            if _in_running_kernel():
-                freeze_heap()
         return self._labs[kind]
 
     @property
@@ -104,8 +101,10 @@ def freeze_heap() -> None:
     """Collect, then move every object alive into the garbage collector's permanent generation
     (:func:`gc.freeze`): the widgets of the labs, some 10^5 objects, live as long as the page,
     and a full collection that walks them takes about 50 ms, a stall in the middle of a slider
-    drag; frozen, it takes microseconds. ``App`` does it inside a kernel once a lab is built
-    (not in scripts and tests, which build and drop many labs)."""
+    drag; frozen, it takes microseconds. It acts on the whole process, so it belongs where the
+    process is prepared, not in a widget: the app notebook does it once the app is built, and
+    the class server once a kernel has run its notebook (benchmarks do it after building the
+    labs they drive)."""
     gc.collect()
     gc.freeze()
 
