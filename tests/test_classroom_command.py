@@ -8,6 +8,7 @@ import socket
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import pytest
 
@@ -30,6 +31,10 @@ def _fails(argv, capsys, words: str) -> None:
     (["--grace", "-5"], "grace period must be from 0 to 86400 s, got -5"),
     (["--timeout", "nan"], "cell timeout must be from 1 to 3600 s, got nan"),
     (["--notebook", "no-such.ipynb"], "--notebook: no such notebook: no-such.ipynb"),
+    (["--max-pages-per-address", "-1"], "pages per address must be from 0 to 500, got -1"),
+    (["--trusted-proxy", "the-hub"],
+     "trusted proxy must be an IP address or network such as 127.0.0.1 or 10.0.0.0/8, "
+     "got 'the-hub'"),
 ])
 def test_bad_options_are_one_line_errors(argv, words, capsys):
     _fails(["serve", *argv], capsys, words)
@@ -91,3 +96,45 @@ def test_message_type_of_garbage_is_none_at_once():
         for protocol in (None, V1_PROTOCOL):
             assert message_type(frame, protocol) is None
     assert time.perf_counter() - t0 < 0.5
+
+
+# --- the limits on one client, and what the server tells a page --------------------------------
+
+
+def test_the_limits_reach_voila_s_command_line():
+    from musclelab.classroom.server import voila_argv
+
+    argv = voila_argv(Path("app.ipynb"), port=1, ip="127.0.0.1", class_size=3, grace_s=1.0,
+                      timeout_s=5.0, max_per_address=2,
+                      trusted_proxies=["127.0.0.1/32", "10.0.0.0/8"])
+    assert "--ClassroomKernelManager.max_per_address=2" in argv
+    assert [a for a in argv if "trusted_proxies" in a] == [
+        "--ClassroomVoila.trusted_proxies=127.0.0.1/32",
+        "--ClassroomVoila.trusted_proxies=10.0.0.0/8"]
+
+
+@pytest.mark.parametrize(("peer", "forwarded", "client"), [
+    ("10.1.2.3", None, "10.1.2.3"),
+    ("10.1.2.3", "192.0.2.7", "10.1.2.3"),  # not from a trusted proxy: the header is ignored
+    ("127.0.0.1", "192.0.2.7", "192.0.2.7"),
+    ("127.0.0.1", "192.0.2.7,127.0.0.1", "192.0.2.7"),  # a proxy behind a trusted proxy
+    ("127.0.0.1", "6.6.6.6, 192.0.2.7", "192.0.2.7"),  # what the client wrote itself: ignored
+    ("127.0.0.1", "192.0.2.7, not-an-address", "127.0.0.1"),
+    ("127.0.0.1", "", "127.0.0.1"),
+    ("::ffff:127.0.0.1", "192.0.2.7", "192.0.2.7"),  # IPv4 as IPv6: the same address
+    ("2001:db8:1:2:aaaa::1", None, "2001:db8:1:2::/64"),  # IPv6: by its /64 network
+    ("127.0.0.1", "2001:db8:1:2:bbbb::9", "2001:db8:1:2::/64"),
+])
+def test_whom_a_page_counts_for(peer, forwarded, client):
+    from musclelab.classroom.server import client_address, parse_networks
+
+    assert client_address(peer, forwarded, parse_networks(["127.0.0.1"])) == client
+
+
+def test_the_sentences_for_a_student_fit_where_they_go():
+    from musclelab.classroom.server import too_many_pages_words
+
+    assert too_many_pages_words(1, 30.0).startswith("This computer already has 1 page of")
+    assert "4 pages" in too_many_pages_words(4, 30.0)
+    assert too_many_pages_words(4, 30.0).isascii()  # an HTTP reason phrase
+

@@ -16,6 +16,7 @@ DEFAULT_CLASS_SIZE = 30
 MAX_CLASS_SIZE = 500
 DEFAULT_GRACE_S = 30.0
 DEFAULT_TIMEOUT_S = 60.0
+DEFAULT_PAGES_PER_ADDRESS = 4
 
 DESCRIPTION = (
     "Serve the app (notebooks/app.ipynb) to a class with Voila: CLASS_SIZE kernels that have "
@@ -23,25 +24,32 @@ DESCRIPTION = (
     "started while the class works, paced so that the students' kernels keep the processors "
     "they need; the kernel of a page that was closed is shut down after the grace period. "
     "Pages show no code and no tracebacks, load nothing from the internet, and can run no "
-    "code in their kernel (only widget messages pass). Each ready kernel takes about 155 MB.")
+    "code in their kernel (only widget messages pass). Each ready kernel takes about 155 MB; "
+    "at most 2 x CLASS_SIZE kernels run at once, and one address holds at most "
+    "--max-pages-per-address of them.")
 EPILOG = (
     "The pool's counts: http://IP:PORT/BASE_URL/musclelab/status (JSON). Stop with Ctrl-C.\n\n"
     "Examples:\n"
     "  musclelab serve                                  # this machine only, port 8866\n"
     "  musclelab serve --ip 0.0.0.0 --class-size 30     # on every network interface (a "
-    "class network)")
+    "class network)\n"
+    "  musclelab serve --base-url /services/musclelab/ --trusted-proxy 127.0.0.1"
+    "   # a JupyterHub service")
 
 
-def _whole(name: str, low: int, high: int):
+def _whole(name: str, low: int, high: int, unit: str = ""):
+    unit = f" {unit}" if unit else ""
+
     def parse(text: str) -> int:
         try:
             value = int(text)
         except ValueError:
             raise argparse.ArgumentTypeError(
-                f"{name} must be a whole number from {low} to {high}, got {text!r}") from None
+                f"{name} must be a whole number from {low} to {high}{unit}, got {text!r}"
+            ) from None
         if not low <= value <= high:
             raise argparse.ArgumentTypeError(
-                f"{name} must be from {low} to {high}, got {value}")
+                f"{name} must be from {low} to {high}{unit}, got {value}")
         return value
 
     parse.__name__ = name
@@ -74,6 +82,17 @@ def _address(text: str) -> str:
         raise argparse.ArgumentTypeError(
             f"address must be an IP address such as 127.0.0.1 (this machine only) or 0.0.0.0 "
             f"(every network interface), got {text!r}") from None
+
+
+def _network(text: str) -> str:
+    import ipaddress
+
+    try:
+        return str(ipaddress.ip_network(text, strict=False))
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"trusted proxy must be an IP address or network such as 127.0.0.1 or "
+            f"10.0.0.0/8, got {text!r}") from None
 
 
 def _base_url(text: str) -> str:
@@ -110,6 +129,22 @@ def add_command(subparsers, formatter_class=argparse.HelpFormatter) -> argparse.
                    default=DEFAULT_TIMEOUT_S, metavar="SECONDS",
                    help=f"longest a cell of the app may run while a kernel is prepared "
                         f"(default {DEFAULT_TIMEOUT_S:g} s)")
+    p.add_argument("--max-pages-per-address", type=_whole("pages per address", 0, MAX_CLASS_SIZE),
+                   default=DEFAULT_PAGES_PER_ADDRESS, metavar="N",
+                   help=f"pages of the app one address may have at once (default "
+                        f"{DEFAULT_PAGES_PER_ADDRESS}; a closed page counts until its kernel is "
+                        "shut down, a page waiting for a kernel counts too); a further page is "
+                        "refused with HTTP 429 and a sentence saying why. 0: no limit (for a "
+                        "class that reaches the server through one address, e.g. a NAT, with "
+                        "no proxy to name each student)")
+    p.add_argument("--trusted-proxy", type=_network, action="append", default=[],
+                   metavar="ADDRESS",
+                   help="a proxy in front of the server (repeatable; an address or a network "
+                        "such as 10.0.0.0/8), e.g. JupyterHub's configurable-http-proxy: for "
+                        "a request from it, the page counts for the address the proxy names "
+                        "in X-Forwarded-For, not for the proxy. Without it every page that "
+                        "comes through a proxy counts for the proxy's one address. Only list "
+                        "proxies: anyone else could write any address there")
     p.add_argument("--notebook", type=Path, default=DEFAULT_NOTEBOOK, metavar="PATH",
                    help="the notebook to serve (default: the repository's notebooks/app.ipynb)")
     p.set_defaults(handler=run_serve)
@@ -148,5 +183,7 @@ def run_serve(args) -> int:
           f"the kernels start one at a time (about 2 s each), see {url}musclelab/status",
           flush=True)
     serve(voila_argv(notebook, port=args.port, ip=args.ip, base_url=args.base_url,
-                     class_size=args.class_size, grace_s=args.grace, timeout_s=args.timeout))
+                     class_size=args.class_size, grace_s=args.grace, timeout_s=args.timeout,
+                     max_per_address=args.max_pages_per_address,
+                     trusted_proxies=args.trusted_proxy))
     return 0

@@ -11,12 +11,14 @@ preparing a kernel (``_initialize``: start it, render the notebook in it) and of
 to the page handler (``get_rendered_notebook``), and leaves when to start, which kernel to hand
 out and when to shut one down to ``pool.ClassPool``. The websocket layer reports each page's
 connections (``notify_connect`` / ``notify_disconnect``), which is how the pool knows that a
-student has left.
+student has left, and the page handler says whose page it is (``CLIENT``), which is how the
+pool holds each address to its share.
 """
 
 from __future__ import annotations
 
 import asyncio
+import contextvars
 import os
 
 from jupyter_core.utils import ensure_async
@@ -27,6 +29,11 @@ from voila.voila_kernel_manager import voila_kernel_manager_factory
 
 from .cpu import CpuMeter, default_busy_limit
 from .pool import ClassPool, PoolSettings
+
+#: The client (an address, see server.client_address) whose page asks for a kernel: set by the
+#: page handler around Voila's page rendering, read where Voila asks this manager for a kernel.
+CLIENT: contextvars.ContextVar[str | None] = contextvars.ContextVar("musclelab_client",
+                                                                   default=None)
 
 # Voila's pre-heated kernel manager with an empty pool of its own: what is kept from it is the
 # preparation of a kernel (_initialize) and the bookkeeping of notebook_data.
@@ -74,6 +81,10 @@ class ClassroomKernelManager(_VoilaPreheated):
     max_defer = Float(15.0, config=True,
                       help="... or once this many seconds have passed since the last start.")
     sweep_interval = Float(2.0, config=True, help="Seconds between checks for left pages.")
+    max_per_address = Integer(
+        4, config=True,
+        help="Kernels one client address may hold: pages open or closed less than the grace "
+             "period ago, and pages waiting for a kernel (0: no limit).")
 
     pool: ClassPool | None = None
 
@@ -87,6 +98,7 @@ class ClassroomKernelManager(_VoilaPreheated):
             busy_limit=self.busy_limit if self.busy_limit >= 0 else default_busy_limit(),
             max_defer_s=self.max_defer,
             sweep_s=self.sweep_interval,
+            per_client=self.max_per_address or None,
         )
 
     # --- Voila's pool interface -------------------------------------------------------------
@@ -115,7 +127,7 @@ class ClassroomKernelManager(_VoilaPreheated):
         cells rendered so far, kernel id). Raises pool.PoolBusy when none came in time."""
         if notebook_name != self._notebook:
             raise NameError(f"the class server serves {self._notebook}, not {notebook_name}")
-        kernel_id, content = await self.pool.take()
+        kernel_id, content = await self.pool.take(client=CLIENT.get())
         renderer = content["renderer"]
         renderer.stop_generator = True
         return content["task"], renderer.rendered_cache, kernel_id

@@ -6,7 +6,11 @@ What it changes in Voila, and why:
 * the page handler: every page goes through the pool. Voila's own handler starts a kernel of
   its own, unpaced, whenever the pool looks empty, before the first kernel is ready, and for
   any ``?template=`` or ``?theme=`` in the URL; here a page waits for the next ready kernel
-  instead, and gets a 503 answer ("come back in a minute") after ``handout_timeout``;
+  instead, and gets a 503 answer ("come back in a minute") after ``handout_timeout``. Each
+  page is counted for the address it came from (``client_address``: behind a proxy listed in
+  ``trusted_proxies``, the address the proxy names in X-Forwarded-For): an address that holds
+  ``max_per_address`` kernels already gets a 429 answer in words at once. A page whose client
+  went away while it waited stops waiting;
 * the websocket: a page may send only the messages widgets need (``WIDGET_MESSAGES``); Voila
   already drops ``execute_request`` and every other type, and also lets ``shutdown_request``
   through, which no widget front end sends. Voila's websocket handler reads the header of
@@ -21,7 +25,8 @@ What it changes in Voila, and why:
   expects is the page's shutdown beacon, which has none, and a page's widget messages are a
   few hundred bytes; a larger message closes that page's connection;
 * ``/musclelab/status``: the pool's counts as JSON (ready, starting, in_use, waiting, size,
-  kernels), for the teacher, the tests and benchmarks/bench_class.py.
+  kernel_cap, refused, kernels, started), for the teacher, the tests and
+  benchmarks/bench_class.py.
 
 ``voila_argv`` holds the rest of the settings of a class server (sources stripped, no
 tracebacks, the template without CDN requests, a cell time limit, one address and port).
@@ -29,20 +34,24 @@ tracebacks, the template without CDN requests, a cell time limit, one address an
 
 from __future__ import annotations
 
+import asyncio
+import ipaddress
 import json
 import os
 import struct
+from collections.abc import Iterable, Sequence
 from pathlib import Path
 
 import tornado.web
 from jupyter_server.utils import url_path_join
+from traitlets import List, Unicode
 from voila.app import Voila
 from voila.tornado.handler import TornadoVoilaHandler
 from voila.tornado.kernel_websocket_handler import VoilaKernelWebsocketHandler
 
 from . import JUPYTER_DATA, TEMPLATE
-from .kernels import ClassroomKernelManager
-from .pool import PoolBusy
+from .kernels import CLIENT, ClassroomKernelManager
+from .pool import PoolBusy, TooManyPages
 
 # What ipywidgets 8, bqplot and anywidget front ends send on a kernel's websocket (checked in
 # tests/browser/test_class_server.py): widget models are comms; kernel_info_request is the
@@ -59,23 +68,118 @@ MAX_INCOMING_BYTES = 1024 * 1024
 V1_PROTOCOL = "v1.kernel.websocket.jupyter.org"
 RETRY_AFTER_S = 30
 
+Network = ipaddress.IPv4Network | ipaddress.IPv6Network
+
+
+def _ip(text: str) -> ipaddress.IPv4Address | ipaddress.IPv6Address | None:
+    try:
+        addr = ipaddress.ip_address(text.strip())
+    except ValueError:
+        return None
+    if isinstance(addr, ipaddress.IPv6Address) and addr.ipv4_mapped is not None:
+        return addr.ipv4_mapped
+    return addr
+
+
+def parse_networks(texts: Iterable[str]) -> tuple[Network, ...]:
+    """Addresses (a single host) or networks such as 10.0.0.0/8; ValueError naming a bad one."""
+    out = []
+    for text in texts:
+        try:
+            out.append(ipaddress.ip_network(text.strip(), strict=False))
+        except ValueError:
+            raise ValueError(f"not an IP address or network: {text!r}") from None
+    return tuple(out)
+
+
+def _within(addr, networks: Sequence[Network]) -> bool:
+    return any(addr.version == net.version and addr in net for net in networks)
+
+
+def client_address(peer: str, forwarded_for: str | None,
+                   trusted: Sequence[Network] = ()) -> str:
+    """Whom a request counts for: the address it came from, except from a trusted proxy, where
+    it is the address the proxy names: the last one in X-Forwarded-For (proxies append the
+    address they were reached from) that is not itself a trusted proxy. Anything else in the
+    header is ignored (a client can write there what it likes). IPv6 addresses count by their
+    /64 network: one machine can take any address in it."""
+    addr = _ip(peer)
+    if addr is None:
+        return peer
+    if forwarded_for and _within(addr, trusted):
+        for entry in reversed(forwarded_for.split(",")):
+            hop = _ip(entry)
+            if hop is None:
+                break
+            addr = hop
+            if not _within(hop, trusted):
+                break
+    if addr.version == 6:
+        return str(ipaddress.ip_network(f"{addr}/64", strict=False))
+    return str(addr)
+
+
+def too_many_pages_words(limit: int, grace_s: float) -> str:
+    """The 429 answer's reason, in words for the student."""
+    pages = "page" if limit == 1 else "pages"
+    return (f"This computer already has {limit} {pages} of the app open, the most one "
+            f"computer may have. Close one you no longer need, wait {grace_s:.0f} s, then "
+            f"reload this page.")
+
 
 class ClassroomPageHandler(TornadoVoilaHandler):
-    """The app's page, always from the class pool."""
+    """The app's page, always from the class pool, counted for the client's address."""
+
+    _rendering: asyncio.Future | None = None
+    _client_gone = False
 
     def should_use_rendered_notebook(self, *args, **kwargs) -> bool:
         return True
 
+    def client(self) -> str:
+        trusted = self.settings.get("musclelab_trusted_proxies", ())
+        peer = self.request.remote_ip or ""
+        forwarded = self.request.headers.get("X-Forwarded-For")
+        addr = _ip(peer)
+        if forwarded and not (addr is not None and _within(addr, trusted)):
+            warned = self.settings.setdefault("musclelab_warned_forwarders", set())
+            if peer not in warned:
+                warned.add(peer)
+                self.log.warning(
+                    "class server: requests from %s come through a proxy (X-Forwarded-For); "
+                    "they all count as that one address unless it is trusted "
+                    "(musclelab serve --trusted-proxy %s)", peer, peer)
+        return client_address(peer, forwarded, trusted)
+
     async def get(self, path=None):
+        token = CLIENT.set(self.client())
+        try:  # the rendering runs in a task of its own (with CLIENT), cancelled if the client goes
+            self._rendering = asyncio.ensure_future(super().get(path))
+        finally:
+            CLIENT.reset(token)
         try:
-            await super().get(path)
+            await self._rendering
+        except TooManyPages as refused:
+            grace = self.settings["kernel_manager"].grace
+            raise tornado.web.HTTPError(
+                429, reason=too_many_pages_words(refused.limit, grace)) from refused
         except PoolBusy as busy:
             raise tornado.web.HTTPError(
                 503, reason="The class server is busy: every kernel is in use. "
                             "Please reload this page in a minute.") from busy
+        except asyncio.CancelledError:
+            if not self._client_gone:
+                raise
+            self._finished = True  # nobody to answer
+
+    def on_connection_close(self) -> None:
+        super().on_connection_close()
+        if self._rendering is not None and not self._rendering.done():
+            self._client_gone = True
+            self._rendering.cancel()
 
     def write_error(self, status_code: int, **kwargs) -> None:
-        if status_code == 503:
+        if status_code in (429, 503):
             self.set_header("Retry-After", str(RETRY_AFTER_S))
         super().write_error(status_code, **kwargs)
 
@@ -132,6 +236,11 @@ class ClassroomVoila(Voila):
 
     classes = [*Voila.classes, ClassroomKernelManager]
 
+    trusted_proxies = List(
+        Unicode(), config=True,
+        help="Addresses or networks of proxies (e.g. JupyterHub's) whose X-Forwarded-For "
+             "header names the client a page is counted for.")
+
     def init_settings(self):
         # Voila builds its own pre-heated manager (pool size 0: it starts nothing); the
         # class's manager takes its place before any handler sees it.
@@ -143,6 +252,7 @@ class ClassroomVoila(Voila):
             allowed_message_types=list(WIDGET_MESSAGES),
         )
         settings["kernel_manager"] = self.kernel_manager
+        settings["musclelab_trusted_proxies"] = parse_networks(self.trusted_proxies)
         return settings
 
     def listen(self):
@@ -164,7 +274,8 @@ class ClassroomVoila(Voila):
 
 
 def voila_argv(notebook: Path, *, port: int, ip: str, class_size: int, grace_s: float,
-               timeout_s: float, base_url: str = "/") -> list[str]:
+               timeout_s: float, base_url: str = "/", max_per_address: int = 4,
+               trusted_proxies: Sequence[str] = ()) -> list[str]:
     """The command line of a class server for ``notebook``."""
     return [
         str(notebook),
@@ -184,6 +295,8 @@ def voila_argv(notebook: Path, *, port: int, ip: str, class_size: int, grace_s: 
         f"--VoilaExecutor.timeout={int(round(timeout_s))}",
         f"--ClassroomKernelManager.class_size={class_size}",
         f"--ClassroomKernelManager.grace={grace_s}",
+        f"--ClassroomKernelManager.max_per_address={max_per_address}",
+        *(f"--ClassroomVoila.trusted_proxies={proxy}" for proxy in trusted_proxies),
     ]
 
 

@@ -18,6 +18,7 @@ import datetime
 import json
 import re
 import struct
+import threading
 import time
 import uuid
 from dataclasses import dataclass
@@ -58,12 +59,15 @@ def kernel_id_of(html: str) -> str | None:
     return json.loads(match.group(1)).get("kernelId")
 
 
-async def load_page(url: str, timeout_s: float = 120.0) -> PageLoad:
-    """GET the app's page; the time until its last byte."""
+async def load_page(url: str, timeout_s: float = 120.0, *, source: str | None = None,
+                    headers: dict[str, str] | None = None) -> PageLoad:
+    """GET the app's page; the time until its last byte. ``source``: the local address to
+    connect from (any of 127.0.0.0/8 reaches a server on 127.0.0.1: a client of its own)."""
     t0 = time.perf_counter()
     try:
         response = await AsyncHTTPClient().fetch(
-            HTTPRequest(url, request_timeout=timeout_s, connect_timeout=timeout_s))
+            HTTPRequest(url, request_timeout=timeout_s, connect_timeout=timeout_s,
+                        network_interface=source, headers=headers))
     except HTTPClientError as err:
         body = err.response.body.decode(errors="replace") if err.response else ""
         return PageLoad(err.code, time.perf_counter() - t0, body, None, str(err))
@@ -103,12 +107,13 @@ class KernelSocket:
 
     @classmethod
     async def open(cls, base_url: str, kernel_id: str, timeout_s: float = 30.0,
-                   protocol: str = V1) -> KernelSocket:
+                   protocol: str = V1, source: str | None = None) -> KernelSocket:
         """Connect as a page does (``protocol`` V1), or with the legacy protocol (LEGACY)."""
         ws_url = re.sub(r"^http", "ws", base_url.rstrip("/"))
         url = f"{ws_url}/api/kernels/{kernel_id}/channels?session_id={uuid.uuid4().hex}"
         conn = await asyncio.wait_for(
-            websocket_connect(url, max_message_size=64 << 20,
+            websocket_connect(HTTPRequest(url, network_interface=source),
+                              max_message_size=64 << 20,
                               subprotocols=[V1] if protocol == V1 else None), timeout_s)
         if protocol == V1 and conn.selected_subprotocol != V1:
             raise ConnectionError(f"the server did not accept {V1}")
@@ -223,6 +228,27 @@ def set_state(sock: KernelSocket, model_id: str, state: dict) -> str:
                                            "buffer_paths": []}})
 
 
-async def get_json(url: str, timeout_s: float = 10.0) -> dict:
-    response = await AsyncHTTPClient().fetch(HTTPRequest(url, request_timeout=timeout_s))
+async def get_json(url: str, timeout_s: float = 10.0, source: str | None = None) -> dict:
+    response = await AsyncHTTPClient().fetch(HTTPRequest(url, request_timeout=timeout_s,
+                                                         network_interface=source))
     return json.loads(response.body)
+
+
+def run_apart(coro, timeout_s: float = 300.0):
+    """Run a scenario in an event loop of its own, in a thread of its own (Playwright's sync
+    API keeps one in the calling thread); its result, or its exception raised here."""
+    outcome = {}
+
+    def target():
+        try:
+            outcome["value"] = asyncio.run(coro)
+        except BaseException as exc:  # noqa: BLE001 - re-raised below
+            outcome["error"] = exc
+
+    worker = threading.Thread(target=target)
+    worker.start()
+    worker.join(timeout=timeout_s)
+    assert not worker.is_alive(), "class_client scenario hung"
+    if "error" in outcome:
+        raise outcome["error"]
+    return outcome.get("value")

@@ -73,26 +73,7 @@ RECORD_SENT_JS = r"""(() => {
 })();"""
 
 
-def run(coro):
-    """Run a class_client scenario in an event loop of its own (Playwright's sync API keeps
-    one in this thread)."""
-    outcome = {}
-
-    def target():
-        try:
-            outcome["value"] = asyncio.run(coro)
-        except BaseException as exc:  # noqa: BLE001 - re-raised below
-            outcome["error"] = exc
-
-    import threading
-
-    worker = threading.Thread(target=target)
-    worker.start()
-    worker.join(timeout=300)
-    assert not worker.is_alive(), "class_client scenario hung"
-    if "error" in outcome:
-        raise outcome["error"]
-    return outcome.get("value")
+run = cc.run_apart
 
 
 def status(base: str) -> dict:

@@ -1,0 +1,220 @@
+"""What one client can take from the class server (``musclelab serve``): its share of the
+kernels per address, with and without a proxy in front; and the server's cap on kernels in
+all.
+
+The server serves a small widget notebook (class_limits.ipynb: a kernel in about a second, and
+a box that makes it allocate memory) for a class of CLASS_SIZE, with PER_ADDRESS pages per
+address and 127.0.0.9 as its trusted proxy. Linux routes all of
+127.0.0.0/8 to loopback: a client that binds 127.0.0.2 reaches the server on 127.0.0.1 as an
+address of its own, so one process plays a flooder, a proxy and several students."""
+
+from __future__ import annotations
+
+import asyncio
+import sys
+import time
+from pathlib import Path
+
+import class_client as cc
+import pytest
+from browser_harness import ARTIFACTS, LOCALHOST, REPO, free_port, running_server
+
+from musclelab.classroom.server import STATUS_PATH
+
+NOTEBOOK = Path(__file__).resolve().parent / "class_limits.ipynb"
+CLASS_SIZE = 2
+KERNEL_CAP = 2 * CLASS_SIZE
+PER_ADDRESS = 1
+PROXY = "127.0.0.9"
+GRACE_S = 1.0
+POOL_TIMEOUT_S = 120.0
+# A kernel shut down GRACE_S after its page left, found by a sweep every 2 s, then replaced.
+BACK_TIMEOUT_S = 60.0
+STATUS = STATUS_PATH.lstrip("/")
+run = cc.run_apart
+
+
+@pytest.fixture(scope="module")
+def limits_server(browser, jupyter_env):
+    port = free_port()
+    base = f"http://{LOCALHOST}:{port}/"
+    cmd = [sys.executable, "-m", "musclelab", "serve", f"--port={port}", f"--ip={LOCALHOST}",
+           f"--notebook={NOTEBOOK}", f"--class-size={CLASS_SIZE}", f"--grace={GRACE_S}",
+           f"--max-pages-per-address={PER_ADDRESS}", f"--trusted-proxy={PROXY}"]
+    with running_server(cmd, base + STATUS, env=jupyter_env, cwd=REPO,
+                        log_path=ARTIFACTS / "class-limits-server.log"):
+        run(wait_quiet(base, POOL_TIMEOUT_S))
+        yield base
+
+
+def is_quiet(s: dict) -> bool:
+    return (s["ready"] == CLASS_SIZE and s["in_use"] == 0 and s["starting"] == 0
+            and s["waiting"] == 0 and s["kernels"] == CLASS_SIZE)
+
+
+async def wait_status(base: str, condition, what: str, timeout_s: float = BACK_TIMEOUT_S):
+    deadline = time.monotonic() + timeout_s
+    while True:
+        now = await cc.get_json(base + STATUS)
+        if condition(now):
+            return now
+        if time.monotonic() > deadline:
+            raise AssertionError(f"{what} not reached within {timeout_s:.0f} s: {now}")
+        await asyncio.sleep(0.1)
+
+
+async def wait_quiet(base: str, timeout_s: float = BACK_TIMEOUT_S) -> dict:
+    return await wait_status(base, is_quiet, f"{CLASS_SIZE} ready kernels, nothing else",
+                             timeout_s)
+
+
+async def wait_left(base: str) -> dict:
+    """Until the earlier pages have gone (their kernels shut down; the pool refills
+    meanwhile)."""
+    return await wait_status(base, lambda s: s["in_use"] == 0 and s["waiting"] == 0,
+                             "the earlier pages gone")
+
+
+async def sample_kernels(base: str, stop: asyncio.Event, seen: list[dict]) -> None:
+    while not stop.is_set():
+        seen.append(await cc.get_json(base + STATUS))
+        await asyncio.sleep(0.1)
+
+
+async def student(base: str, source: str, load: cc.PageLoad | None = None) -> str:
+    """A student's page from ``source``: loaded, its kernel answering a change of the box."""
+    load = load or await cc.load_page(base, source=source)
+    assert load.status == 200, (source, load.status, load.error)
+    sock = await cc.KernelSocket.open(base, load.kernel_id, source=source)
+    try:
+        states = await cc.widget_states(sock)
+        box = cc.find_widget(states, "IntTextModel", "ml-hold")
+        await sock.idle_after(cc.set_state(sock, box, {"value": 1}))
+        told = [m for m in sock.messages if m["header"]["msg_type"] == "comm_msg"
+                and "holding 1 MB" in str(m["content"])]
+        assert told, f"the kernel of {source} did not answer"
+    finally:
+        await sock.close()
+    return load.kernel_id
+
+
+async def leave(base: str, loads: list[cc.PageLoad], source: str) -> None:
+    """Connect and close each page's websocket: its kernel goes GRACE_S later."""
+    for load in loads:
+        sock = await cc.KernelSocket.open(base, load.kernel_id, source=source)
+        await sock.close()
+
+
+def test_a_flood_from_one_address_leaves_the_class_its_kernels(limits_server):
+    """Twenty page loads at once from one address (a script, a reload loop): one is served,
+    the others refused at once with a 429 in words; students arriving meanwhile from their own
+    addresses are served and work; the kernels never exceed the cap."""
+
+    async def scenario():
+        seen, stop = [], asyncio.Event()
+        sampler = asyncio.create_task(sample_kernels(limits_server, stop, seen))
+        flood = [asyncio.create_task(cc.load_page(limits_server, source="127.0.0.2"))
+                 for _ in range(20)]
+        await asyncio.sleep(0.2)
+        students = await asyncio.gather(*(student(limits_server, f"127.0.0.{i}")
+                                          for i in (3, 4)))
+        loads = await asyncio.gather(*flood)
+        stop.set()
+        await sampler
+        await leave(limits_server, [x for x in loads if x.status == 200], "127.0.0.2")
+        return loads, students, seen
+
+    loads, students, seen = run(scenario())
+    codes = sorted(load.status for load in loads)
+    assert codes == [200] + [429] * 19, codes
+    refusal = next(load for load in loads if load.status == 429)
+    assert "already has 1 page of the app open" in refusal.html
+    assert "wait 1 s, then reload this page" in refusal.html
+    assert len(set(students)) == 2
+    assert max(s["kernels"] for s in seen) <= KERNEL_CAP
+    assert seen[-1]["refused"] >= 19
+    run(wait_left(limits_server))
+
+
+def test_behind_a_trusted_proxy_each_forwarded_address_has_its_share(limits_server):
+    """From the trusted proxy, a page counts for the address it names in X-Forwarded-For;
+    from anyone else, the header changes nothing."""
+
+    def forwarded(address: str) -> dict[str, str]:
+        return {"X-Forwarded-For": f"{address}, {PROXY}"}  # as a proxy behind a proxy writes it
+
+    async def scenario():
+        via_proxy = [await cc.load_page(limits_server, source=PROXY, headers=forwarded(a))
+                     for a in ("10.0.0.1", "10.0.0.1", "10.0.0.2")]
+        forged = [await cc.load_page(limits_server, source="127.0.0.5", headers=forwarded(a))
+                  for a in ("10.9.9.1", "10.9.9.2")]
+        await leave(limits_server, [x for x in via_proxy if x.status == 200], PROXY)
+        await leave(limits_server, [x for x in forged if x.status == 200], "127.0.0.5")
+        return [x.status for x in via_proxy], [x.status for x in forged]
+
+    via_proxy, forged = run(scenario())
+    assert via_proxy == [200, 429, 200]
+    assert forged == [200, 429]
+    run(wait_left(limits_server))
+
+
+# --- many addresses at once (last: leaves every kernel in use) ---------------------------
+
+
+async def raw_page_request(base: str, source: str):
+    """A page request on a connection of its own from ``source``: (the connection's reader,
+    writer). Closing the writer is a client giving up."""
+    from urllib.parse import urlparse
+
+    url = urlparse(base)
+    reader, writer = await asyncio.open_connection(url.hostname, url.port,
+                                                   local_addr=(source, 0))
+    writer.write(f"GET {url.path} HTTP/1.1\r\nHost: {url.netloc}\r\n\r\n".encode())
+    await writer.drain()
+    return reader, writer
+
+
+def test_pages_beyond_the_kernel_cap_wait_and_stop_waiting_when_they_leave(limits_server):
+    """Pages from many addresses at once: no more than 2 x the class size of kernels run; the
+    pages beyond wait, and a page whose client gave up no longer waits (nor takes a kernel
+    later). Last in this module: the pages served hold the class's kernels for a minute."""
+    run(wait_left(limits_server))
+
+    async def scenario():
+        seen, stop = [], asyncio.Event()
+        sampler = asyncio.create_task(sample_kernels(limits_server, stop, seen))
+        sources = [f"127.0.1.{i}" for i in range(1, 9)]
+        requests = [await raw_page_request(limits_server, src) for src in sources]
+        answers = {i: asyncio.create_task(reader.readline())
+                   for i, (reader, _) in enumerate(requests)}
+        deadline = time.monotonic() + POOL_TIMEOUT_S
+        while sum(t.done() for t in answers.values()) < KERNEL_CAP \
+                and time.monotonic() < deadline:
+            await asyncio.sleep(0.1)
+        await asyncio.sleep(1.0)  # no more are served
+        served = [i for i, t in answers.items() if t.done()]
+        waiting = (await cc.get_json(limits_server + STATUS))["waiting"]
+        for i, (_, writer) in enumerate(requests):  # everyone gives up
+            answers[i].cancel()
+            writer.close()
+        deadline = time.monotonic() + 10.0
+        while (await cc.get_json(limits_server + STATUS))["waiting"] and \
+                time.monotonic() < deadline:
+            await asyncio.sleep(0.1)
+        await asyncio.sleep(1.0)
+        stop.set()
+        await sampler
+        after = await cc.get_json(limits_server + STATUS)
+        status_lines = [answers[i].result() for i in served]
+        return status_lines, waiting, seen, after
+
+    status_lines, waiting, seen, after = run(scenario())
+    assert len(status_lines) == KERNEL_CAP
+    assert all(line.startswith(b"HTTP/1.1 200") for line in status_lines), status_lines
+    assert waiting == 8 - KERNEL_CAP
+    assert max(s["kernels"] for s in seen) <= KERNEL_CAP
+    assert max(s["ready"] + s["starting"] + s["in_use"] for s in seen) <= KERNEL_CAP
+    # the pages given up waited no longer and took no kernel; those served never connected
+    # and are shut down after the connect timeout (a minute)
+    assert after["waiting"] == 0 and after["in_use"] == KERNEL_CAP
+    assert after["kernels"] == KERNEL_CAP and after["starting"] == 0
