@@ -138,3 +138,31 @@ def test_the_sentences_for_a_student_fit_where_they_go():
     assert "4 pages" in too_many_pages_words(4, 30.0)
     assert too_many_pages_words(4, 30.0).isascii()  # an HTTP reason phrase
 
+
+def test_messages_from_a_page_are_read_without_trusting_their_counts():
+    from jupyter_server.services.kernels.connection.base import (
+        serialize_binary_message,
+        serialize_msg_to_ws_v1,
+    )
+
+    from musclelab.classroom.server import V1_PROTOCOL, read_incoming
+
+    header = {"msg_type": "comm_open", "msg_id": "1"}
+    content = {"comm_id": "c", "target_name": "jupyter.widget.control"}
+    parts = [json.dumps(p).encode() for p in (header, {}, {}, content)]
+    v1 = read_incoming(serialize_msg_to_ws_v1(parts, "shell"), V1_PROTOCOL)
+    assert (v1.channel, v1.msg_type, v1.content) == ("shell", "comm_open", content)
+    msg = {"header": header, "parent_header": {}, "metadata": {}, "content": content,
+           "channel": "control"}
+    text = read_incoming(json.dumps(msg), None)
+    assert (text.channel, text.msg_type) == ("control", "comm_open")
+    legacy = read_incoming(serialize_binary_message({**msg, "buffers": [b"\x00" * 8]}), None)
+    assert (legacy.channel, legacy.msg_type) == ("control", "comm_open")
+    assert read_incoming(json.dumps(msg), V1_PROTOCOL) is None  # v1 frames are binary
+
+    t0 = time.perf_counter()
+    for frame in (b"\xff" * 8 + b"\x00" * 64, b"\x7f\xff\xff\xff" + b"\x00" * 64, b"",
+                  b"\x03" + b"\x00" * 7 + b"\xff" * 24, "not json", "[1, 2]", b"\x00" * 3):
+        for protocol in (None, V1_PROTOCOL):
+            assert read_incoming(frame, protocol) is None
+    assert time.perf_counter() - t0 < 0.5

@@ -101,6 +101,10 @@ class ClassroomKernelManager(_VoilaPreheated):
             per_client=self.max_per_address or None,
         )
 
+    def __init__(self, **kwargs):
+        self._sockets: dict[str, set] = {}
+        super().__init__(**kwargs)
+
     # --- Voila's pool interface -------------------------------------------------------------
 
     def fill_if_needed(self, delay=None, notebook_name=None, **kwargs) -> None:
@@ -168,6 +172,22 @@ class ClassroomKernelManager(_VoilaPreheated):
         if kernel_id not in self:
             return False
         return bool(await ensure_async(self.get_kernel(kernel_id).is_alive()))
+
+    # --- a page's websockets ----------------------------------------------------------------
+
+    def socket_opened(self, kernel_id: str, socket) -> None:
+        """A page's websocket to the kernel is open."""
+        self._sockets.setdefault(kernel_id, set()).add(socket)
+
+    def socket_closed(self, kernel_id: str, socket) -> None:
+        sockets = self._sockets.get(kernel_id)
+        if sockets is not None:
+            sockets.discard(socket)
+            if not sockets:
+                del self._sockets[kernel_id]
+
+    def sockets_of(self, kernel_id: str) -> int:
+        return len(self._sockets.get(kernel_id, ()))
 
     # --- connections, culling, shutdown -----------------------------------------------------
 

@@ -11,14 +11,23 @@ What it changes in Voila, and why:
   ``trusted_proxies``, the address the proxy names in X-Forwarded-For): an address that holds
   ``max_per_address`` kernels already gets a 429 answer in words at once. A page whose client
   went away while it waited stops waiting;
-* the websocket: a page may send only the messages widgets need (``WIDGET_MESSAGES``); Voila
-  already drops ``execute_request`` and every other type, and also lets ``shutdown_request``
-  through, which no widget front end sends. Voila's websocket handler reads the header of
-  every binary message it passes to a page as if it were of the v1 websocket protocol; for a
-  client of the older protocol (any script can be one) it takes the first 8 bytes for a count
-  of some 10^17 offsets and starts listing them: the server's event loop never comes back, for
-  every student. Here each protocol's header is read as that protocol lays it out
-  (``message_type``);
+* the websocket, from the page: only what the app's widget front ends send (ipywidgets 8,
+  bqplot and anywidget, checked in tests/browser/test_class_server.py): ``WIDGET_MESSAGES`` on
+  the shell channel, and ``comm_open`` only for ipywidgets' control comm (``PAGE_COMM_TARGETS``,
+  which a page opens once to ask for every widget's state), at most ``MAX_COMM_OPENS`` times
+  per connection. A ``comm_open`` for any other target would make the kernel build a widget of
+  the page's choosing, as many as it likes. A frame is checked before jupyter_server reads it:
+  its reader takes a frame's first bytes for a count of parts and builds a list that long
+  (some 10^17 for 8 bytes of 0xff, and the server never comes back). At most
+  ``MAX_SOCKETS_PER_KERNEL`` websockets per kernel (a page has one);
+* the websocket, to the page: only the messages a widget page needs (``PAGE_MESSAGES``):
+  neither ``stream`` (the kernel's stderr carries the traceback of any error in a widget
+  callback, with the server's file paths) nor ``error``. Voila's websocket handler reads the
+  header of every binary message it passes to a page as if it were of the v1 websocket
+  protocol; for a client of the older protocol (any script can be one) it takes the first 8
+  bytes for a count of some 10^17 offsets and starts listing them: the server's event loop
+  never comes back, for every student. Here each protocol's header is read as that protocol
+  lays it out (``message_type``);
 * what a client may send in one piece, a request body or a websocket message: at most
   ``MAX_INCOMING_BYTES`` (tornado holds up to 100 MB in memory by default). The app takes no
   uploads (its PNG and SVG buttons save in the browser), the only request with a body Voila
@@ -40,6 +49,7 @@ import json
 import os
 import struct
 from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
 from pathlib import Path
 
 import tornado.web
@@ -63,10 +73,30 @@ WIDGET_MESSAGES = (
     "comm_info_request",
     "kernel_info_request",
 )
+# The only comm a page opens: ipywidgets' control comm, to ask for every widget's state. The
+# widgets themselves are opened by the kernel.
+PAGE_COMM_TARGETS = ("jupyter.widget.control",)
+MAX_COMM_OPENS = 4  # per websocket; a page opens one
+MAX_SOCKETS_PER_KERNEL = 4  # a page has one; a reconnection overlaps its predecessor briefly
+# What a widget page is sent (the replies to WIDGET_MESSAGES, the kernel's busy/idle, the
+# kernel's widgets, and what an Output widget shows); no stream, no error.
+PAGE_MESSAGES = (
+    "status",
+    "comm_open",
+    "comm_msg",
+    "comm_close",
+    "comm_info_reply",
+    "kernel_info_reply",
+    "display_data",
+    "update_display_data",
+    "clear_output",
+)
 STATUS_PATH = "/musclelab/status"
 MAX_INCOMING_BYTES = 1024 * 1024
 V1_PROTOCOL = "v1.kernel.websocket.jupyter.org"
 RETRY_AFTER_S = 30
+# Dropped messages logged per connection as warnings; the rest at debug level.
+LOGGED_DROPS = 5
 
 Network = ipaddress.IPv4Network | ipaddress.IPv6Network
 
@@ -211,12 +241,132 @@ def message_type(message, subprotocol: str | None) -> str | None:
         return None
 
 
+@dataclass(frozen=True)
+class Incoming:
+    """What the filter needs of a message from a page."""
+
+    channel: str
+    msg_type: str
+    content: dict | None  # read only for comm_open
+
+
+def _v1_parts(frame: bytes) -> tuple[str, list[bytes]] | None:
+    """(channel, parts) of a v1 frame, its count and offsets checked before they are used."""
+    if len(frame) < 8:
+        return None
+    (count,) = struct.unpack_from("<Q", frame, 0)
+    if count < 2 or 8 * (count + 1) > len(frame):
+        return None
+    offsets = struct.unpack_from(f"<{count}Q", frame, 8)
+    if offsets[0] != 8 * (count + 1) or list(offsets) != sorted(offsets) \
+            or offsets[-1] > len(frame):
+        return None
+    channel = frame[offsets[0]:offsets[1]].decode()
+    return channel, [frame[offsets[i]:offsets[i + 1]] for i in range(1, count - 1)]
+
+
+def read_incoming(message, subprotocol: str | None) -> Incoming | None:
+    """A message from a page, or None where it cannot be read (then it is dropped: the
+    readers of jupyter_server would trust its counts)."""
+    try:
+        if isinstance(message, str):
+            if subprotocol == V1_PROTOCOL:
+                return None  # jupyter_server would read it as a binary frame
+            msg = json.loads(message)
+            channel = msg.get("channel") or "shell"
+            header, content = msg["header"], msg.get("content")
+        elif subprotocol == V1_PROTOCOL:
+            split = _v1_parts(bytes(message))
+            if split is None or not split[1]:
+                return None
+            channel, parts = split
+            header = json.loads(parts[0])
+            content = None
+            if header.get("msg_type") == "comm_open":
+                content = json.loads(parts[3]) if len(parts) > 3 else None
+        else:
+            frame = bytes(message)
+            (count,) = struct.unpack_from("!I", frame, 0)
+            if not 1 <= count or 4 * (count + 1) > len(frame):
+                return None
+            offsets = struct.unpack_from(f"!{count}I", frame, 4) + (len(frame),)
+            if list(offsets) != sorted(offsets):
+                return None
+            msg = json.loads(frame[offsets[0]:offsets[1]])
+            channel = msg.get("channel") or "shell"
+            header, content = msg["header"], msg.get("content")
+        msg_type = header["msg_type"]
+        if not isinstance(channel, str) or not isinstance(msg_type, str):
+            return None
+        if content is not None and not isinstance(content, dict):
+            return None
+        return Incoming(channel, msg_type, content)
+    except (ValueError, KeyError, TypeError, AttributeError, struct.error):
+        return None
+
+
 class ClassroomKernelWebsocketHandler(VoilaKernelWebsocketHandler):
-    """Voila's kernel websocket (execute_input messages are not passed to the page), with the
-    header of a binary message read according to the connection's protocol."""
+    """Voila's kernel websocket, with what passes either way limited to what a widget page
+    needs (see the module docstring), and each connection known to the kernel manager (which
+    counts a kernel's websockets)."""
+
+    _comm_opens = 0
+    _drops = 0
+    _kernel = None
+
+    def _manager(self):
+        km = self.kernel_manager
+        return km if isinstance(km, ClassroomKernelManager) else None
+
+    async def get(self, kernel_id, *args, **kwargs):
+        km = self._manager()
+        if km is not None and km.sockets_of(kernel_id) >= MAX_SOCKETS_PER_KERNEL:
+            raise tornado.web.HTTPError(
+                429, reason=f"This lab already has {MAX_SOCKETS_PER_KERNEL} connections open.")
+        return await super().get(kernel_id, *args, **kwargs)
+
+    async def open(self, kernel_id):
+        self._kernel = kernel_id
+        km = self._manager()
+        if km is not None:
+            km.socket_opened(kernel_id, self)
+        await super().open(kernel_id)
+
+    def on_close(self):
+        km = self._manager()
+        if km is not None and self._kernel is not None:
+            km.socket_closed(self._kernel, self)
+        super().on_close()
+
+    def refusal(self, message) -> str | None:
+        """Why ``message`` from the page is dropped, or None if it may pass."""
+        incoming = read_incoming(message, self.selected_subprotocol)
+        if incoming is None:
+            return "an unreadable message"
+        if incoming.channel != "shell":
+            return f"a {incoming.msg_type} message on the {incoming.channel} channel"
+        if incoming.msg_type not in WIDGET_MESSAGES:
+            return f"a {incoming.msg_type} message"
+        if incoming.msg_type == "comm_open":
+            target = (incoming.content or {}).get("target_name")
+            if target not in PAGE_COMM_TARGETS:
+                return f"a comm_open for {str(target)[:80]!r}"
+            if self._comm_opens >= MAX_COMM_OPENS:
+                return f"comm_open number {self._comm_opens + 1} on one connection"
+            self._comm_opens += 1
+        return None
+
+    def on_message(self, message):
+        why = self.refusal(message)
+        if why is None:
+            return super().on_message(message)
+        self._drops += 1
+        log = self.log.warning if self._drops <= LOGGED_DROPS else self.log.debug
+        log("class server: dropped %s from a page of kernel %s", why, self._kernel)
+        return None
 
     def write_message(self, message, binary: bool = False):
-        if message_type(message, self.selected_subprotocol) == "execute_input":
+        if message_type(message, self.selected_subprotocol) not in PAGE_MESSAGES:
             return None
         return super(VoilaKernelWebsocketHandler, self).write_message(message, binary)
 

@@ -136,6 +136,10 @@ class KernelSocket:
             self.messages.append(msg)
             self._news.set()
 
+    def send_raw(self, frame: bytes) -> None:
+        """Send a frame as it is (a hand-made, possibly broken, message)."""
+        self._conn.write_message(frame, binary=True)
+
     def send(self, msg_type: str, content: dict, *, channel: str = "shell",
              metadata: dict | None = None) -> str:
         msg_id = uuid.uuid4().hex

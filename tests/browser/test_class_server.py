@@ -8,12 +8,14 @@ that a closed page's kernel goes within seconds."""
 from __future__ import annotations
 
 import asyncio
+import json
 import re
 import shlex
 import signal
 import subprocess
 import sys
 import time
+import uuid
 
 import class_client as cc
 import psutil
@@ -34,7 +36,14 @@ from browser_harness import (
 )
 from playwright.sync_api import expect
 
-from musclelab.classroom.server import MAX_INCOMING_BYTES, STATUS_PATH, WIDGET_MESSAGES
+from musclelab.classroom.server import (
+    MAX_COMM_OPENS,
+    MAX_INCOMING_BYTES,
+    MAX_SOCKETS_PER_KERNEL,
+    PAGE_COMM_TARGETS,
+    STATUS_PATH,
+    WIDGET_MESSAGES,
+)
 
 CLASS_SIZE = 2
 GRACE_S = 2.0
@@ -65,9 +74,30 @@ RECORD_SENT_JS = r"""(() => {
       return JSON.parse(decoder.decode(bytes.subarray(start, end))).msg_type;
     } catch (e) { return 'unreadable: ' + e; }
   }
+  function channelAndTarget(data) {
+    try {
+      if (typeof data === 'string') {
+        const m = JSON.parse(data);
+        return [m.channel || 'shell', (m.content || {}).target_name];
+      }
+      const bytes = data instanceof ArrayBuffer ? new Uint8Array(data)
+        : new Uint8Array(data.buffer, data.byteOffset, data.byteLength);
+      const view = new DataView(bytes.buffer, bytes.byteOffset, bytes.byteLength);
+      const at = (i) => Number(view.getBigUint64(8 * (i + 1), true));
+      const channel = decoder.decode(bytes.subarray(at(0), at(1)));
+      const content = JSON.parse(decoder.decode(bytes.subarray(at(4), at(5))));
+      return [channel, content.target_name];
+    } catch (e) { return ['unreadable: ' + e, null]; }
+  }
+  window.__mlChannels = []; window.__mlOpened = [];
   const send = WebSocket.prototype.send;
   WebSocket.prototype.send = function (data) {
-    if (this.url.includes('/channels')) window.__mlSent.push(msgType(data));
+    if (this.url.includes('/channels')) {
+      const type = msgType(data), [channel, target] = channelAndTarget(data);
+      window.__mlSent.push(type);
+      window.__mlChannels.push(channel);
+      if (type === 'comm_open') window.__mlOpened.push(target);
+    }
     return send.call(this, data);
   };
 })();"""
@@ -167,6 +197,9 @@ def test_a_page_sends_only_widget_messages_and_its_sliders_work(page, class_serv
     sent = page.evaluate("() => window.__mlSent")
     assert "comm_msg" in sent and "kernel_info_request" in sent, sent
     assert set(sent) <= set(WIDGET_MESSAGES), sent
+    # comms the page opens itself: only the widget manager's control comm, once, on shell
+    assert page.evaluate("() => window.__mlOpened") == list(PAGE_COMM_TARGETS)
+    assert set(page.evaluate("() => window.__mlChannels")) == {"shell"}
 
 
 def test_url_options_do_not_start_kernels_outside_the_pool(class_server):
@@ -284,6 +317,119 @@ def test_large_requests_and_messages_are_refused(class_server):
     assert code != 204 and code != 403, code  # neither handled nor checked for its token
     assert small["content"]["status"] == "ok" and closed
     assert now["size"] == CLASS_SIZE
+
+
+def _html_model_open(comm_id: str) -> dict:
+    """A comm_open that would make the kernel build an HTML widget of 50 kB."""
+    return {"comm_id": comm_id, "target_name": "jupyter.widget", "data": {
+        "state": {"_model_name": "HTMLModel", "_model_module": "@jupyter-widgets/controls",
+                  "_model_module_version": "2.0.0", "_view_name": "HTMLView",
+                  "_view_module": "@jupyter-widgets/controls",
+                  "_view_module_version": "2.0.0", "value": "x" * 50_000},
+        "buffer_paths": []}}
+
+
+def test_a_page_cannot_open_comms_of_its_choosing(class_server):
+    """The kernel builds a widget for any comm_open of the widget target: a page could grow
+    its kernel without bound. A page may open only the control comm, a few times."""
+
+    async def scenario():
+        load = await cc.load_page(class_server)
+        sock = await cc.KernelSocket.open(class_server, load.kernel_id)
+        try:
+            states = await cc.widget_states(sock)  # the page's own control comm: 1 open
+            mine = [uuid.uuid4().hex for _ in range(20)]
+            for comm_id in mine:
+                sock.send("comm_open", _html_model_open(comm_id),
+                          metadata={"version": "2.1.0"})
+            controls = [uuid.uuid4().hex for _ in range(MAX_COMM_OPENS + 3)]
+            for comm_id in controls:
+                sock.send("comm_open", {"comm_id": comm_id, "target_name": cc.CONTROL_TARGET,
+                                        "data": {}}, metadata={"version": cc.CONTROL_VERSION})
+            info = await sock.reply(sock.send("comm_info_request", {}))
+            # another connection (a reload) opens its own control comm
+            other = await cc.KernelSocket.open(class_server, load.kernel_id)
+            again = await cc.widget_states(other)
+            await other.close()
+            return len(states), info["content"]["comms"], mine, controls, len(again)
+        finally:
+            await sock.close()
+
+    n_states, comms, mine, controls, n_again = run(scenario())
+    assert n_states > 50 and n_again == n_states
+    assert not set(mine) & set(comms)  # no widget of the page's making
+    assert sum(c in comms for c in controls) == MAX_COMM_OPENS - 1  # one went on states
+
+
+def test_a_page_gets_no_traceback_and_no_server_path(class_server):
+    """Messages the kernel cannot handle make it log a traceback (with the server's paths)
+    to its stderr, which jupyter_server forwards as stream messages: none reach the page."""
+
+    async def scenario():
+        load = await cc.load_page(class_server)
+        sock = await cc.KernelSocket.open(class_server, load.kernel_id)
+        try:
+            states = await cc.widget_states(sock)
+            slider = cc.find_widget(states, "FloatSliderModel", "ml-total-length")
+            sent = [
+                sock.send("comm_open", {"target_name": cc.CONTROL_TARGET}),  # no comm_id
+                sock.send("comm_msg", {"comm_id": slider, "data": {"method": "no such"}}),
+                sock.send("comm_msg", {"comm_id": slider, "data": {
+                    "method": "update", "state": {"max": "not a number"},
+                    "buffer_paths": [["max", 3]]}}),
+                sock.send("comm_msg", {"comm_id": slider}),  # no data
+                sock.send("comm_close", {}),
+            ]
+            for msg_id in sent:
+                await sock.idle_after(msg_id)
+            await sock.reply(sock.send("comm_info_request", {}))
+            await asyncio.sleep(0.6)  # stderr is flushed to the page about every 0.2 s
+            return sock.messages
+        finally:
+            await sock.close()
+
+    messages = run(scenario())
+    types = {m["header"]["msg_type"] for m in messages}
+    assert not types & {"stream", "error"}, types
+    text = " ".join(json.dumps(m["content"]) for m in messages)
+    for leak in ("Traceback", "site-packages", str(REPO), sys.prefix):
+        assert leak not in text, leak
+
+
+def test_broken_frames_and_many_websockets_do_not_stall_the_server(class_server):
+    """jupyter_server takes a frame's first bytes for its count of parts and lists that many
+    offsets (v1: 8 bytes of 0xff, some 10^19) or builds a format string that long (legacy):
+    the server's event loop would never come back. Such frames are dropped unread. And a
+    kernel takes only a few websockets (a page has one; a script opening thousands would run
+    the server out of file descriptors)."""
+    from tornado.httpclient import HTTPClientError
+
+    v1_bomb = b"\xff" * 8 + b"\x00" * 64
+    legacy_bomb = b"\x7f\xff\xff\xff" + b"\x00" * 64
+
+    async def scenario():
+        load = await cc.load_page(class_server)
+        socks = [await cc.KernelSocket.open(class_server, load.kernel_id)
+                 for _ in range(MAX_SOCKETS_PER_KERNEL - 1)]
+        socks.append(await cc.KernelSocket.open(class_server, load.kernel_id,
+                                                protocol=cc.LEGACY))
+        try:
+            with pytest.raises(HTTPClientError) as refused:
+                await cc.KernelSocket.open(class_server, load.kernel_id)
+            socks[0].send_raw(v1_bomb)
+            socks[-1].send_raw(legacy_bomb)
+            t0 = time.perf_counter()
+            await cc.get_json(class_server + STATUS_PATH.lstrip("/"), timeout_s=10.0)
+            answered_s = time.perf_counter() - t0
+            info = await socks[0].reply(socks[0].send("kernel_info_request", {}))
+            return refused.value.code, answered_s, info["content"]["status"]
+        finally:
+            for sock in socks:
+                await sock.close()
+
+    code, answered_s, status_ = run(scenario())
+    assert code == 429
+    assert answered_s < 5.0 and status_ == "ok"
 
 
 # --- students leaving, one student's trouble --------------------------------------------------
