@@ -32,6 +32,9 @@ def _fails(argv, capsys, words: str) -> None:
     (["--timeout", "nan"], "cell timeout must be from 1 to 3600 s, got nan"),
     (["--notebook", "no-such.ipynb"], "--notebook: no such notebook: no-such.ipynb"),
     (["--max-pages-per-address", "-1"], "pages per address must be from 0 to 500, got -1"),
+    (["--kernel-memory", "100"], "kernel memory must be from 256 to 65536 MB, got 100"),
+    (["--kernel-memory", "1e9"],
+     "kernel memory must be a whole number from 256 to 65536 MB, got '1e9'"),
     (["--trusted-proxy", "the-hub"],
      "trusted proxy must be an IP address or network such as 127.0.0.1 or 10.0.0.0/8, "
      "got 'the-hub'"),
@@ -105,9 +108,10 @@ def test_the_limits_reach_voila_s_command_line():
     from musclelab.classroom.server import voila_argv
 
     argv = voila_argv(Path("app.ipynb"), port=1, ip="127.0.0.1", class_size=3, grace_s=1.0,
-                      timeout_s=5.0, max_per_address=2,
+                      timeout_s=5.0, max_per_address=2, kernel_memory_mb=300,
                       trusted_proxies=["127.0.0.1/32", "10.0.0.0/8"])
     assert "--ClassroomKernelManager.max_per_address=2" in argv
+    assert "--ClassroomKernelManager.kernel_memory=300" in argv
     assert [a for a in argv if "trusted_proxies" in a] == [
         "--ClassroomVoila.trusted_proxies=127.0.0.1/32",
         "--ClassroomVoila.trusted_proxies=10.0.0.0/8"]
@@ -132,8 +136,13 @@ def test_whom_a_page_counts_for(peer, forwarded, client):
 
 
 def test_the_sentences_for_a_student_fit_where_they_go():
+    from musclelab.classroom.kernels import ENDED
     from musclelab.classroom.server import too_many_pages_words
 
+    for code, words in ENDED.values():
+        assert 4000 <= code < 4100  # what the page template shows
+        assert len(words.encode()) <= 123  # a websocket close reason
+        assert "Reload this page" in words
     assert too_many_pages_words(1, 30.0).startswith("This computer already has 1 page of")
     assert "4 pages" in too_many_pages_words(4, 30.0)
     assert too_many_pages_words(4, 30.0).isascii()  # an HTTP reason phrase

@@ -17,6 +17,8 @@ MAX_CLASS_SIZE = 500
 DEFAULT_GRACE_S = 30.0
 DEFAULT_TIMEOUT_S = 60.0
 DEFAULT_PAGES_PER_ADDRESS = 4
+DEFAULT_KERNEL_MEMORY_MB = 512
+MIN_KERNEL_MEMORY_MB, MAX_KERNEL_MEMORY_MB = 256, 65536
 
 DESCRIPTION = (
     "Serve the app (notebooks/app.ipynb) to a class with Voila: CLASS_SIZE kernels that have "
@@ -24,9 +26,9 @@ DESCRIPTION = (
     "started while the class works, paced so that the students' kernels keep the processors "
     "they need; the kernel of a page that was closed is shut down after the grace period. "
     "Pages show no code and no tracebacks, load nothing from the internet, and can run no "
-    "code in their kernel (only widget messages pass). Each ready kernel takes about 155 MB; "
-    "at most 2 x CLASS_SIZE kernels run at once, and one address holds at most "
-    "--max-pages-per-address of them.")
+    "code in their kernel (only widget messages pass). Each ready kernel takes about 155 MB, "
+    "about 210 MB once every lab has been used; at most 2 x CLASS_SIZE kernels run at once, "
+    "and one address holds at most --max-pages-per-address of them.")
 EPILOG = (
     "The pool's counts: http://IP:PORT/BASE_URL/musclelab/status (JSON). Stop with Ctrl-C.\n\n"
     "Examples:\n"
@@ -145,6 +147,13 @@ def add_command(subparsers, formatter_class=argparse.HelpFormatter) -> argparse.
                         "in X-Forwarded-For, not for the proxy. Without it every page that "
                         "comes through a proxy counts for the proxy's one address. Only list "
                         "proxies: anyone else could write any address there")
+    p.add_argument("--kernel-memory", type=_whole("kernel memory", MIN_KERNEL_MEMORY_MB,
+                                                  MAX_KERNEL_MEMORY_MB, "MB"),
+                   default=DEFAULT_KERNEL_MEMORY_MB, metavar="MB",
+                   help=f"memory one page's kernel may use (default "
+                        f"{DEFAULT_KERNEL_MEMORY_MB} MB; the app needs about 210 MB): a kernel "
+                        "that uses more is stopped, its page says so and the server starts "
+                        "another")
     p.add_argument("--notebook", type=Path, default=DEFAULT_NOTEBOOK, metavar="PATH",
                    help="the notebook to serve (default: the repository's notebooks/app.ipynb)")
     p.set_defaults(handler=run_serve)
@@ -185,5 +194,6 @@ def run_serve(args) -> int:
     serve(voila_argv(notebook, port=args.port, ip=args.ip, base_url=args.base_url,
                      class_size=args.class_size, grace_s=args.grace, timeout_s=args.timeout,
                      max_per_address=args.max_pages_per_address,
+                     kernel_memory_mb=args.kernel_memory,
                      trusted_proxies=args.trusted_proxy))
     return 0

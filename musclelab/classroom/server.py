@@ -34,8 +34,8 @@ What it changes in Voila, and why:
   expects is the page's shutdown beacon, which has none, and a page's widget messages are a
   few hundred bytes; a larger message closes that page's connection;
 * ``/musclelab/status``: the pool's counts as JSON (ready, starting, in_use, waiting, size,
-  kernel_cap, refused, kernels, started), for the teacher, the tests and
-  benchmarks/bench_class.py.
+  kernel_cap, refused, kernels, started, stopped_for_memory, died), for the teacher, the tests
+  and benchmarks/bench_class.py.
 
 ``voila_argv`` holds the rest of the settings of a class server (sources stripped, no
 tracebacks, the template without CDN requests, a cell time limit, one address and port).
@@ -308,7 +308,7 @@ def read_incoming(message, subprotocol: str | None) -> Incoming | None:
 class ClassroomKernelWebsocketHandler(VoilaKernelWebsocketHandler):
     """Voila's kernel websocket, with what passes either way limited to what a widget page
     needs (see the module docstring), and each connection known to the kernel manager (which
-    counts a kernel's websockets)."""
+    closes it with a sentence for the student when it ends the kernel)."""
 
     _comm_opens = 0
     _drops = 0
@@ -425,7 +425,7 @@ class ClassroomVoila(Voila):
 
 def voila_argv(notebook: Path, *, port: int, ip: str, class_size: int, grace_s: float,
                timeout_s: float, base_url: str = "/", max_per_address: int = 4,
-               trusted_proxies: Sequence[str] = ()) -> list[str]:
+               kernel_memory_mb: int = 512, trusted_proxies: Sequence[str] = ()) -> list[str]:
     """The command line of a class server for ``notebook``."""
     return [
         str(notebook),
@@ -446,6 +446,7 @@ def voila_argv(notebook: Path, *, port: int, ip: str, class_size: int, grace_s: 
         f"--ClassroomKernelManager.class_size={class_size}",
         f"--ClassroomKernelManager.grace={grace_s}",
         f"--ClassroomKernelManager.max_per_address={max_per_address}",
+        f"--ClassroomKernelManager.kernel_memory={kernel_memory_mb}",
         *(f"--ClassroomVoila.trusted_proxies={proxy}" for proxy in trusted_proxies),
     ]
 

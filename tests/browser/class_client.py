@@ -136,6 +136,15 @@ class KernelSocket:
             self.messages.append(msg)
             self._news.set()
 
+    @property
+    def close_code(self) -> int | None:
+        """The code the server closed the websocket with (None: open, or closed without)."""
+        return self._conn.close_code
+
+    @property
+    def close_reason(self) -> str | None:
+        return self._conn.close_reason
+
     def send_raw(self, frame: bytes) -> None:
         """Send a frame as it is (a hand-made, possibly broken, message)."""
         self._conn.write_message(frame, binary=True)

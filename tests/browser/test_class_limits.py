@@ -1,24 +1,28 @@
 """What one client can take from the class server (``musclelab serve``): its share of the
-kernels per address, with and without a proxy in front; and the server's cap on kernels in
-all.
+kernels per address, with and without a proxy in front; the server's cap on kernels in all;
+and the memory of one kernel (with the server's preparation of each kernel).
 
 The server serves a small widget notebook (class_limits.ipynb: a kernel in about a second, and
 a box that makes it allocate memory) for a class of CLASS_SIZE, with PER_ADDRESS pages per
-address and 127.0.0.9 as its trusted proxy. Linux routes all of
+address, 127.0.0.9 as its trusted proxy and KERNEL_MEMORY_MB per kernel. Linux routes all of
 127.0.0.0/8 to loopback: a client that binds 127.0.0.2 reaches the server on 127.0.0.1 as an
 address of its own, so one process plays a flooder, a proxy and several students."""
 
 from __future__ import annotations
 
 import asyncio
+import re
 import sys
 import time
 from pathlib import Path
 
 import class_client as cc
+import psutil
 import pytest
 from browser_harness import ARTIFACTS, LOCALHOST, REPO, free_port, running_server
+from playwright.sync_api import expect
 
+from musclelab.classroom.kernels import ENDED
 from musclelab.classroom.server import STATUS_PATH
 
 NOTEBOOK = Path(__file__).resolve().parent / "class_limits.ipynb"
@@ -26,6 +30,7 @@ CLASS_SIZE = 2
 KERNEL_CAP = 2 * CLASS_SIZE
 PER_ADDRESS = 1
 PROXY = "127.0.0.9"
+KERNEL_MEMORY_MB = 256
 GRACE_S = 1.0
 POOL_TIMEOUT_S = 120.0
 # A kernel shut down GRACE_S after its page left, found by a sweep every 2 s, then replaced.
@@ -40,7 +45,8 @@ def limits_server(browser, jupyter_env):
     base = f"http://{LOCALHOST}:{port}/"
     cmd = [sys.executable, "-m", "musclelab", "serve", f"--port={port}", f"--ip={LOCALHOST}",
            f"--notebook={NOTEBOOK}", f"--class-size={CLASS_SIZE}", f"--grace={GRACE_S}",
-           f"--max-pages-per-address={PER_ADDRESS}", f"--trusted-proxy={PROXY}"]
+           f"--max-pages-per-address={PER_ADDRESS}", f"--trusted-proxy={PROXY}",
+           f"--kernel-memory={KERNEL_MEMORY_MB}"]
     with running_server(cmd, base + STATUS, env=jupyter_env, cwd=REPO,
                         log_path=ARTIFACTS / "class-limits-server.log"):
         run(wait_quiet(base, POOL_TIMEOUT_S))
@@ -156,6 +162,89 @@ def test_behind_a_trusted_proxy_each_forwarded_address_has_its_share(limits_serv
     assert via_proxy == [200, 429, 200]
     assert forged == [200, 429]
     run(wait_left(limits_server))
+
+
+# --- one kernel's memory ----------------------------------------------------------------------
+
+
+def _kernel_process(kernel_id: str) -> psutil.Process:
+    for proc in psutil.process_iter(["cmdline"]):
+        if any(f"kernel-{kernel_id}.json" in part for part in proc.info["cmdline"] or ()):
+            return proc
+    raise LookupError(f"no process for kernel {kernel_id}")
+
+
+def prepared(kernel_id: str) -> tuple[int, int, int]:
+    """(objects frozen out of the collector, address space, its cap) of a kernel, asked of
+    the kernel itself through its connection file and of /proc."""
+    from jupyter_client import BlockingKernelClient
+
+    proc = _kernel_process(kernel_id)
+    connection_file = next(part for part in proc.cmdline() if part.endswith(".json"))
+    limits = Path(f"/proc/{proc.pid}/limits").read_text()
+    cap = int(re.search(r"Max address space\s+(\d+)", limits).group(1))
+    client = BlockingKernelClient(connection_file=connection_file)
+    client.load_connection_file()
+    client.start_channels()
+    try:
+        reply = client.execute_interactive(
+            "", store_history=False,
+            user_expressions={"frozen": "__import__('gc').get_freeze_count()"}, timeout=30)
+    finally:
+        client.stop_channels()
+    frozen = int(reply["content"]["user_expressions"]["frozen"]["data"]["text/plain"])
+    return frozen, proc.memory_info().vms, cap
+
+
+def test_a_kernel_over_its_memory_is_stopped_and_its_page_says_so(page, limits_server):
+    """The server prepares each kernel, for a notebook that does neither itself: the heap
+    frozen out of the collector, the address space capped. One allocation past the ceiling
+    fails in the kernel (MemoryError) and it goes on; memory that grows past the ceiling stops
+    the kernel: its page says so in words, and the other students' kernels are left alone."""
+    page.goto(limits_server)
+    expect(page.locator(".ml-told")).to_contain_text("holding 0 MB")
+    kernel_id = page.evaluate(
+        "() => JSON.parse(document.getElementById('jupyter-config-data').textContent).kernelId")
+    frozen, mapped, cap = prepared(kernel_id)
+    assert frozen > 10_000  # the notebook's widgets, numpy, ipywidgets, ...
+    # the cap: the address space once the kernel was ready, plus the ceiling
+    assert mapped < cap <= mapped + 2 * KERNEL_MEMORY_MB * 2**20
+    other = run(cc.load_page(limits_server, source="127.0.0.7"))
+    assert other.status == 200
+
+    async def grow():
+        sock = await cc.KernelSocket.open(limits_server, kernel_id, source="127.0.0.8")
+        try:
+            states = await cc.widget_states(sock)
+            box = cc.find_widget(states, "IntTextModel", "ml-hold")
+            await sock.idle_after(cc.set_state(sock, box, {"value": 4 * KERNEL_MEMORY_MB}))
+            refused = [m for m in sock.messages if "MemoryError" in str(m["content"])]
+            # about 32 MB at a time (less than the kernel held when ready: the ceiling on its
+            # resident memory is passed before the cap on its address space), until stopped
+            for step in range(1, 16):
+                sock.send("comm_msg", {"comm_id": box, "data": {
+                    "method": "update", "state": {"value": 32 + step}, "buffer_paths": []}})
+                await asyncio.sleep(0.4)
+                if sock.closed:
+                    break
+            with pytest.raises(ConnectionError):
+                await sock.wait_for(lambda m: False, timeout_s=10.0)
+            return refused, sock.close_code, sock.close_reason
+        finally:
+            await sock.close()
+
+    refused, code, reason = run(grow())
+    assert refused, "a 1 GB allocation was not refused in the kernel"
+    assert (code, reason) == ENDED["memory"]
+    banner = page.locator("#ml-kernel-ended")
+    expect(banner).to_be_visible()
+    expect(banner).to_contain_text("used more memory than the class server allows")
+    expect(banner).to_contain_text("Reload this page")
+    assert run(cc.get_json(limits_server + STATUS))["stopped_for_memory"] == 1
+    with pytest.raises(LookupError):
+        _kernel_process(kernel_id)
+    assert _kernel_process(other.kernel_id).is_running()  # the other student's kernel
+    run(leave(limits_server, [other], "127.0.0.7"))
 
 
 # --- many addresses at once (last: leaves every kernel in use) ---------------------------

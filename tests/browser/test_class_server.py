@@ -36,6 +36,7 @@ from browser_harness import (
 )
 from playwright.sync_api import expect
 
+from musclelab.classroom.kernels import ENDED
 from musclelab.classroom.server import (
     MAX_COMM_OPENS,
     MAX_INCOMING_BYTES,
@@ -465,7 +466,12 @@ def _kernel_process(kernel_id: str) -> psutil.Process:
 
 
 def test_one_students_bad_input_or_dead_kernel_leaves_another_working(page, class_server):
+    """B's bad settings, then B's kernel killed: A works on. B's kernel is not restarted (a
+    fresh kernel would not know B's widgets): B's page is told in words (the websocket closed
+    with a code and a sentence, which the page template shows: test_class_limits.py), and the
+    dead kernel is cleared away."""
     lab = open_app(page, class_server)  # student A, in a browser
+    died_before = status(class_server)["died"]
 
     async def student_b():
         load = await cc.load_page(class_server)
@@ -483,15 +489,21 @@ def test_one_students_bad_input_or_dead_kernel_leaves_another_working(page, clas
                 await sock.idle_after(cc.set_state(sock, model_id, state))
             # B's kernel still answers, then dies
             await sock.reply(sock.send("comm_info_request", {}))
-            return load.kernel_id
+            _kernel_process(load.kernel_id).send_signal(signal.SIGKILL)
+            with pytest.raises(ConnectionError):
+                await sock.wait_for(lambda m: False, timeout_s=30.0)
+            return load.kernel_id, sock.close_code, sock.close_reason
         finally:
             await sock.close()
 
-    b_kernel = run(student_b())
-    _kernel_process(b_kernel).send_signal(signal.SIGKILL)
+    b_kernel, code, reason = run(student_b())
+    assert (code, reason) == ENDED["died"]
     redraws_on_a_key(lab)  # A works on
     expect(lab.locator(".ml-status")).not_to_contain_text("Traceback")
-    assert status(class_server)["ready"] >= 0  # and the server answers
+    now = status(class_server)
+    assert now["died"] == died_before + 1
+    with pytest.raises(LookupError):  # gone, not restarted
+        _kernel_process(b_kernel)
 
 
 # --- make app's pages ---------------------------------------------------------------------------
