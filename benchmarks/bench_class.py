@@ -1,6 +1,8 @@
 """A class of 30 arrives at the class server (``make serve``), works, and leaves.
 
     .venv/bin/python benchmarks/bench_class.py                # starts `musclelab serve`, ~5 min
+    .venv/bin/python benchmarks/bench_class.py --flood        # the class twice: alone, then
+                                                              # with a flooder beside it
     .venv/bin/python benchmarks/bench_class.py --url http://127.0.0.1:8866/   # a running one
 
 Either way it first waits until the server's pool is full (``/musclelab/status``). Then:
@@ -16,6 +18,19 @@ Either way it first waits until the server's pool is full (``/musclelab/status``
                      0.5 s apart right after; each waits for the app's three figures, then
                      presses ArrowRight on the total-length slider PRESSES times about 1 s apart.
   everyone leaves    pages closed, websockets closed, all at the same moment.
+
+Each student comes from an address of its own, as in a classroom (the server holds each address
+to ``--max-pages-per-address`` pages): a plain client binds its own loopback address (Linux
+routes all of 127.0.0.0/8 to loopback), and the browsers, which all connect from 127.0.0.1,
+each name their own address in X-Forwarded-For, as JupyterHub's proxy would: the server started
+here trusts 127.0.0.1 as its proxy (a server given with --url needs
+``--trusted-proxy 127.0.0.1`` for that).
+
+With --flood, the class comes twice to the same server: alone, then with a flooder beside it,
+one address (127.0.0.2) that sends FLOOD_BURST page loads at once as the class arrives and then
+reloads every FLOOD_GAP_S until the class leaves, never connecting to a kernel (a script, a
+reload loop); it prints the class's figures both times, what the flooder got, and the two side
+by side.
 
 It prints: page load time (the plain clients' GET, median and p95); the browsers' first render
 (navigation start to every figure drawn, as benchmarks/bench_ui.py measures it); slider key to
@@ -64,6 +79,10 @@ BACK_TIMEOUT_S = 300.0  # after the class left
 SAMPLE_S = 0.5
 MEMORY_BACK = 1.10  # "memory came back": within 10 % of the RSS before the class
 SEED = 20261215
+FLOODER = "127.0.0.2"
+FLOOD_BURST = 120  # page loads at once, as the class arrives
+FLOOD_GAP_S = 0.25  # then one more every so often, until the class leaves
+PROXY = "127.0.0.1"  # the browsers' address; trusted as a proxy by the server started here
 # Targets of the issue.
 PAGE_P95_S, RENDER_P95_S, SLIDER_P95_MS, BACK_S = 5.0, 15.0, 300.0, 180.0
 
@@ -76,6 +95,7 @@ class Record:
     update_ms: list[float] = field(default_factory=list)
     errors: list[str] = field(default_factory=list)
     samples: list[tuple[float, dict, int | None]] = field(default_factory=list)
+    flood: list[tuple[int, float]] = field(default_factory=list)  # (status, seconds) per load
 
 
 def rss_bytes(pid: int | None) -> int | None:
@@ -162,15 +182,21 @@ async def sampler(base: str, pid: int | None, rec: Record, stop: asyncio.Event) 
             await asyncio.wait_for(stop.wait(), SAMPLE_S)
 
 
+def student_address(i: int) -> str:
+    """The loopback address plain student ``i`` connects from (127.0.1.1, 127.0.1.2, ...)."""
+    return f"127.0.{1 + i // 250}.{1 + i % 250}"
+
+
 async def plain_student(i: int, base: str, presses: int, rng: random.Random, rec: Record,
                         leave: asyncio.Event) -> None:
-    load = await cc.load_page(base)
+    source = student_address(i)
+    load = await cc.load_page(base, source=source)
     if load.status != 200 or not load.kernel_id:
         rec.errors.append(f"plain client {i}: page load {load.status} {load.error}")
         return
     rec.page_load_s.append(load.seconds)
     try:
-        sock = await cc.KernelSocket.open(base, load.kernel_id)
+        sock = await cc.KernelSocket.open(base, load.kernel_id, source=source)
     except Exception as exc:
         rec.errors.append(f"plain client {i}: websocket: {exc!r}")
         return
@@ -193,9 +219,29 @@ async def plain_student(i: int, base: str, presses: int, rng: random.Random, rec
     await sock.close()
 
 
+async def flooder(base: str, rec: Record, leave: asyncio.Event) -> None:
+    """FLOOD_BURST page loads at once from FLOODER, then one every FLOOD_GAP_S until the class
+    leaves; none of them connects to its kernel."""
+
+    async def one():
+        load = await cc.load_page(base, source=FLOODER)
+        rec.flood.append((load.status, load.seconds))
+
+    pending = [asyncio.create_task(one()) for _ in range(FLOOD_BURST)]
+    while not leave.is_set():
+        with contextlib.suppress(asyncio.TimeoutError):
+            await asyncio.wait_for(leave.wait(), FLOOD_GAP_S)
+        if not leave.is_set():
+            pending.append(asyncio.create_task(one()))
+    await asyncio.gather(*pending)
+
+
 async def browser_student(i: int, browser, base: str, presses: int, rng: random.Random,
                           rec: Record, leave: asyncio.Event) -> None:
-    context = await browser.new_context(viewport=harness.VIEWPORT)
+    # its own address, named as a proxy names it (the browsers all connect from PROXY)
+    context = await browser.new_context(
+        viewport=harness.VIEWPORT,
+        extra_http_headers={"X-Forwarded-For": f"10.0.{i // 250}.{1 + i % 250}"})
     page = await context.new_page()
     page.on("pageerror", lambda err: rec.errors.append(f"browser {i}: page error {err}"))
     case = bench_ui.APP
@@ -230,7 +276,8 @@ async def browser_student(i: int, browser, base: str, presses: int, rng: random.
     await context.close()
 
 
-async def the_class(base: str, pid: int | None, args) -> tuple[Record, dict]:
+async def the_class(base: str, pid: int | None, args, flood: bool = False
+                    ) -> tuple[Record, dict]:
     from playwright.async_api import async_playwright
 
     rec = Record()
@@ -244,6 +291,7 @@ async def the_class(base: str, pid: int | None, args) -> tuple[Record, dict]:
                                            args=harness.CHROMIUM_ARGS)
         t_arrive = time.monotonic()
         cpu_arrive = cpu_seconds(pid)
+        flooding = asyncio.create_task(flooder(base, rec, leave)) if flood else None
         plain = [asyncio.create_task(plain_student(i, base, args.presses,
                                                    random.Random(rng.random()), rec, leave))
                  for i in range(args.plain)]
@@ -268,6 +316,8 @@ async def the_class(base: str, pid: int | None, args) -> tuple[Record, dict]:
         cpu_leave = cpu_seconds(pid)
         leave.set()
         await asyncio.gather(*plain, *browsers)
+        if flooding is not None:
+            await flooding
         await browser.close()
     # back to the ready kernels: pool full, nothing in use, nothing starting
     size = before["size"]
@@ -318,10 +368,13 @@ def gb(value: int | None) -> str:
     return "n/a" if value is None else f"{value / 1e9:.1f} GB"
 
 
-def report(rec: Record, s: dict, args, server: str, pool_s: float | None) -> None:
+def report(rec: Record, s: dict, args, server: str, pool_s: float | None,
+           flood: bool = False) -> list[tuple[str, bool, str]]:
+    """Print the class's figures (and the flooder's); returns the targets' checks."""
     load = " ".join(f"{x:.2f}" for x in os.getloadavg())
-    print(f"bench_class: a class of {args.plain + args.browsers} on {os.cpu_count()} CPUs; "
-          f"load average now {load} (before the class: {args.load_before})")
+    with_ = f", with a flooder at {FLOODER}" if flood else ""
+    print(f"bench_class: a class of {args.plain + args.browsers}{with_} on {os.cpu_count()} "
+          f"CPUs; load average now {load} (before the class: {args.load_before})")
     print(f"server: {server}" + (f"; pool of {s['before']['size']} full in {pool_s:.0f} s"
                                  if pool_s is not None else ""))
     print(f"class: {args.plain} plain clients at once (page GET, kernel websocket, widget "
@@ -378,6 +431,24 @@ def report(rec: Record, s: dict, args, server: str, pool_s: float | None) -> Non
     ]
     for name, ok, figure in checks:
         print(f"target {name}: {'met' if ok else 'MISSED'} ({figure})")
+    if flood:
+        codes = [code for code, _ in rec.flood]
+        refused_s = [sec for code, sec in rec.flood if code == 429]
+        other = len(codes) - codes.count(200) - codes.count(429)
+        print(f"flooder {FLOODER}: {len(codes)} page loads ({FLOOD_BURST} at once, then one "
+              f"every {FLOOD_GAP_S:g} s): {codes.count(200)} served, {codes.count(429)} "
+              f"refused (429), {other} other; a refusal took "
+              f"{statistics.median(refused_s) if refused_s else float('nan'):.2f} s median, "
+              f"{pct(refused_s, 0.95):.2f} s p95; the server's count of refused pages: "
+              f"{s['after'].get('refused', 'n/a')}")
+    return checks
+
+
+def compare(alone: list, flooded: list) -> None:
+    print("the class alone / with the flooder:")
+    for (name, ok1, fig1), (_, ok2, fig2) in zip(alone, flooded):
+        print(f"  {name}: {fig1} ({'met' if ok1 else 'MISSED'}) / {fig2} "
+              f"({'met' if ok2 else 'MISSED'})")
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -388,6 +459,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--plain", type=int, default=CHEAP, help=f"default {CHEAP}")
     parser.add_argument("--browsers", type=int, default=BROWSERS, help=f"default {BROWSERS}")
     parser.add_argument("--presses", type=int, default=PRESSES, help=f"default {PRESSES}")
+    parser.add_argument("--flood", action="store_true",
+                        help="the class twice: alone, then with a flooder beside it")
     args = parser.parse_args(argv)
     missing = harness.chromium_missing_reason()
     if missing:
@@ -404,12 +477,14 @@ def main(argv: list[str] | None = None) -> int:
             port = harness.free_port()
             base = f"http://{harness.LOCALHOST}:{port}/"
             cmd = [sys.executable, "-m", "musclelab", "serve", f"--port={port}",
-                   f"--class-size={args.class_size}"]
+                   f"--class-size={args.class_size}", f"--trusted-proxy={PROXY}"]
             proc = stack.enter_context(harness.running_server(
                 cmd, base + STATUS, env=harness.isolated_jupyter_env(Path(tmp)), cwd=REPO,
                 log_path=harness.ARTIFACTS / "bench-class-server.log"))
             pid = proc.pid
-            server = f"musclelab serve --class-size={args.class_size} (as `make serve`)"
+            server = (f"musclelab serve --class-size={args.class_size} "
+                      f"--trusted-proxy={PROXY} (as `make serve`, the browsers' address trusted "
+                      f"as a proxy)")
         t0 = time.monotonic()
         try:
             full = asyncio.run(wait_for(base, lambda s: s["ready"] >= s["size"],
@@ -426,7 +501,17 @@ def main(argv: list[str] | None = None) -> int:
         args.load_before = " ".join(f"{x:.2f}" for x in os.getloadavg())
         del full
         rec, summary = asyncio.run(the_class(base, pid, args))
-        report(rec, summary, args, server, pool_s)
+        alone = report(rec, summary, args, server, pool_s)
+        if args.flood:
+            print()
+            asyncio.run(wait_for(base, lambda s: s["ready"] >= s["size"] and not s["in_use"],
+                                 POOL_TIMEOUT_S, "the pool full again"))
+            time.sleep(2.0)
+            args.load_before = " ".join(f"{x:.2f}" for x in os.getloadavg())
+            rec, summary = asyncio.run(the_class(base, pid, args, flood=True))
+            flooded = report(rec, summary, args, server, None, flood=True)
+            print()
+            compare(alone, flooded)
     return 0
 
 
