@@ -121,12 +121,14 @@ def add_command(subparsers, formatter_class=argparse.HelpFormatter) -> argparse.
     p.add_argument("--class-size", type=_whole("class size", 1, MAX_CLASS_SIZE),
                    default=DEFAULT_CLASS_SIZE, metavar="N",
                    help=f"ready kernels kept for arriving students (default "
-                        f"{DEFAULT_CLASS_SIZE}; up to about twice as many run while a class "
+                        f"{DEFAULT_CLASS_SIZE}; at most twice as many run while a class "
                         "works)")
     p.add_argument("--grace", type=_seconds("grace period", 0, 86400), default=DEFAULT_GRACE_S,
                    metavar="SECONDS",
-                   help=f"how long a closed page's kernel is kept for a reload (default "
-                        f"{DEFAULT_GRACE_S:g} s)")
+                   help=f"how long a closed page's kernel is kept (default "
+                        f"{DEFAULT_GRACE_S:g} s): a page whose network dropped out reconnects "
+                        "to it within that; a reloaded page gets a new kernel, and the old one "
+                        "counts for its address until then")
     p.add_argument("--timeout", type=_seconds("cell timeout", 1, 3600),
                    default=DEFAULT_TIMEOUT_S, metavar="SECONDS",
                    help=f"longest a cell of the app may run while a kernel is prepared "
