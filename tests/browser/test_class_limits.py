@@ -219,12 +219,16 @@ def test_a_kernel_over_its_memory_is_stopped_and_its_page_says_so(page, limits_s
             box = cc.find_widget(states, "IntTextModel", "ml-hold")
             await sock.idle_after(cc.set_state(sock, box, {"value": 4 * KERNEL_MEMORY_MB}))
             refused = [m for m in sock.messages if "MemoryError" in str(m["content"])]
-            # about 32 MB at a time (less than the kernel held when ready: the ceiling on its
-            # resident memory is passed before the cap on its address space), until stopped
-            for step in range(1, 16):
+            # up to 48 MB below the ceiling at once, then about 16 MB at a time (less than
+            # the kernel held when ready: its resident memory passes the ceiling before its
+            # address space reaches the cap), until the kernel is stopped
+            held_mb = _kernel_process(kernel_id).memory_info().rss >> 20
+            first = max(1, KERNEL_MEMORY_MB - held_mb - 48)
+            steps = [first] + [16 + i for i in range(12) if 16 + i != first]  # each a change
+            for mb in steps:
                 sock.send("comm_msg", {"comm_id": box, "data": {
-                    "method": "update", "state": {"value": 32 + step}, "buffer_paths": []}})
-                await asyncio.sleep(0.4)
+                    "method": "update", "state": {"value": mb}, "buffer_paths": []}})
+                await asyncio.sleep(0.3)
                 if sock.closed:
                     break
             with pytest.raises(ConnectionError):
