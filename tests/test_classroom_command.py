@@ -126,8 +126,8 @@ def test_the_limits_reach_voila_s_command_line():
     ("127.0.0.1", "192.0.2.7, not-an-address", "127.0.0.1"),
     ("127.0.0.1", "", "127.0.0.1"),
     ("::ffff:127.0.0.1", "192.0.2.7", "192.0.2.7"),  # IPv4 as IPv6: the same address
-    ("2001:db8:1:2:aaaa::1", None, "2001:db8:1:2::/64"),  # IPv6: by its /64 network
-    ("127.0.0.1", "2001:db8:1:2:bbbb::9", "2001:db8:1:2::/64"),
+    ("2001:db8:1:2:aaaa:0:0:1", None, "2001:db8:1:2:aaaa::1"),  # one each, in one form
+    ("127.0.0.1", "2001:db8:1:2:bbbb::9", "2001:db8:1:2:bbbb::9"),  # the same /64: apart
 ])
 def test_whom_a_page_counts_for(peer, forwarded, client):
     from musclelab.classroom.server import client_address, parse_networks

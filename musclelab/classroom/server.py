@@ -131,8 +131,9 @@ def client_address(peer: str, forwarded_for: str | None,
     """Whom a request counts for: the address it came from, except from a trusted proxy, where
     it is the address the proxy names: the last one in X-Forwarded-For (proxies append the
     address they were reached from) that is not itself a trusted proxy. Anything else in the
-    header is ignored (a client can write there what it likes). IPv6 addresses count by their
-    /64 network: one machine can take any address in it."""
+    header is ignored (a client can write there what it likes). Each address counts on its own,
+    IPv6 ones too (the machines of one network share its /64 prefix), an IPv4 address written
+    as IPv6 (::ffff:a.b.c.d) as the IPv4 address."""
     addr = _ip(peer)
     if addr is None:
         return peer
@@ -144,8 +145,6 @@ def client_address(peer: str, forwarded_for: str | None,
             addr = hop
             if not _within(hop, trusted):
                 break
-    if addr.version == 6:
-        return str(ipaddress.ip_network(f"{addr}/64", strict=False))
     return str(addr)
 
 
