@@ -8,6 +8,7 @@ import socket
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import pytest
 
@@ -30,6 +31,13 @@ def _fails(argv, capsys, words: str) -> None:
     (["--grace", "-5"], "grace period must be from 0 to 86400 s, got -5"),
     (["--timeout", "nan"], "cell timeout must be from 1 to 3600 s, got nan"),
     (["--notebook", "no-such.ipynb"], "--notebook: no such notebook: no-such.ipynb"),
+    (["--max-pages-per-address", "-1"], "pages per address must be from 0 to 500, got -1"),
+    (["--kernel-memory", "100"], "kernel memory must be from 256 to 65536 MB, got 100"),
+    (["--kernel-memory", "1e9"],
+     "kernel memory must be a whole number from 256 to 65536 MB, got '1e9'"),
+    (["--trusted-proxy", "the-hub"],
+     "trusted proxy must be an IP address or network such as 127.0.0.1 or 10.0.0.0/8, "
+     "got 'the-hub'"),
 ])
 def test_bad_options_are_one_line_errors(argv, words, capsys):
     _fails(["serve", *argv], capsys, words)
@@ -90,4 +98,80 @@ def test_message_type_of_garbage_is_none_at_once():
     for frame in (b"\x00\x00\x00\x02" + b"\xff" * 64, b"\xff" * 7, b"", "not json", {}):
         for protocol in (None, V1_PROTOCOL):
             assert message_type(frame, protocol) is None
+    assert time.perf_counter() - t0 < 0.5
+
+
+# --- the limits on one client, and what the server tells a page --------------------------------
+
+
+def test_the_limits_reach_voila_s_command_line():
+    from musclelab.classroom.server import voila_argv
+
+    argv = voila_argv(Path("app.ipynb"), port=1, ip="127.0.0.1", class_size=3, grace_s=1.0,
+                      timeout_s=5.0, max_per_address=2, kernel_memory_mb=300,
+                      trusted_proxies=["127.0.0.1/32", "10.0.0.0/8"])
+    assert "--ClassroomKernelManager.max_per_address=2" in argv
+    assert "--ClassroomKernelManager.kernel_memory=300" in argv
+    assert [a for a in argv if "trusted_proxies" in a] == [
+        "--ClassroomVoila.trusted_proxies=127.0.0.1/32",
+        "--ClassroomVoila.trusted_proxies=10.0.0.0/8"]
+
+
+@pytest.mark.parametrize(("peer", "forwarded", "client"), [
+    ("10.1.2.3", None, "10.1.2.3"),
+    ("10.1.2.3", "192.0.2.7", "10.1.2.3"),  # not from a trusted proxy: the header is ignored
+    ("127.0.0.1", "192.0.2.7", "192.0.2.7"),
+    ("127.0.0.1", "192.0.2.7,127.0.0.1", "192.0.2.7"),  # a proxy behind a trusted proxy
+    ("127.0.0.1", "6.6.6.6, 192.0.2.7", "192.0.2.7"),  # what the client wrote itself: ignored
+    ("127.0.0.1", "192.0.2.7, not-an-address", "127.0.0.1"),
+    ("127.0.0.1", "", "127.0.0.1"),
+    ("::ffff:127.0.0.1", "192.0.2.7", "192.0.2.7"),  # IPv4 as IPv6: the same address
+    ("2001:db8:1:2:aaaa:0:0:1", None, "2001:db8:1:2:aaaa::1"),  # one each, in one form
+    ("127.0.0.1", "2001:db8:1:2:bbbb::9", "2001:db8:1:2:bbbb::9"),  # the same /64: apart
+])
+def test_whom_a_page_counts_for(peer, forwarded, client):
+    from musclelab.classroom.server import client_address, parse_networks
+
+    assert client_address(peer, forwarded, parse_networks(["127.0.0.1"])) == client
+
+
+def test_the_sentences_for_a_student_fit_where_they_go():
+    from musclelab.classroom.kernels import ENDED
+    from musclelab.classroom.server import too_many_pages_words
+
+    for code, words in ENDED.values():
+        assert 4000 <= code < 4100  # what the page template shows
+        assert len(words.encode()) <= 123  # a websocket close reason
+        assert "Reload this page" in words
+    assert too_many_pages_words(1, 30.0).startswith("This computer already has 1 page of")
+    assert "4 pages" in too_many_pages_words(4, 30.0)
+    assert too_many_pages_words(4, 30.0).isascii()  # an HTTP reason phrase
+
+
+def test_messages_from_a_page_are_read_without_trusting_their_counts():
+    from jupyter_server.services.kernels.connection.base import (
+        serialize_binary_message,
+        serialize_msg_to_ws_v1,
+    )
+
+    from musclelab.classroom.server import V1_PROTOCOL, read_incoming
+
+    header = {"msg_type": "comm_open", "msg_id": "1"}
+    content = {"comm_id": "c", "target_name": "jupyter.widget.control"}
+    parts = [json.dumps(p).encode() for p in (header, {}, {}, content)]
+    v1 = read_incoming(serialize_msg_to_ws_v1(parts, "shell"), V1_PROTOCOL)
+    assert (v1.channel, v1.msg_type, v1.content) == ("shell", "comm_open", content)
+    msg = {"header": header, "parent_header": {}, "metadata": {}, "content": content,
+           "channel": "control"}
+    text = read_incoming(json.dumps(msg), None)
+    assert (text.channel, text.msg_type) == ("control", "comm_open")
+    legacy = read_incoming(serialize_binary_message({**msg, "buffers": [b"\x00" * 8]}), None)
+    assert (legacy.channel, legacy.msg_type) == ("control", "comm_open")
+    assert read_incoming(json.dumps(msg), V1_PROTOCOL) is None  # v1 frames are binary
+
+    t0 = time.perf_counter()
+    for frame in (b"\xff" * 8 + b"\x00" * 64, b"\x7f\xff\xff\xff" + b"\x00" * 64, b"",
+                  b"\x03" + b"\x00" * 7 + b"\xff" * 24, "not json", "[1, 2]", b"\x00" * 3):
+        for protocol in (None, V1_PROTOCOL):
+            assert read_incoming(frame, protocol) is None
     assert time.perf_counter() - t0 < 0.5

@@ -18,6 +18,9 @@ DEFAULT_CLASS_SIZE = 30
 MAX_CLASS_SIZE = 500
 DEFAULT_GRACE_S = 30.0
 DEFAULT_TIMEOUT_S = 60.0
+DEFAULT_PAGES_PER_ADDRESS = 4
+DEFAULT_KERNEL_MEMORY_MB = 512
+MIN_KERNEL_MEMORY_MB, MAX_KERNEL_MEMORY_MB = 256, 65536
 
 DESCRIPTION = (
     "Serve the app (notebooks/app.ipynb) to a class with Voila: CLASS_SIZE kernels that have "
@@ -25,25 +28,32 @@ DESCRIPTION = (
     "started while the class works, paced so that the students' kernels keep the processors "
     "they need; the kernel of a page that was closed is shut down after the grace period. "
     "Pages show no code and no tracebacks, load nothing from the internet, and can run no "
-    "code in their kernel (only widget messages pass). Each ready kernel takes about 155 MB.")
+    "code in their kernel (only widget messages pass). Each ready kernel takes about 155 MB, "
+    "about 210 MB once every lab has been used; at most 2 x CLASS_SIZE kernels run at once, "
+    "and one address holds at most --max-pages-per-address of them.")
 EPILOG = (
     "The pool's counts: http://IP:PORT/BASE_URL/musclelab/status (JSON). Stop with Ctrl-C.\n\n"
     "Examples:\n"
     "  musclelab serve                                  # this machine only, port 8866\n"
     "  musclelab serve --ip 0.0.0.0 --class-size 30     # on every network interface (a "
-    "class network)")
+    "class network)\n"
+    "  musclelab serve --base-url /services/musclelab/ --trusted-proxy 127.0.0.1"
+    "   # a JupyterHub service")
 
 
-def _whole(name: str, low: int, high: int):
+def _whole(name: str, low: int, high: int, unit: str = ""):
+    unit = f" {unit}" if unit else ""
+
     def parse(text: str) -> int:
         try:
             value = int(text)
         except ValueError:
             raise argparse.ArgumentTypeError(
-                f"{name} must be a whole number from {low} to {high}, got {text!r}") from None
+                f"{name} must be a whole number from {low} to {high}{unit}, got {text!r}"
+            ) from None
         if not low <= value <= high:
             raise argparse.ArgumentTypeError(
-                f"{name} must be from {low} to {high}, got {value}")
+                f"{name} must be from {low} to {high}{unit}, got {value}")
         return value
 
     parse.__name__ = name
@@ -78,6 +88,17 @@ def _address(text: str) -> str:
             f"(every network interface), got {text!r}") from None
 
 
+def _network(text: str) -> str:
+    import ipaddress
+
+    try:
+        return str(ipaddress.ip_network(text, strict=False))
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"trusted proxy must be an IP address or network such as 127.0.0.1 or "
+            f"10.0.0.0/8, got {text!r}") from None
+
+
 def _base_url(text: str) -> str:
     if not re.fullmatch(r"/([A-Za-z0-9._~-]+/)*", text if text.endswith("/") else text + "/"):
         raise argparse.ArgumentTypeError(
@@ -102,16 +123,41 @@ def add_command(subparsers, formatter_class=argparse.HelpFormatter) -> argparse.
     p.add_argument("--class-size", type=_whole("class size", 1, MAX_CLASS_SIZE),
                    default=DEFAULT_CLASS_SIZE, metavar="N",
                    help=f"ready kernels kept for arriving students (default "
-                        f"{DEFAULT_CLASS_SIZE}; up to about twice as many run while a class "
+                        f"{DEFAULT_CLASS_SIZE}; at most twice as many run while a class "
                         "works)")
     p.add_argument("--grace", type=_seconds("grace period", 0, 86400), default=DEFAULT_GRACE_S,
                    metavar="SECONDS",
-                   help=f"how long a closed page's kernel is kept for a reload (default "
-                        f"{DEFAULT_GRACE_S:g} s)")
+                   help=f"how long a closed page's kernel is kept (default "
+                        f"{DEFAULT_GRACE_S:g} s): a page whose network dropped out reconnects "
+                        "to it within that; a reloaded page gets a new kernel, and the old one "
+                        "counts for its address until then")
     p.add_argument("--timeout", type=_seconds("cell timeout", 1, 3600),
                    default=DEFAULT_TIMEOUT_S, metavar="SECONDS",
                    help=f"longest a cell of the app may run while a kernel is prepared "
                         f"(default {DEFAULT_TIMEOUT_S:g} s)")
+    p.add_argument("--max-pages-per-address", type=_whole("pages per address", 0, MAX_CLASS_SIZE),
+                   default=DEFAULT_PAGES_PER_ADDRESS, metavar="N",
+                   help=f"pages of the app one address may have at once (default "
+                        f"{DEFAULT_PAGES_PER_ADDRESS}; a closed page counts until its kernel is "
+                        "shut down, a page waiting for a kernel counts too); a further page is "
+                        "refused with HTTP 429 and a sentence saying why. 0: no limit (for a "
+                        "class that reaches the server through one address, e.g. a NAT, with "
+                        "no proxy to name each student)")
+    p.add_argument("--trusted-proxy", type=_network, action="append", default=[],
+                   metavar="ADDRESS",
+                   help="a proxy in front of the server (repeatable; an address or a network "
+                        "such as 10.0.0.0/8), e.g. JupyterHub's configurable-http-proxy: for "
+                        "a request from it, the page counts for the address the proxy names "
+                        "in X-Forwarded-For, not for the proxy. Without it every page that "
+                        "comes through a proxy counts for the proxy's one address. Only list "
+                        "proxies: anyone else could write any address there")
+    p.add_argument("--kernel-memory", type=_whole("kernel memory", MIN_KERNEL_MEMORY_MB,
+                                                  MAX_KERNEL_MEMORY_MB, "MB"),
+                   default=DEFAULT_KERNEL_MEMORY_MB, metavar="MB",
+                   help=f"memory one page's kernel may use (default "
+                        f"{DEFAULT_KERNEL_MEMORY_MB} MB; the app needs about 210 MB): a kernel "
+                        "that uses more is stopped, its page says so and the server starts "
+                        "another")
     p.add_argument("--notebook", type=Path, default=DEFAULT_NOTEBOOK, metavar="PATH",
                    help="the notebook to serve (default: the app, notebooks/app.ipynb as "
                         "installed with musclelab)")
@@ -151,5 +197,8 @@ def run_serve(args) -> int:
           f"the kernels start one at a time (about 2 s each), see {url}musclelab/status",
           flush=True)
     serve(voila_argv(notebook, port=args.port, ip=args.ip, base_url=args.base_url,
-                     class_size=args.class_size, grace_s=args.grace, timeout_s=args.timeout))
+                     class_size=args.class_size, grace_s=args.grace, timeout_s=args.timeout,
+                     max_per_address=args.max_pages_per_address,
+                     kernel_memory_mb=args.kernel_memory,
+                     trusted_proxies=args.trusted_proxy))
     return 0
