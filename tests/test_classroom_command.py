@@ -29,7 +29,12 @@ def _fails(argv, capsys, words: str) -> None:
     (["--ip", "the-lab"], "address must be an IP address such as 127.0.0.1"),
     (["--base-url", "/a b/"], "base URL must be a path such as / or /services/musclelab/"),
     (["--grace", "-5"], "grace period must be from 0 to 86400 s, got -5"),
-    (["--timeout", "nan"], "cell timeout must be from 1 to 3600 s, got nan"),
+    (["--timeout", "nan"], "cell timeout must be a number of seconds from 1 to 3600, got 'nan'"),
+    # float() and int() read these; nobody means them (reliability issue 3, finding 9)
+    (["--port", "88_66"], "port must be a whole number from 1 to 65535, got '88_66'"),
+    (["--class-size", "\u0663\u0660"],
+     "class size must be a whole number from 1 to 500, got '\u0663\u0660'"),
+    (["--grace", "3_0"], "grace period must be a number of seconds from 0 to 86400, got '3_0'"),
     (["--notebook", "no-such.ipynb"], "--notebook: no such notebook: no-such.ipynb"),
     (["--max-pages-per-address", "-1"], "pages per address must be from 0 to 500, got -1"),
     (["--kernel-memory", "100"], "kernel memory must be from 256 to 65536 MB, got 100"),

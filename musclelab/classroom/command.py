@@ -10,6 +10,10 @@ import socket
 from pathlib import Path
 
 from .. import resources
+from ..validation import parse_number
+
+#: A whole number as people type it (ASCII digits, an optional sign).
+WHOLE = re.compile(r"[+-]?[0-9]+")
 
 DEFAULT_NOTEBOOK = resources.app_notebook()
 DEFAULT_PORT = 8866
@@ -45,12 +49,10 @@ def _whole(name: str, low: int, high: int, unit: str = ""):
     unit = f" {unit}" if unit else ""
 
     def parse(text: str) -> int:
-        try:
-            value = int(text)
-        except ValueError:
+        if not WHOLE.fullmatch(text.strip()):  # not "1_0", nor digits of other scripts
             raise argparse.ArgumentTypeError(
-                f"{name} must be a whole number from {low} to {high}{unit}, got {text!r}"
-            ) from None
+                f"{name} must be a whole number from {low} to {high}{unit}, got {text!r}")
+        value = int(text)
         if not low <= value <= high:
             raise argparse.ArgumentTypeError(
                 f"{name} must be from {low} to {high}{unit}, got {value}")
@@ -62,12 +64,10 @@ def _whole(name: str, low: int, high: int, unit: str = ""):
 
 def _seconds(name: str, low: float, high: float):
     def parse(text: str) -> float:
-        try:
-            value = float(text)
-        except ValueError:
+        value = parse_number(text)
+        if value is None:  # also "1_0", digits of other scripts, inf and nan
             raise argparse.ArgumentTypeError(
-                f"{name} must be a number of seconds from {low:g} to {high:g}, got {text!r}"
-            ) from None
+                f"{name} must be a number of seconds from {low:g} to {high:g}, got {text!r}")
         if not low <= value <= high:  # also rejects nan
             raise argparse.ArgumentTypeError(
                 f"{name} must be from {low:g} to {high:g} s, got {value:g}")
