@@ -69,12 +69,14 @@ def brentq(f, a: float, b: float, *, xtol: float = 2e-12, rtol: float = RTOL,
             return x_cur
         if abs(s_pre) > delta and abs(f_cur) < abs(f_pre):
             if x_pre == x_blk:  # secant
-                s_try = -f_cur * (x_cur - x_pre) / (f_cur - f_pre)
+                den = f_cur - f_pre
+                s_try = -f_cur * (x_cur - x_pre) / den if den else math.inf
             else:  # inverse quadratic extrapolation
                 d_pre = (f_pre - f_cur) / (x_pre - x_cur)
                 d_blk = (f_blk - f_cur) / (x_blk - x_cur)
-                s_try = -f_cur * (f_blk * d_blk - f_pre * d_pre) / (d_blk * d_pre
-                                                                     * (f_blk - f_pre))
+                den = d_blk * d_pre * (f_blk - f_pre)
+                # a zero divisor: no step to try (in C it gives inf or nan, and a bisection)
+                s_try = -f_cur * (f_blk * d_blk - f_pre * d_pre) / den if den else math.inf
             if 2.0 * abs(s_try) < min(abs(s_pre), 3.0 * abs(s_bis) - delta):
                 s_pre, s_cur = s_cur, s_try  # a good short step
             else:
