@@ -215,6 +215,54 @@ def test_a_stiff_stretch_of_elastic_hill_is_taken_by_the_implicit_steps(p):
     assert res.ok and res.stats["stiff_steps"] > 0 and res.stats["steps"] < 1000
 
 
+def test_elastic_hill_follows_a_fast_stiff_and_nonlinear_stretch_in_few_steps():
+    """Reliability issue 3 (every parameter within its slider's range): the total length drops
+    fast while the muscle, with an active force of ~1e-5 F0M, follows it on a slow manifold
+    where |df/dLM| ~ 1e6 1/s and the denominator tau + A tau0 changes threefold within a
+    step. A linearly implicit method (RODAS4, one Jacobian per step) needed 8123 steps of
+    ~1 us there (144-280 ms); full Newton iterations of Radau IIA take long steps."""
+    q = dataclasses.replace(ml.soleus(), max_isometric_force=5430.0, min_muscle_length=0.0085,
+                            optimal_muscle_length=0.0635, max_muscle_length=0.105,
+                            resting_muscle_length=0.063, tendon_slack_length=0.151,
+                            tendon_strain_at_max_force=0.132, tendon_shape=1.9, pe_c1=43.5,
+                            pe_c2=3.6, fibre_twitch=25.0)
+    length = ml.sampled_length(
+        [0.0, 0.0567612608968786, 0.9599941010879053, 1.1276234298881338, 1.2701349273360865,
+         1.351621511040379, 1.5518760822005213, 1.5605170938652475, 1.569959151165326,
+         1.9152225461352217],
+        [0.1558157008078227, 0.15566100473264569, 0.15405273240117465, 0.15543035421257442,
+         0.15490561127595506, 0.15521452152178797, 0.1555605320740526, 0.15439901593654612,
+         0.15505112053512188, 0.1538086274648132])
+    experiment = ml.Generic(length, ml.ramp_activation(0.2672448437077688, 0.8726786560600437,
+                                                       0.060151727419702095,
+                                                       0.43900411807896367))
+    res = ml.simulate(experiment, q, duration=2.145804560467016, samples=1001,
+                      model="elastic_hill")
+    assert res.ok and res.stats["steps"] < 400, res.stats
+
+
+def test_elastic_hill_reaches_its_vanishing_active_force_in_few_steps():
+    """Reliability issue 3: a low activation on a muscle shortened far from its optimal length
+    (fL ~ 3e-5): the active force falls to the model's guard (1e-6 F0M) at 0.048 s, on a stiff
+    stretch where RODAS4 took 3203 steps (55-95 ms); the run stops there in words, every
+    length within the accuracy claim of the tight solve."""
+    q = dataclasses.replace(ml.soleus(), max_isometric_force=2820.0, min_muscle_length=0.0725,
+                            optimal_muscle_length=0.1115, max_muscle_length=0.1205,
+                            resting_muscle_length=0.0915, tendon_slack_length=0.294,
+                            tendon_strain_at_max_force=0.136, tendon_shape=3.3, pe_c1=71.0,
+                            pe_c2=2.9, fibre_twitch=13.5)
+    experiment = ml.Generic(ml.exponential_length(0.44694497792081167, 0.3604518606887552,
+                                                  rate=13.029869223268363),
+                            0.03285339952272026, initial_muscle_length=0.09915259164243911)
+    res = ml.simulate(experiment, q, duration=1.4323506474131935, samples=3267,
+                      model="elastic_hill")
+    assert not res.ok and "has no muscle speed" in res.message
+    assert 0.045 < res.t[-1] < 0.05 and res.stats["steps"] < 300, res.stats
+    lm = ind.solve_experiment(res.experiment, q, float(res.t[-1]), int(res.t.size),
+                              "elastic_hill")
+    assert np.max(np.abs(res.muscle_length - lm)) < ACCURACY
+
+
 def test_rigid_hill_without_a_balance_mid_run_stops_in_words(p):
     q = dataclasses.replace(p, tendon_slack_length=0.40)
     res = ml.simulate(ml.Generic(ml.exponential_length(0.43, 0.395, 4.0), 1.0), q,

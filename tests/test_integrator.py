@@ -8,8 +8,16 @@ from scipy.integrate._ivp.rk import RK45
 
 from musclelab.domain import StateOutOfDomain
 from musclelab.integrator import integrate
+from musclelab.integrator.radau import Radau
 from musclelab.integrator.steps import rosenbrock_step
-from musclelab.integrator.tableaux import DENSE_P
+from musclelab.integrator.tableaux import (
+    DENSE_P,
+    RADAU_A,
+    RADAU_C,
+    RADAU_E,
+    RADAU_GAMMA,
+    RADAU_P,
+)
 from musclelab.trajectory import Kink, Stop, StopReason
 
 KINK_LOCATION = 1e-8  # s; ten times the rtol of the kink test
@@ -82,16 +90,77 @@ def test_rodas4_has_order_four():
     assert errors[0] / errors[1] > 12 and errors[1] / errors[2] > 12
 
 
+def test_radau_coefficients_are_the_collocation_method():
+    """Radau IIA: c the zeros of the Radau polynomial with c_3 = 1, rows of A summing to c
+    and integrating x and x^2 exactly at each c_i (stage order 3); gamma the real
+    eigenvalue of A^-1; P the collocation polynomial through (c_i, z_i); E annihilates z
+    of a cubic through 0 (the estimate is O(h^4))."""
+    A, c = np.array(RADAU_A), np.array(RADAU_C)
+    for k in (1, 2, 3):  # sum_j a_ij c_j^(k-1) = c_i^k / k
+        np.testing.assert_allclose(A @ c ** (k - 1), c**k / k, rtol=1e-14)
+    np.testing.assert_allclose(A[2], [(16 - 6**0.5) / 36, (16 + 6**0.5) / 36, 1 / 9])
+    eig = np.linalg.eigvals(np.linalg.inv(A))
+    assert min(abs(eig - RADAU_GAMMA)) < 1e-13
+    V = np.array([[ci**k for k in (1, 2, 3)] for ci in c])
+    np.testing.assert_allclose(np.array(RADAU_P), np.linalg.inv(V).T, rtol=1e-13)
+    # the estimate's f(t, y) + E.z / h vanishes for z = h x + ... where y' = 1 exactly
+    np.testing.assert_allclose(1.0 + np.dot(RADAU_E, c), 0.0, atol=1e-14)
+
+
+def test_radau_has_order_five():
+    """Fixed Radau IIA steps on y' = -5 y^2 + cos 3t: halving h divides the error at the end
+    by ~32 (one wrong coefficient, or a Newton iteration stopped short, breaks the order)."""
+    from scipy.integrate import solve_ivp
+
+    def f(t, y):
+        return -5.0 * y * y + math.cos(3.0 * t)
+
+    ref = solve_ivp(lambda t, y: [f(t, y[0])], (0.0, 1.0), [1.0], method="DOP853",
+                    rtol=1e-13, atol=1e-15)
+    errors = []
+    for n in (5, 10, 20):
+        stepper = Radau(1e-12, 1e-14)
+        t, y, h = 0.0, 1.0, 1.0 / n
+        for _ in range(n):
+            y, err = stepper.step(f, lambda t, y: -10.0 * y, t, y, h, f(t, y))[:2]
+            t += h
+            stepper.accepted(t, err)
+        errors.append(abs(y - ref.y[0, -1]))
+    assert errors[0] / errors[1] > 24 and errors[1] / errors[2] > 24
+
+
+def test_radau_dense_output_has_order_three():
+    """Between the steps: the collocation polynomial's error, halving h, falls by ~16."""
+    def f(t, y):
+        return -5.0 * y * y + math.cos(3.0 * t)
+
+    from scipy.integrate import solve_ivp
+
+    ref = solve_ivp(lambda t, y: [f(t, y[0])], (0.0, 0.4), [1.0], method="DOP853",
+                    rtol=1e-13, atol=1e-15, dense_output=True)
+    errors = []
+    for h in (0.025, 0.0125, 0.00625):
+        q = Radau(1e-12, 1e-14).step(f, lambda t, y: -10.0 * y, 0.0, 1.0, h, f(0.0, 1.0))[2]
+        x = np.linspace(0.0, 1.0, 41)
+        dense = 1.0 + h * x * (q[0] + x * (q[1] + x * (q[2] + x * q[3])))
+        errors.append(np.max(np.abs(dense - ref.sol(x * h)[0])))
+    assert errors[0] / errors[1] > 12 and errors[1] / errors[2] > 12
+
+
 @pytest.mark.parametrize("lam", [-1e5, -1e3])
 def test_a_stiff_problem_switches_to_the_implicit_steps(lam):
     """y' = lam (y - cos t) - sin t, y = cos t: Dormand-Prince needs h |lam| < 3.3 (60 000
-    steps at lam = -1e5); with the Jacobian the integrator switches and keeps the accuracy."""
+    steps at lam = -1e5); with the Jacobian the integrator switches after a few explicit
+    steps (the evidence of stiffness, from a first step of 1e-5 s) and keeps the accuracy
+    between the steps as at their ends."""
     def f(t, y):
         return lam * (y - math.cos(t)) - math.sin(t)
 
     traj = integrate(f, 0.0, 1.0, 2.0, rtol=1e-7, atol=1e-10, jac=lambda t, y: lam)
     t = np.linspace(0, 2, 2001)
-    assert traj.ok and traj.stiff_steps > 0.9 * traj.steps and traj.steps < 600
+    explicit = traj.steps - traj.stiff_steps
+    assert traj.ok and explicit <= 10 and traj.steps < 100
+    assert traj.t0[explicit] < 0.02  # the implicit steps take all but the start
     np.testing.assert_allclose(traj(t), np.cos(t), atol=1e-6)
     explicit = integrate(f, 0.0, 1.0, 0.05, rtol=1e-7, atol=1e-10)  # no Jacobian: no switch
     # held by stability: h |lam| stays below ~3.3, so 0.05 s take more than 0.05 |lam| / 4

@@ -1,8 +1,8 @@
 """The accepted steps of a run, assembled into a :class:`~musclelab.trajectory.DenseTrajectory`.
 
 Dormand–Prince steps keep their stages, whose dense-output coefficients are computed for all of
-them at once at the end (one matrix product); RODAS4 steps keep the coefficients of their cubic
-Hermite interpolant.
+them at once at the end (one matrix product); Radau IIA steps keep the coefficients of their
+collocation polynomial.
 """
 
 from __future__ import annotations
@@ -24,7 +24,7 @@ class StepLog:
 
     def __init__(self):
         self.steps: list[tuple] = []  # (t, h, y, Dormand-Prince stages or None)
-        self.implicit: dict[int, tuple] = {}  # step index -> RODAS4 dense coefficients
+        self.implicit: dict[int, tuple] = {}  # step index -> Radau IIA dense coefficients
 
     def __len__(self) -> int:
         return len(self.steps)
@@ -33,8 +33,8 @@ class StepLog:
         """An accepted Dormand–Prince step with its seven stages."""
         self.steps.append((t, h, y, stages))
 
-    def rosenbrock(self, t: float, h: float, y: float, q) -> None:
-        """An accepted RODAS4 step with its dense coefficients ``q``."""
+    def implicit_step(self, t: float, h: float, y: float, q) -> None:
+        """An accepted Radau IIA step with its dense coefficients ``q``."""
         self.implicit[len(self.steps)] = q
         self.steps.append((t, h, y, _NO_STAGES))
 

@@ -15,11 +15,11 @@ from ..domain import StateOutOfDomain
 from ..trajectory import DenseTrajectory, StopReason
 from .assembly import StepLog
 from .crossings import Watch
-from .steps import ARITHMETIC_ERRORS, dense_coefficients, dopri_step, initial_step, rosenbrock_step
+from .radau import NoConvergence, Radau
+from .steps import ARITHMETIC_ERRORS, dense_coefficients, dopri_step, initial_step
 from .stiffness import StiffnessSwitch
 
 SAFETY, MIN_FACTOR, MAX_FACTOR = 0.9, 0.2, 10.0
-ROSENBROCK_MAX_FACTOR = 6.0
 MAX_STEPS = 200_000  # a bound so no input can make a run hang
 #: A step redone up to a kink is redone again, up to this many times in all, while it still
 #: ends past the kink (the straddling step's dense output carries stages from beyond it).
@@ -60,7 +60,7 @@ def integrate(f, t_start, y_start, t_stop, *, rtol=1e-7, atol=1e-10, jac=None, k
     rtol, atol : float
         Tolerances of the error control.
     jac : callable, optional
-        ``df/dy(t, y)``; without it the integrator never switches to RODAS4.
+        ``df/dy(t, y)``; without it the integrator never switches to Radau IIA.
     kinks : sequence of Kink
         Kinks of ``f``; no step straddles one.
     breakpoints : sequence of float
@@ -86,6 +86,7 @@ def integrate(f, t_start, y_start, t_stop, *, rtol=1e-7, atol=1e-10, jac=None, k
     watch = Watch(kinks, stops)
     after = watch.after
     switch = StiffnessSwitch(jac is not None)
+    radau = Radau(rtol, atol) if jac is not None else None
     t, y = t_start, y_start
     n_rhs = n_steps = 0
     h = first_step
@@ -100,6 +101,8 @@ def integrate(f, t_start, y_start, t_stop, *, rtol=1e-7, atol=1e-10, jac=None, k
         n_rhs += 1
         watch.start(t, y)
         if h is None or t in restarts:  # a step carried over a breakpoint knows nothing of it
+            if radau is not None:
+                radau.restart()
             h_start, extra = initial_step(fs, t, y, k1, seg_end - t, rtol, atol, DOMAIN_ERRORS)
             h = h_start if h is None else min(h, h_start)
             n_rhs += extra
@@ -113,12 +116,19 @@ def integrate(f, t_start, y_start, t_stop, *, rtol=1e-7, atol=1e-10, jac=None, k
             stiff = switch.stiff
             try:
                 if stiff:
-                    y_new, err, q, hj, f1 = rosenbrock_step(fs, js, t, y, h, k1, rtol, atol)
-                    n_rhs += 8
+                    y_new, err, q, hj, f1, calls = radau.step(fs, js, t, y, h, k1)
+                    n_rhs += calls
                 else:
                     k, y_new, err, hl = dopri_step(fs, t, y, h, k1, rtol, atol)
                     n_rhs += 6
                     q = None
+            except NoConvergence as failed:
+                n_rhs += failed.calls
+                h *= radau.rejected(None)
+                if h < 1e-12:
+                    reason = StopReason.DOMAIN
+                    break
+                continue
             except DOMAIN_ERRORS:
                 n_rhs += 6
                 h *= 0.25
@@ -127,12 +137,13 @@ def integrate(f, t_start, y_start, t_stop, *, rtol=1e-7, atol=1e-10, jac=None, k
                     break
                 continue
             if not err <= 1.0:  # also rejects a NaN error estimate
-                if not stiff:
-                    switch.rejected(hl)
                 if err != err:
                     h *= MIN_FACTOR
+                elif stiff:
+                    h *= radau.rejected(err)
                 else:
-                    h *= max(MIN_FACTOR, SAFETY * err ** (-0.25 if stiff else -0.2))
+                    switch.rejected(hl)
+                    h *= max(MIN_FACTOR, SAFETY * err**-0.2)
                 if h < 1e-14 * max(1.0, abs(t)):
                     reason = StopReason.DOMAIN
                     break
@@ -165,16 +176,16 @@ def integrate(f, t_start, y_start, t_stop, *, rtol=1e-7, atol=1e-10, jac=None, k
                 if redo:
                     try:
                         h_used, y_new, err, q, k, hj, hl, f1, calls = _redo_short(
-                            fs, js, t, y, x * h, k1, rtol, atol, stiff, watch,
-                            None if kink is None else kink[0])
-                    except DOMAIN_ERRORS:
+                            fs, js, t, y, x * h, k1, rtol, atol, radau if stiff else None,
+                            watch, None if kink is None else kink[0])
+                    except (NoConvergence, *DOMAIN_ERRORS):
                         h = 0.5 * x * h
                         continue
                     n_rhs += calls
                 if kink is not None:
                     watch.cross(kink[0], t + h_used if redo else t + x * h)
             if stiff:
-                log.rosenbrock(t, h_used, y, q)
+                log.implicit_step(t, h_used, y, q)
             else:
                 log_explicit(t, h_used, y, k)
             n_steps += 1
@@ -185,9 +196,8 @@ def integrate(f, t_start, y_start, t_stop, *, rtol=1e-7, atol=1e-10, jac=None, k
                 break
             if stiff:
                 k1 = f1
-                factor = (ROSENBROCK_MAX_FACTOR if err == 0.0
-                          else min(ROSENBROCK_MAX_FACTOR, SAFETY * err**-0.25))
-                switch.accepted_implicit(hj * max(factor, MIN_FACTOR))
+                factor = radau.accepted(t, err)
+                switch.accepted_implicit(hj * factor)
             else:
                 k1 = k[6]
                 factor = MAX_FACTOR if err == 0.0 else min(MAX_FACTOR, SAFETY * err**-0.2)
@@ -199,19 +209,22 @@ def integrate(f, t_start, y_start, t_stop, *, rtol=1e-7, atol=1e-10, jac=None, k
     return log.trajectory(t_start, y_start, t, y, reason, watch.crossings, n_rhs)
 
 
-def _redo_short(fs, js, t, y, h_k, k1, rtol, atol, stiff, watch, kink):
+def _redo_short(fs, js, t, y, h_k, k1, rtol, atol, radau, watch, kink):
     """The step from ``(t, y)`` redone with the length ``h_k`` up to a kink (``kink``: its
     index, or None for a stop), and again on its own dense output while it still ends past the
-    kink. Returns the step's length, state, error, dense coefficients (RODAS4) or stages
-    (Dormand–Prince), ``h |df/dy|`` estimates, last stage and the evaluations it took."""
+    kink; ``radau`` the implicit stepper for a stiff step, else None (Dormand–Prince). Returns
+    the step's length, state, error, dense coefficients (Radau) or stages (Dormand–Prince),
+    ``h |df/dy|`` estimates, last stage and the evaluations it took."""
     q = k = hj = hl = f1 = None
+    stiff = radau is not None
     calls = 0
     for attempt in range(KINK_PASSES):
         if stiff:
-            y_new, err, q, hj, f1 = rosenbrock_step(fs, js, t, y, h_k, k1, rtol, atol)
+            y_new, err, q, hj, f1, n = radau.step(fs, js, t, y, h_k, k1)
+            calls += n
         else:
             k, y_new, err, hl = dopri_step(fs, t, y, h_k, k1, rtol, atol)
-        calls += 6
+            calls += 6
         if kink is None or attempt + 1 == KINK_PASSES or \
                 not watch.still_past(kink, t + h_k, y_new):
             break
