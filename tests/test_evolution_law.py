@@ -42,6 +42,38 @@ def test_inline_rhs_equals_the_curves(p, activation, model):
     assert slack  # some of the states have a slack tendon
 
 
+@pytest.mark.parametrize("activation", [ConstantActivation(0.7), RampActivation(0.1, 0.5, 0.9)])
+@pytest.mark.parametrize("model", [EvolutionLaw, ElasticHill])
+def test_inline_rhs_and_slope_equal_the_curves(p, activation, model):
+    """formulations.base.hill_rhs_and_slope: its f is hill_rhs's, its df/dLM the quotient rule
+    on the curves' own slopes and the loading's tendon stiffness, on either side of the
+    kinks; it refuses where hill_rhs refuses."""
+    c = curves_for(p)
+    law = model(p)
+    rng = np.random.default_rng(2)
+    A = p.hill_a / p.max_isometric_force if model is ElasticHill else 0.0
+    for loading in [IsometricLoading(0.43, c.tendon), IsotonicLoading(1300.0, c.tendon),
+                    GenericLoading(ml.exponential_length(0.44, 0.41), c.tendon)]:
+        f, fj = law.rhs(loading, activation), law.rhs_and_jacobian(loading, activation)
+        for t, lm in zip(rng.uniform(0, 1, 200), rng.uniform(0.01, 0.059, 200)):
+            try:
+                value = f(t, lm)
+            except StateOutOfDomain:
+                with pytest.raises(StateOutOfDomain):
+                    fj(t, lm)
+                continue
+            tau = loading.tendon_force_scalar(t, lm) - c.parallel.scalar(lm)
+            dtau = loading.tendon_force_slope_scalar(t, lm) - c.parallel.slope_scalar(lm)
+            level = activation.scalar(t) * p.max_isometric_force
+            tau0, dtau0 = level * c.force_length.scalar(lm), level * c.force_length.slope_scalar(lm)
+            den = tau + (A * tau0 if model is ElasticHill else p.hill_a)
+            dden = dtau + A * dtau0
+            slope = p.hill_b * ((dtau - dtau0) * den - (tau - tau0) * dden) / den**2
+            got_f, got_slope = fj(t, lm)
+            assert got_f == pytest.approx(value, rel=1e-13, abs=1e-15)
+            assert got_slope == pytest.approx(slope, rel=1e-10, abs=1e-9)
+
+
 def test_rhs_refuses_the_singular_region(p):
     law = EvolutionLaw(p)
     f = law.rhs(IsometricLoading(0.4349, curves_for(p).tendon), ConstantActivation(1.0))

@@ -107,6 +107,14 @@ def test_radau_coefficients_are_the_collocation_method():
     np.testing.assert_allclose(1.0 + np.dot(RADAU_E, c), 0.0, atol=1e-14)
 
 
+def f_and_jac(t, y):
+    return -5.0 * y * y + math.cos(3.0 * t), -10.0 * y
+
+
+def jac(t, y):
+    return -10.0 * y
+
+
 def test_radau_has_order_five():
     """Fixed Radau IIA steps on y' = -5 y^2 + cos 3t: halving h divides the error at the end
     by ~32 (one wrong coefficient, or a Newton iteration stopped short, breaks the order)."""
@@ -122,7 +130,7 @@ def test_radau_has_order_five():
         stepper = Radau(1e-12, 1e-14)
         t, y, h = 0.0, 1.0, 1.0 / n
         for _ in range(n):
-            y, err = stepper.step(f, lambda t, y: -10.0 * y, t, y, h, f(t, y))[:2]
+            y, err = stepper.step(f, jac, f_and_jac, t, y, h, f(t, y))[:2]
             t += h
             stepper.accepted(t, err)
         errors.append(abs(y - ref.y[0, -1]))
@@ -140,7 +148,7 @@ def test_radau_dense_output_has_order_three():
                     rtol=1e-13, atol=1e-15, dense_output=True)
     errors = []
     for h in (0.025, 0.0125, 0.00625):
-        q = Radau(1e-12, 1e-14).step(f, lambda t, y: -10.0 * y, 0.0, 1.0, h, f(0.0, 1.0))[2]
+        q = Radau(1e-12, 1e-14).step(f, jac, f_and_jac, 0.0, 1.0, h, f(0.0, 1.0))[2]
         x = np.linspace(0.0, 1.0, 41)
         dense = 1.0 + h * x * (q[0] + x * (q[1] + x * (q[2] + x * q[3])))
         errors.append(np.max(np.abs(dense - ref.sol(x * h)[0])))

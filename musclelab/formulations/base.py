@@ -92,8 +92,8 @@ class OdeFormulation:
     """Shared base of the formulations with ``dLM/dt = f(t, LM)``: a formulation that is its
     own solver under every loading.
 
-    Subclasses give ``rhs``, ``jacobian`` (``df/dLM``), ``domain_margin`` (positive inside
-    the domain), ``domain_message`` and ``outputs``.
+    Subclasses give ``rhs``, ``rhs_and_jacobian`` (``(f, df/dLM)`` at once),
+    ``domain_margin`` (positive inside the domain), ``domain_message`` and ``outputs``.
     """
 
     name = ""
@@ -123,8 +123,13 @@ class OdeFormulation:
     def rhs(self, loading, activation):
         raise NotImplementedError
 
-    def jacobian(self, loading, activation):
+    def rhs_and_jacobian(self, loading, activation):
         raise NotImplementedError
+
+    def jacobian(self, loading, activation):
+        """Scalar ``df/dLM(t, LM)`` (for the stiff steps), from :meth:`rhs_and_jacobian`."""
+        fj = self.rhs_and_jacobian(loading, activation)
+        return lambda t, LM: fj(t, LM)[1]
 
     def domain_margin(self, loading, activation, t: float, LM: float) -> float:
         raise NotImplementedError
@@ -144,9 +149,10 @@ class OdeFormulation:
 
     def solve(self, loading, activation, LM0: float, t_start: float, t_end: float,
               times=None) -> Trajectory:
+        fj = self.rhs_and_jacobian(loading, activation)
         return integrate(
             self.rhs(loading, activation), t_start, LM0, t_end, rtol=RTOL, atol=ATOL,
-            jac=self.jacobian(loading, activation), kinks=loading.kinks + self.kinks,
+            jac=lambda t, LM: fj(t, LM)[1], f_and_jac=fj, kinks=loading.kinks + self.kinks,
             breakpoints=tuple(activation.breakpoints) + tuple(loading.breakpoints),
             corners=tuple(activation.corners) + tuple(loading.corners),
             stops=self.stops + loading.stops(force_limit(self.parameters)),
@@ -257,3 +263,62 @@ def hill_rhs(formulation, loading, activation, *, scaled_a: bool):
         return b * (tau - tau0) / den
 
     return f
+
+
+def hill_rhs_and_slope(formulation, loading, activation, *, scaled_a: bool):
+    """Scalar ``(f, df/dLM)`` at ``(t, LM)`` in one call, for the implicit steps' Newton
+    iterations (which need both at every stage): :func:`hill_rhs`'s formulas and their
+    derivatives written out inline, one exponential per curve::
+
+        df/dLM = b ((tau' - tau0') den - (tau - tau0) den') / den^2,
+        tau' = -dFT/dLT - dFPE/dLM,   tau0' = -tau0 (LM - mu) / sigma^2,
+        den' = tau' (evolution law) or tau' + A tau0' (elastic Hill)
+
+    (the slopes of :class:`~musclelab.curves.Tendon`, :class:`~musclelab.curves.
+    ParallelElement` and the force-length Gaussian). Raises where :func:`hill_rhs` raises.
+    """
+    c = formulation.curves
+    pe, fl, tendon = c.parallel, c.force_length, loading.tendon
+    L0M, inv_L0M, k_pe, c2 = pe.resting_length, 1.0 / pe.resting_length, pe._k, pe.c2
+    mu, inv_two_var = fl.mu, fl._inv_two_var
+    slack, ft_scale, ft_rate = tendon.slack_length, tendon._scale, tendon._rate
+    load, fixed_length, length_of_t = loading.tendon_terms()
+    a, b, F0M = formulation.a, formulation.b, formulation.F0M
+    A, least = a / F0M, MIN_ACTIVE_FRACTION * F0M
+    exp, expm1 = math.exp, math.expm1
+    constant = isinstance(activation, ConstantActivation)
+    steady = activation.level * F0M if constant else 0.0
+    phi = activation.scalar
+
+    def fj(t, LM):
+        if load is None:
+            stretch = (fixed_length if length_of_t is None else length_of_t(t)) - LM - slack
+            if stretch > 0.0:
+                grown = expm1(min(ft_rate * stretch, MAX_EXPONENT))
+                tau, dtau = ft_scale * grown, -ft_scale * ft_rate * (grown + 1.0)
+            else:
+                tau = dtau = 0.0
+        else:
+            tau, dtau = load, 0.0
+        if LM > L0M:
+            lam = LM * inv_L0M
+            lam2 = lam * lam
+            s = lam2 - 1.0
+            e = exp(min(c2 * s * s, MAX_EXPONENT))
+            tau -= k_pe * lam * s * e
+            dtau -= k_pe * inv_L0M * (s + 2.0 * lam2 * (1.0 + 2.0 * c2 * s * s)) * e
+        d = LM - mu
+        tau0 = (steady if constant else phi(t) * F0M) * exp(-d * d * inv_two_var)
+        dtau0 = -2.0 * d * inv_two_var * tau0
+        if scaled_a:
+            den, dden = tau + A * tau0, dtau + A * dtau0
+            if not (den > 0.0 and tau0 > least):
+                raise StateOutOfDomain
+        else:
+            den, dden = tau + a, dtau
+            if not den > 0.0:
+                raise StateOutOfDomain
+        gap = tau - tau0
+        return b * gap / den, b * ((dtau - dtau0) * den - gap * dden) / (den * den)
+
+    return fj

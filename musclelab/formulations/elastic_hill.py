@@ -32,7 +32,7 @@ from __future__ import annotations
 import numpy as np
 
 from .. import domain
-from .base import OdeFormulation, hill_rhs
+from .base import OdeFormulation, hill_rhs, hill_rhs_and_slope
 
 
 class ElasticHill(OdeFormulation):
@@ -52,22 +52,11 @@ class ElasticHill(OdeFormulation):
         (:func:`~musclelab.formulations.base.hill_rhs`)."""
         return hill_rhs(self, loading, activation, scaled_a=True)
 
-    def jacobian(self, loading, activation):
-        """``df/dLM = b ((tau' - tau0')(tau + A tau0) - (tau - tau0)(tau' + A tau0')) /
-        (tau + A tau0)^2``."""
-        tendon_force, tendon_slope = loading.tendon_force_scalar, loading.tendon_force_slope_scalar
-        pe, fl, phi = self.curves.parallel, self.curves.force_length, activation.scalar
-        b, F0M, A = self.b, self.F0M, self.a / self.F0M
-
-        def jac(t, LM):
-            tau = tendon_force(t, LM) - pe.scalar(LM)
-            dtau = tendon_slope(t, LM) - pe.slope_scalar(LM)
-            level = phi(t) * F0M
-            tau0, dtau0 = level * fl.scalar(LM), level * fl.slope_scalar(LM)
-            den = tau + A * tau0
-            return b * ((dtau - dtau0) * den - (tau - tau0) * (dtau + A * dtau0)) / (den * den)
-
-        return jac
+    def rhs_and_jacobian(self, loading, activation):
+        """``(f, df/dLM)`` with ``df/dLM = b ((tau' - tau0')(tau + A tau0) - (tau - tau0)
+        (tau' + A tau0')) / (tau + A tau0)^2``
+        (:func:`~musclelab.formulations.base.hill_rhs_and_slope`)."""
+        return hill_rhs_and_slope(self, loading, activation, scaled_a=True)
 
     def domain_margin(self, loading, activation, t: float, LM: float) -> float:
         return domain.activation_margin(self.curves, self.a, loading, activation, t, LM)

@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 
 from .. import domain
-from .base import OdeFormulation, hill_rhs
+from .base import OdeFormulation, hill_rhs, hill_rhs_and_slope
 
 
 class EvolutionLaw(OdeFormulation):
@@ -36,23 +36,11 @@ class EvolutionLaw(OdeFormulation):
         :class:`~musclelab.domain.StateOutOfDomain` where ``tau + a <= 0``."""
         return hill_rhs(self, loading, activation, scaled_a=False)
 
-    def jacobian(self, loading, activation):
-        """``df/dLM = b ((tau' - tau0')(tau + a) - (tau - tau0) tau') / (tau + a)^2`` with
-        ``tau' = dFT/dLM - dFPE/dLM`` and ``tau0' = phi F0M dfL/dLM`` (for the stiff steps)."""
-        c = self.curves
-        tendon_force, tendon_slope = loading.tendon_force_scalar, loading.tendon_force_slope_scalar
-        pe, fl, phi = c.parallel, c.force_length, activation.scalar
-        a, b, F0M = self.a, self.b, self.F0M
-
-        def jac(t, LM):
-            tau = tendon_force(t, LM) - pe.scalar(LM)
-            dtau = tendon_slope(t, LM) - pe.slope_scalar(LM)
-            level = phi(t) * F0M
-            tau0, dtau0 = level * fl.scalar(LM), level * fl.slope_scalar(LM)
-            den = tau + a
-            return b * ((dtau - dtau0) * den - (tau - tau0) * dtau) / (den * den)
-
-        return jac
+    def rhs_and_jacobian(self, loading, activation):
+        """``(f, df/dLM)`` with ``df/dLM = b ((tau' - tau0')(tau + a) - (tau - tau0) tau') /
+        (tau + a)^2``, ``tau' = -dFT/dLT - dFPE/dLM`` and ``tau0' = phi F0M dfL/dLM`` (for
+        the stiff steps; :func:`~musclelab.formulations.base.hill_rhs_and_slope`)."""
+        return hill_rhs_and_slope(self, loading, activation, scaled_a=False)
 
     def domain_margin(self, loading, activation, t: float, LM: float) -> float:
         """``tau + a`` in N at ``(t, LM)``: the law is valid where it is positive."""

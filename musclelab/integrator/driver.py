@@ -28,24 +28,23 @@ KINK_PASSES = 3
 DOMAIN_ERRORS = (StateOutOfDomain, *ARITHMETIC_ERRORS)
 
 
-def _left_of(f, jac, seg_end: float, t_stop: float):
-    """``f`` and ``jac`` evaluated at times nudged left of ``seg_end`` inside a segment, so that
-    a step in an input at ``seg_end`` (an activation switched on) acts only after it."""
+def _left_of(seg_end: float, t_stop: float, *functions):
+    """The ``functions`` of ``(t, y)`` evaluated at times nudged left of ``seg_end`` inside a
+    segment, so that a step in an input at ``seg_end`` (an activation switched on) acts only
+    after it (None stays None)."""
     if seg_end == t_stop:
-        return f, jac
+        return functions
     t_left = seg_end - 1e-12 * max(1.0, abs(seg_end))
 
-    def fs(tt, yy):
-        return f(tt if tt < t_left else t_left, yy)
+    def nudged(g):
+        return None if g is None else lambda tt, yy: g(tt if tt < t_left else t_left, yy)
 
-    if jac is None:
-        return fs, None
-    return fs, lambda tt, yy: jac(tt if tt < t_left else t_left, yy)
+    return tuple(nudged(g) for g in functions)
 
 
-def integrate(f, t_start, y_start, t_stop, *, rtol=1e-7, atol=1e-10, jac=None, kinks=(),
-              breakpoints=(), corners=(), stops=(), max_step=math.inf,
-              first_step=None) -> DenseTrajectory:
+def integrate(f, t_start, y_start, t_stop, *, rtol=1e-7, atol=1e-10, jac=None,
+              f_and_jac=None, kinks=(), breakpoints=(), corners=(), stops=(),
+              max_step=math.inf, first_step=None) -> DenseTrajectory:
     """Integrate ``dy/dt = f(t, y)`` from ``t_start`` to ``t_stop`` (scalar ``y``).
 
     Parameters
@@ -61,6 +60,9 @@ def integrate(f, t_start, y_start, t_stop, *, rtol=1e-7, atol=1e-10, jac=None, k
         Tolerances of the error control.
     jac : callable, optional
         ``df/dy(t, y)``; without it the integrator never switches to Radau IIA.
+    f_and_jac : callable, optional
+        ``(f(t, y), df/dy(t, y))`` at once, for the implicit steps' Newton iterations (which
+        need both at each stage); default: ``f`` and ``jac`` in turn.
     kinks : sequence of Kink
         Kinks of ``f``; no step straddles one.
     breakpoints : sequence of float
@@ -87,12 +89,15 @@ def integrate(f, t_start, y_start, t_stop, *, rtol=1e-7, atol=1e-10, jac=None, k
     after = watch.after
     switch = StiffnessSwitch(jac is not None)
     radau = Radau(rtol, atol) if jac is not None else None
+    if jac is not None and f_and_jac is None:
+        def f_and_jac(tt, yy):
+            return f(tt, yy), jac(tt, yy)
     t, y = t_start, y_start
     n_rhs = n_steps = 0
     h = first_step
     reason = StopReason.COMPLETED
     for seg_end in seg_ends:
-        fs, js = _left_of(f, jac, seg_end, t_stop)
+        fs, js, fjs = _left_of(seg_end, t_stop, f, jac, f_and_jac)
         try:
             k1 = fs(t, y)
         except DOMAIN_ERRORS:
@@ -116,7 +121,7 @@ def integrate(f, t_start, y_start, t_stop, *, rtol=1e-7, atol=1e-10, jac=None, k
             stiff = switch.stiff
             try:
                 if stiff:
-                    y_new, err, q, hj, f1, calls = radau.step(fs, js, t, y, h, k1)
+                    y_new, err, q, hj, f1, calls = radau.step(fs, js, fjs, t, y, h, k1)
                     n_rhs += calls
                 else:
                     k, y_new, err, hl = dopri_step(fs, t, y, h, k1, rtol, atol)
@@ -176,7 +181,7 @@ def integrate(f, t_start, y_start, t_stop, *, rtol=1e-7, atol=1e-10, jac=None, k
                 if redo:
                     try:
                         h_used, y_new, err, q, k, hj, hl, f1, calls = _redo_short(
-                            fs, js, t, y, x * h, k1, rtol, atol, radau if stiff else None,
+                            fs, js, fjs, t, y, x * h, k1, rtol, atol, radau if stiff else None,
                             watch, None if kink is None else kink[0])
                     except (NoConvergence, *DOMAIN_ERRORS):
                         h = 0.5 * x * h
@@ -209,7 +214,7 @@ def integrate(f, t_start, y_start, t_stop, *, rtol=1e-7, atol=1e-10, jac=None, k
     return log.trajectory(t_start, y_start, t, y, reason, watch.crossings, n_rhs)
 
 
-def _redo_short(fs, js, t, y, h_k, k1, rtol, atol, radau, watch, kink):
+def _redo_short(fs, js, fjs, t, y, h_k, k1, rtol, atol, radau, watch, kink):
     """The step from ``(t, y)`` redone with the length ``h_k`` up to a kink (``kink``: its
     index, or None for a stop), and again on its own dense output while it still ends past the
     kink; ``radau`` the implicit stepper for a stiff step, else None (Dormand–Prince). Returns
@@ -220,7 +225,7 @@ def _redo_short(fs, js, t, y, h_k, k1, rtol, atol, radau, watch, kink):
     calls = 0
     for attempt in range(KINK_PASSES):
         if stiff:
-            y_new, err, q, hj, f1, n = radau.step(fs, js, t, y, h_k, k1)
+            y_new, err, q, hj, f1, n = radau.step(fs, js, fjs, t, y, h_k, k1)
             calls += n
         else:
             k, y_new, err, hl = dopri_step(fs, t, y, h_k, k1, rtol, atol)

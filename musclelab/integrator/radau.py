@@ -90,8 +90,9 @@ class Radau:
             out.append(y0 + h0 * x * (q0 + x * (q1 + x * q2)) - y)
         return out
 
-    def step(self, f, jac, t, y, h, f0):
-        """A step of length ``h`` from ``(t, y)`` (``f0 = f(t, y)``): the new state, the scaled
+    def step(self, f, jac, f_and_jac, t, y, h, f0):
+        """A step of length ``h`` from ``(t, y)`` (``f0 = f(t, y)``; ``f_and_jac(t, y)`` gives
+        ``f`` and ``df/dy`` at once, for the iterations): the new state, the scaled
         error, the dense coefficients, ``h |df/dy(t, y)|``, ``f(t + h, y_new)`` and the
         evaluations of ``f`` taken. Raises :class:`NoConvergence`."""
         (a11, a12, a13), (a21, a22, a23), (a31, a32, a33) = RADAU_A
@@ -111,10 +112,11 @@ class Radau:
         while iterations < MAX_ITERATIONS:
             iterations += 1
             try:
-                y1, y2, y3 = y + z1, y + z2, y + z3
-                F1, F2, F3 = f(t1, y1), f(t2, y2), f(t3, y3)
+                F1, J1 = f_and_jac(t1, y + z1)
+                F2, J2 = f_and_jac(t2, y + z2)
+                F3, J3 = f_and_jac(t3, y + z3)
                 calls += 3
-                hJ1, hJ2, hJ3 = h * jac(t1, y1), h * jac(t2, y2), h * jac(t3, y3)
+                hJ1, hJ2, hJ3 = h * J1, h * J2, h * J3
                 r1 = h * (a11 * F1 + a12 * F2 + a13 * F3) - z1
                 r2 = h * (a21 * F1 + a22 * F2 + a23 * F3) - z2
                 r3 = h * (a31 * F1 + a32 * F2 + a33 * F3) - z3
