@@ -1,4 +1,5 @@
-"""The Dormand–Prince integrator on problems with known solutions."""
+"""The integrator (Dormand–Prince, Radau IIA where it is stiff) on problems with known
+solutions."""
 
 import math
 
@@ -9,7 +10,6 @@ from scipy.integrate._ivp.rk import RK45
 from musclelab.domain import StateOutOfDomain
 from musclelab.integrator import integrate
 from musclelab.integrator.radau import Radau
-from musclelab.integrator.steps import rosenbrock_step
 from musclelab.integrator.tableaux import (
     DENSE_P,
     RADAU_A,
@@ -69,25 +69,6 @@ def test_out_of_domain_stops_cleanly():
     assert not traj.ok and traj.reason is StopReason.DOMAIN and traj.status == 1
     assert traj.t_end == pytest.approx(0.4, abs=1e-9)
     assert traj.y_end == pytest.approx(0.4, abs=1e-9)
-
-
-def test_rodas4_has_order_four():
-    """Fixed steps of RODAS4 on y' = -5 y^2 + cos 3t: halving h divides the error by ~16
-    (the coefficients are right; one wrong digit in them breaks the order)."""
-    from scipy.integrate import solve_ivp
-
-    def f(t, y):
-        return -5.0 * y * y + math.cos(3.0 * t)
-
-    ref = solve_ivp(lambda t, y: [f(t, y[0])], (0.0, 1.0), [1.0], rtol=1e-13, atol=1e-15)
-    errors = []
-    for n in (20, 40, 80):
-        t, y, h = 0.0, 1.0, 1.0 / n
-        for _ in range(n):
-            y = rosenbrock_step(f, lambda t, y: -10.0 * y, t, y, h, f(t, y), 1e-6, 1e-10)[0]
-            t += h
-        errors.append(abs(y - ref.y[0, -1]))
-    assert errors[0] / errors[1] > 12 and errors[1] / errors[2] > 12
 
 
 def test_radau_coefficients_are_the_collocation_method():

@@ -19,7 +19,7 @@ Kinks of the right-hand side (a slack tendon, a slack parallel element) are loca
 dense output and no step straddles one; stops end the run where they reach zero; time
 breakpoints (activation steps, ramp corners, sampled knots) are segment ends.
 
-Modules: :mod:`.tableaux` (the coefficients), :mod:`.steps` (one step of each method),
+Modules: :mod:`.tableaux` (the coefficients), :mod:`.steps` (the explicit steps),
 :mod:`.radau` (the implicit steps), :mod:`.stiffness` (when to switch), :mod:`.crossings`
 (kinks and stops on the dense output), :mod:`.assembly` (the trajectory of the accepted
 steps) and :mod:`.driver` (``integrate``).

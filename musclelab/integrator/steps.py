@@ -1,15 +1,13 @@
-"""One step of each method, on a scalar state, in pure Python (a few microseconds each).
+"""The explicit steps on a scalar state, in pure Python (a few microseconds each).
 
-:func:`dopri_step` (Dormand–Prince 5(4)) and :func:`rosenbrock_step` (RODAS4) take a step and
-return the new state with a scaled error estimate; :func:`dense_coefficients` gives a
-Dormand–Prince step's continuous extension; :func:`initial_step` the first step size.
+:func:`dopri_step` (Dormand–Prince 5(4)) takes a step and returns the new state with a scaled
+error estimate; :func:`dense_coefficients` gives its continuous extension; :func:`initial_step`
+the first step size. The implicit steps are :mod:`.radau`'s.
 """
 
 from __future__ import annotations
 
-import math
-
-from .tableaux import A2, A3, A4, A5, A6, DENSE_P, R_A, R_C, R_D, R_GAMMA, R_H, R_TIME, B, C, E
+from .tableaux import A2, A3, A4, A5, A6, DENSE_P, B, C, E
 
 #: The first step of a run, and after each breakpoint of its inputs, is this fraction of the
 #: classic estimate (:func:`initial_step`).
@@ -52,47 +50,6 @@ def dense_coefficients(k):
 def dense_value(y0, h, q, x):
     """Dense output at fraction ``x`` of a step, from its coefficients ``q``."""
     return y0 + h * x * (q[0] + x * (q[1] + x * (q[2] + x * q[3])))
-
-
-def rosenbrock_step(f, jac, t, y, h, f0, rtol, atol):
-    """One RODAS4 step: the new state, the scaled error, the dense coefficients, ``h |df/dy|``
-    and ``f(t + h, y_new)``. For a scalar state each linear solve is one division."""
-    J = jac(t, y)
-    delta = math.sqrt(2.2e-16 * max(1e-5, abs(t)))
-    f_t = (f(t + delta, y) - f0) / delta
-    w = 1.0 / (1.0 / (R_GAMMA * h) - J)  # the scalar (1/(gamma h) - J)^-1
-    A, Cc, c, d = R_A, R_C, R_TIME, R_D
-    u1 = w * (f0 + h * d[0] * f_t)
-    u2 = w * (f(t + c[1] * h, y + A[0][0] * u1) + h * d[1] * f_t + Cc[0][0] / h * u1)
-    u3 = w * (f(t + c[2] * h, y + A[1][0] * u1 + A[1][1] * u2) + h * d[2] * f_t
-              + (Cc[1][0] * u1 + Cc[1][1] * u2) / h)
-    u4 = w * (f(t + c[3] * h, y + A[2][0] * u1 + A[2][1] * u2 + A[2][2] * u3) + h * d[3] * f_t
-              + (Cc[2][0] * u1 + Cc[2][1] * u2 + Cc[2][2] * u3) / h)
-    y5 = y + A[3][0] * u1 + A[3][1] * u2 + A[3][2] * u3 + A[3][3] * u4
-    u5 = w * (f(t + h, y5) + (Cc[3][0] * u1 + Cc[3][1] * u2 + Cc[3][2] * u3 + Cc[3][3] * u4) / h)
-    y6 = y5 + u5
-    u6 = w * (f(t + h, y6) + (Cc[4][0] * u1 + Cc[4][1] * u2 + Cc[4][2] * u3 + Cc[4][3] * u4
-                              + Cc[4][4] * u5) / h)
-    y_new = y6 + u6
-    scale = atol + rtol * max(abs(y), abs(y_new))
-    # Dense output: RODAS4's own 3rd-order interpolant is y + x (dy + (1 - x) (K1 + x K2)),
-    # K = H u. In the moderately stiff regime (h |df/dy| of a few) it is off by ten times more
-    # than the cubic Hermite interpolant through (y, f0) and (y_new, f1), which is what the
-    # samples are drawn from; the two midpoints' difference estimates the interpolation error,
-    # and the larger of it and u6 controls the step.
-    f1 = f(t + h, y_new)
-    H1, H2 = R_H
-    u = (u1, u2, u3, u4, u5)
-    K1 = sum(a * b for a, b in zip(H1, u))
-    K2 = sum(a * b for a, b in zip(H2, u))
-    delta_y = y_new - y
-    mid_rodas = y + 0.5 * (delta_y + 0.5 * (K1 + 0.5 * K2))
-    # Hermite: y + h x (f0 + x (3 s - 2 f0 - f1) + x^2 (f0 + f1 - 2 s)), s = (y_new - y) / h
-    slope = delta_y / h
-    q = (f0, 3.0 * slope - 2.0 * f0 - f1, f0 + f1 - 2.0 * slope, 0.0)
-    mid_hermite = y + 0.5 * h * (q[0] + 0.5 * (q[1] + 0.5 * q[2]))
-    err = max(abs(u6), abs(mid_rodas - mid_hermite)) / scale
-    return y_new, err, q, h * abs(J), f1
 
 
 def initial_step(f, t, y, f0, span, rtol, atol, domain_errors):

@@ -1,8 +1,8 @@
-"""Coefficients of the two methods: Dormand–Prince 5(4) and RODAS4.
+"""Coefficients of the two methods: Dormand–Prince 5(4) and Radau IIA of order 5.
 
 Dormand–Prince 5(4) with its 4th-order continuous extension as in ``scipy.integrate.RK45``
-(Hairer, Nørsett & Wanner, *Solving ODEs I*, §II.4–II.6). RODAS4 from Hairer & Wanner,
-*Solving ODEs II*, §IV.7, Table 7.2 (the coefficients of Hairer's ``rodas.f``).
+(Hairer, Nørsett & Wanner, *Solving ODEs I*, §II.4–II.6). Radau IIA from Hairer & Wanner,
+*Solving ODEs II*, §IV.5 and §IV.8 (the constants of Hairer's ``radau5.f``).
 """
 
 from __future__ import annotations
@@ -28,28 +28,6 @@ DENSE_P = (
     (0.0, -282668133 / 205662961, 2019193451 / 616988883, -1453857185 / 822651844),
     (0.0, 40617522 / 29380423, -110615467 / 29380423, 69997945 / 29380423),
 )
-
-# RODAS4 in the form
-# (1/(gamma h) - J) u_i = f(t + c_i h, y + sum_j a_ij u_j) + sum_j (C_ij / h) u_j + d_i h f_t,
-# y1 = y + sum_j a_6j u_j + u_6 (stiffly accurate); the error estimate is u_6.
-R_GAMMA = 0.25
-R_A = ((1.544,),
-       (0.9466785280815826, 0.2557011698983284),
-       (3.314825187068521, 2.896124015972201, 0.9986419139977817),
-       (1.221224509226641, 6.019134481288629, 12.53708332932087, -0.687886036105895))
-R_C = ((-5.6688,),
-       (-2.430093356833875, -0.2063599157091915),
-       (-0.1073529058151375, -9.594562251023355, -20.47028614809616),
-       (7.496443313967647, -10.24680431464352, -33.99990352819905, 11.7089089320616),
-       (8.083246795921522, -7.981132988064893, -31.52159432874371, 16.31930543123136,
-        -6.058818238834054))
-R_TIME = (0.0, 0.386, 0.21, 0.63, 1.0, 1.0)
-R_D = (0.25, -0.1043, 0.1035, -0.0362)
-#: RODAS4's dense output y(x) = y0 + x (y1 - y0 + (1 - x) (K1 + x K2)), K = H u.
-R_H = ((10.12623508344586, -7.487995877610167, -34.80091861555747, -7.992771707568823,
-        1.025137723295662),
-       (-0.6762803392801253, 6.087714651680015, 16.43084320892478, 24.76722511418386,
-        -6.594389125716872))
 
 # Radau IIA of order 5 (Hairer & Wanner, *Solving ODEs II*, §IV.5 Table 5.6, §IV.8):
 # z_i = h sum_j a_ij f(t + c_j h, y + z_j), y1 = y + z_3 (stiffly accurate).
