@@ -23,6 +23,9 @@ from .trajectory import Crossing
 
 #: A balance within this fraction of F0M counts as solved (and as pushing nowhere).
 BALANCE_TOLERANCE = 1e-9
+#: A stretch of at most this many times starts Newton's method from its first solution at
+#: every time (one call; the coarse pass of :func:`coarse_start` would cost a second).
+DIRECT = 64
 
 
 class NoBalance(Exception):
@@ -142,7 +145,7 @@ def coarse_start(balance: Balance, L, c, first: float, stride: int = 8) -> np.nd
     from the times where it converged (Newton's method then needs a few steps at the other
     times, not a dozen)."""
     n = L.size
-    if n <= 2 * stride:
+    if n <= DIRECT:
         return np.full(n, first)
     coarse = np.unique(np.append(np.arange(0, n, stride), n - 1))
     x, ok = newton(balance, L[coarse], c[coarse], np.full(coarse.size, first))
