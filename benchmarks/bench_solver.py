@@ -5,11 +5,16 @@
    right-hand side, outputs vectorised over the samples), and the largest muscle-length error
    against a tight (DOP853, rtol 1e-11) solve of tests/independent.py.
 2. A seeded sweep of random settings a student can reach: a preset with none, some or all of
-   its parameters moved within the sliders' ranges, an isometric, isotonic or generic
-   experiment and a constant, step or ramp activation within the lab controls' ranges, a
-   duration of 0.1-3 s, 401 samples (the labs' live resolution). It prints the median, p99 and
-   maximum CPU time of one simulate, how many runs a step cap stopped, how many were refused
-   or stopped in words, and the worst muscle-length error against tests/independent.py.
+   its parameters moved within the sliders' ranges, an experiment of ``ml.EXPERIMENTS`` with
+   every input drawn within its description's range (an optional one left out half the time,
+   a sampled L(t) instead of the exponential sometimes), a constant, step, ramp or sampled
+   activation (a few knots, sometimes beyond [0, 1] and clipped) within the activation
+   panel's ranges, a duration of 0.1-3 s, 401 samples (the labs' live resolution). Each
+   setting is run by the three formulations; for each it prints the median, p99 and maximum
+   CPU time of one simulate, how many runs a step cap stopped, how many were refused or
+   stopped in words, and the worst muscle-length error against tests/independent.py over the
+   well-conditioned runs (the rigid-tendon model has no ODE where the length is prescribed:
+   there it prints its largest balance residual; under a load it is the elastic model).
 3. ``ml.compare`` (three formulations) on the thesis cases, 1 s, 1001 samples, and the elastic
    Hill solve against a plain solve_ivp (LSODA, rtol 1e-8) of the same equations.
 
@@ -33,6 +38,7 @@ from scipy.integrate import solve_ivp
 
 import musclelab as ml
 from musclelab.curves import curves_for
+from musclelab.integrator import MAX_STEPS
 from musclelab.parameters import PARAMETER_NAMES, parameter_info
 from musclelab.ui import defaults as d
 
@@ -43,6 +49,13 @@ DURATION, SAMPLES = 1.0, 1001
 ACCURACY_GOAL = 2e-6  # m
 SWEEP_P99_GOAL, SWEEP_MAX_GOAL = 5e-3, 50e-3  # s
 COMPARE_GOAL = 3e-3  # s, three solves of a 1-s case with 1001 samples
+MODELS = ("evolution", "elastic_hill", "rigid_hill")
+ACTIVATION_KINDS = ("constant", "step", "ramp", "samples")
+#: Most knots of a drawn sampled activation or length.
+MAX_KNOTS = 8
+#: A run whose start, moved by START_NUDGE m, moves CONDITION times as much is ill conditioned:
+#: the accuracy claim is for well-conditioned runs (tests/test_properties.py).
+CONDITION, START_NUDGE = 100.0, 1e-9
 CASES = {
     "isometric 0.423 / 0.048": ml.Isometric(0.423, 0.048, 1.0),
     "isometric 0.407 / 0.052": ml.Isometric(0.407, 0.052, 1.0),
@@ -94,77 +107,202 @@ def independent_error(res, p):
     return float(np.max(np.abs(res.muscle_length - lm)))
 
 
-def random_setting(rng):
-    """One setting a student can reach (see the module docstring), or None if invalid."""
+def draw_parameters(rng):
+    """A preset with none, some or all of its parameters moved within their sliders' ranges
+    (None if the set is refused)."""
     p = ml.preset(str(rng.choice(list(ml.PRESETS))))
     names = list(PARAMETER_NAMES)
     moved = rng.choice([0, 0, 1, 2, 3, len(names)])
     changes = {name: float(rng.uniform(*parameter_info(name)["slider"][:2]))
                for name in rng.choice(names, size=moved, replace=False)}
     try:
-        p = dataclasses.replace(p, **changes) if changes else p
+        return dataclasses.replace(p, **changes) if changes else p
     except ValueError:
         return None
 
-    def mm(r):
-        return float(rng.uniform(r.min, r.max)) / d.MM_PER_M
 
-    level = float(rng.uniform(0.0, 1.0))
-    kind = rng.integers(3)
-    if kind == 0:
-        activation = level
-    elif kind == 1:
-        activation = ml.step_activation(float(rng.uniform(0.0, 2.0)), level)
-    else:
-        a, b = sorted(rng.uniform(0.0, 2.0, 2))
-        activation = ml.ramp_activation(float(a), float(b), level)
-    which = rng.integers(3)
-    try:
-        if which == 0:
-            exp = ml.Isometric(mm(d.total_length_range(p)), mm(d.muscle_length_range(p)),
-                               activation)
-        elif which == 1:
-            exp = ml.Isotonic(float(rng.uniform(0.0, d.load_range(p).max)),
-                              mm(d.muscle_length_range(p)), activation)
+def draw_knots(rng, lo, hi, clip_margin=0.0):
+    """2 to MAX_KNOTS increasing times over the activation panel's time range and values in
+    ``[lo - margin, hi + margin]``."""
+    n = int(rng.integers(2, MAX_KNOTS + 1))
+    times = np.sort(rng.uniform(d.ACTIVATION_TIME_RANGE.min, d.ACTIVATION_TIME_RANGE.max, n))
+    times[0] = 0.0 if rng.random() < 0.7 else times[0]
+    if np.any(np.diff(times) <= 0.0):
+        return None
+    values = rng.uniform(lo - clip_margin, hi + clip_margin, n)
+    return times.tolist(), values.tolist()
+
+
+def draw_activation(rng):
+    """Constant, step, ramp or samples (sometimes beyond [0, 1], clipped), with the
+    activation panel's ranges."""
+    level = float(rng.uniform(d.ACTIVATION_RANGE.min, d.ACTIVATION_RANGE.max))
+    kind = ACTIVATION_KINDS[rng.integers(len(ACTIVATION_KINDS))]
+    when = (d.ACTIVATION_TIME_RANGE.min, d.ACTIVATION_TIME_RANGE.max)
+    if kind == "constant":
+        return kind, level
+    if kind == "step":
+        return kind, ml.step_activation(float(rng.uniform(*when)), level)
+    if kind == "ramp":
+        a, b = sorted(rng.uniform(*when, 2))
+        return kind, ml.ramp_activation(float(a), float(b), level)
+    clip = bool(rng.random() < 0.5)
+    knots = draw_knots(rng, d.ACTIVATION_RANGE.min, d.ACTIVATION_RANGE.max,
+                       0.1 if clip else 0.0)
+    if knots is None:
+        return None
+    return ("clipped samples" if clip else "samples",
+            ml.sampled_activation(*knots, clip=clip))
+
+
+def random_setting(rng):
+    """One setting a student can reach (see the module docstring): (experiment, parameters,
+    duration, activation kind), or None if it is refused while being built."""
+    p = draw_parameters(rng)
+    drawn = draw_activation(rng)
+    if p is None or drawn is None:
+        return None
+    kind, activation = drawn
+    description = ml.EXPERIMENTS[str(rng.choice(list(ml.EXPERIMENTS)))]
+    values = {}
+    for item in description.inputs:
+        if item.optional and rng.random() < 0.5:
+            values[item.name] = None
         else:
-            r = d.total_length_range(p)
-            exp = ml.Generic(ml.exponential_length(mm(r), mm(r), float(rng.uniform(0.5, 40.0))),
-                             activation,
-                             None if rng.random() < 0.7 else mm(d.muscle_length_range(p)))
+            values[item.name] = float(rng.uniform(*item.range(p)))
+    for file in description.files:
+        if file.reads == "length" and rng.random() < 0.3:
+            knots = draw_knots(rng, *description.input(file.replaces[0]).range(p))
+            if knots is None:
+                return None
+            values[file.name] = ml.sampled_length(*knots)
+    try:
+        experiment = description.build(values, activation)
     except ValueError:
         return None
-    return exp, p, float(rng.uniform(0.1, 3.0))
+    duration = float(rng.uniform(d.DURATION_RANGE.min, d.DURATION_RANGE.max))
+    return experiment, p, duration, kind
 
 
-def sweep(n, seed=20261215):
+def growth(res, p, law):
+    """How many times a change of START_NUDGE m of the start grows over the run (its
+    condition, from two tight solves)."""
+    lm0 = float(res.muscle_length[0])
+    ends = float(res.t[-1]), int(res.t.size)
+    a = ind.solve_experiment(dataclasses.replace(res.experiment, initial_muscle_length=lm0),
+                             p, *ends, law)
+    b = ind.solve_experiment(dataclasses.replace(res.experiment,
+                                                 initial_muscle_length=lm0 + START_NUDGE),
+                             p, *ends, law)
+    return float(np.max(np.abs(b - a))) / START_NUDGE
+
+
+def rigid_residual(res, p):
+    """The rigid-tendon run's largest balance residual over F0M, FT(L - LM) - FPE - phi F0M
+    fL fV(dL/dt) from tests/independent.py's formulas, where the length is prescribed; None
+    under a load (there it is the elastic model, checked as such)."""
+    if res.experiment.description.response != "tendon_force" or res.t.size < 2:
+        return None
+    P = ind.numbers_of(p)
+    v = res.contraction_speed
+    fv = np.where(v < -P.VMAX, 0.0, 0.25 * (P.VMAX + v) / (0.25 * P.VMAX - v))
+    balance = (ind.ft(res.total_length - res.muscle_length, P) - ind.fpe(res.muscle_length, P)
+               - res.activation * P.F0M * ind.fl(res.muscle_length, P) * fv)
+    return float(np.max(np.abs(balance))) / P.F0M
+
+
+class Tally:
+    """One formulation's figures over the sweep."""
+
+    def __init__(self):
+        self.times, self.outcomes, self.capped = [], {}, 0
+        self.slowest = (0.0, None)
+        self.worst, self.ill, self.unchecked = (0.0, None), 0, 0
+        self.residual = (0.0, None)
+
+    def count(self, key):
+        self.outcomes[key] = self.outcomes.get(key, 0) + 1
+
+
+def sweep(n, seed=20261215, check_accuracy=True):
+    """``n`` random settings, each run by every formulation: a :class:`Tally` each."""
     rng = np.random.default_rng(seed)
-    times, outcomes, errors, capped, worst = [], {}, [], 0, (0.0, None)
+    tallies = {model: Tally() for model in MODELS}
     # warm every import and cache path once (first calls import scipy modules)
-    ml.simulate(ml.Isometric(0.423, 0.048, ml.step_activation(0.1, 1.0)), ml.soleus())
+    for model in MODELS:
+        ml.simulate(ml.Isometric(0.423, 0.048, ml.step_activation(0.1, 1.0, 0.5)), ml.soleus(),
+                    model=model)
     done = 0
     while done < n:
         setting = random_setting(rng)
         if setting is None:
             continue
         done += 1
-        exp, p, duration = setting
-        t0 = time.process_time()
-        try:
-            res = ml.simulate(exp, p, duration=duration, samples=d.LIVE_SAMPLES)
-        except ValueError:
-            times.append(time.process_time() - t0)
-            outcomes["refused at the start"] = outcomes.get("refused at the start", 0) + 1
-            continue
-        times.append(time.process_time() - t0)
-        key = "ran to the end" if res.ok else "stopped in words"
-        outcomes[key] = outcomes.get(key, 0) + 1
-        capped += res.stats["steps"] >= 200_000
-        if res.ok:
-            err = independent_error(res, p)
-            errors.append(err)
-            if err > worst[0]:
-                worst = (err, setting)
-    return np.array(times), outcomes, np.array(errors), capped, worst
+        exp, p, duration, kind = setting
+        for model, tally in tallies.items():
+            t0 = time.process_time()
+            try:
+                res = ml.simulate(exp, p, duration=duration, samples=d.LIVE_SAMPLES,
+                                  model=model)
+            except ValueError:
+                tally.times.append(time.process_time() - t0)
+                tally.count("refused at the start")
+                continue
+            elapsed = time.process_time() - t0
+            tally.times.append(elapsed)
+            if elapsed > tally.slowest[0]:
+                tally.slowest = (elapsed, setting)
+            tally.count("ran to the end" if res.ok else "stopped in words")
+            tally.capped += res.stats["steps"] >= MAX_STEPS
+            if not check_accuracy or res.t.size < 2:
+                continue
+            law = "elastic_hill" if model == "rigid_hill" else model
+            if model == "rigid_hill":
+                residual = rigid_residual(res, p)
+                if residual is not None:
+                    if residual > tally.residual[0]:
+                        tally.residual = (residual, (setting, model))
+                    continue
+            if not res.ok:
+                continue
+            try:
+                lm = ind.solve_experiment(res.experiment, p, float(res.t[-1]),
+                                          int(res.t.size), law)
+            except Exception:  # the reference refuses what it cannot solve
+                tally.unchecked += 1
+                continue
+            err = float(np.max(np.abs(res.muscle_length - lm)))
+            if err > ACCURACY_GOAL and growth(res, p, law) >= CONDITION:
+                tally.ill += 1  # ill conditioned: the claim does not apply
+                continue
+            if err > tally.worst[0]:
+                tally.worst = (err, (setting, model))
+    return tallies
+
+
+def report(model, tally):
+    times = np.array(tally.times)
+    p99, top = np.percentile(times, 99), times.max()
+    print(f"{model}:")
+    print(f"  CPU time of one simulate: median {np.median(times) * 1e3:.2f} ms, p99 "
+          f"{p99 * 1e3:.2f} ms, max {top * 1e3:.2f} ms (goals: p99 < "
+          f"{SWEEP_P99_GOAL * 1e3:g} ms, max < {SWEEP_MAX_GOAL * 1e3:g} ms): "
+          + ("met" if p99 < SWEEP_P99_GOAL and top < SWEEP_MAX_GOAL else "NOT MET"))
+    if top >= SWEEP_MAX_GOAL:
+        print(f"    slowest setting: {tally.slowest[1]}")
+    print("  outcomes: " + ", ".join(f"{k} {v}" for k, v in sorted(tally.outcomes.items())))
+    print(f"  stopped by a step cap: {tally.capped} (goal 0)")
+    err, where = tally.worst
+    if model == "rigid_hill":
+        res_max, res_where = tally.residual
+        print(f"  prescribed length: no ODE, the largest balance residual {res_max:.2e} F0M "
+              f"(tests/test_properties.py allows 1e-6 F0M); under a load it is the elastic model:")
+    print(f"  worst muscle-length error against a tight solve (well-conditioned runs that ran "
+          f"to the end; {tally.ill} ill conditioned, {tally.unchecked} not solved by the "
+          f"reference): {err:.2e} m (goal <= {ACCURACY_GOAL:g} m): "
+          f"{'met' if err <= ACCURACY_GOAL else 'NOT MET'}")
+    if err > ACCURACY_GOAL:
+        print(f"    worst setting: {where}")
 
 
 def main():
@@ -191,20 +329,10 @@ def main():
           f"{'met' if worst <= ACCURACY_GOAL else 'NOT MET'}")
 
     print(f"\n2. sweep of {n_sweep} random in-range settings (seeded; all presets, slider "
-          f"ranges, every experiment and activation kind; {d.LIVE_SAMPLES} samples)")
-    times, outcomes, errors, capped, (err_max, where) = sweep(n_sweep)
-    print(f"CPU time of one simulate: median {np.median(times) * 1e3:.2f} ms, p99 "
-          f"{np.percentile(times, 99) * 1e3:.2f} ms, max {times.max() * 1e3:.2f} ms "
-          f"(goals: p99 < {SWEEP_P99_GOAL * 1e3:g} ms, max < {SWEEP_MAX_GOAL * 1e3:g} ms): "
-          + ("met" if np.percentile(times, 99) < SWEEP_P99_GOAL
-             and times.max() < SWEEP_MAX_GOAL else "NOT MET"))
-    print("outcomes: " + ", ".join(f"{k} {v}" for k, v in sorted(outcomes.items())))
-    print(f"stopped by a step cap: {capped} (goal 0)")
-    print(f"worst muscle-length error against a tight solve, over the {errors.size} runs that "
-          f"ran to the end: {err_max:.2e} m (goal <= {ACCURACY_GOAL:g} m): "
-          f"{'met' if err_max <= ACCURACY_GOAL else 'NOT MET'}")
-    if err_max > ACCURACY_GOAL:
-        print(f"  worst setting: {where}")
+          f"ranges, every experiment from its description, constant, step, ramp and sampled "
+          f"activations; {d.LIVE_SAMPLES} samples), each run by the three formulations")
+    for model, tally in sweep(n_sweep).items():
+        report(model, tally)
 
     print("\n3. ml.compare (evolution law, elastic Hill, rigid Hill), 1 s, 1001 samples")
     print(f"{'case':26s} {'compare':>10s} {'elastic':>10s} {'LSODA':>10s} {'ratio':>6s}")
