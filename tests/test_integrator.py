@@ -168,3 +168,42 @@ def test_a_stop_ends_the_integration_where_it_reaches_zero():
                      stops=(Stop(StopReason.FORCE_LIMIT, lambda t, y: y - 0.3),))
     assert not traj.ok and traj.reason is StopReason.FORCE_LIMIT and traj.status == 1
     assert traj.t_end == pytest.approx(0.3, abs=1e-9) and traj.y_end == pytest.approx(0.3)
+
+
+STIFF_LAMBDA = -1e5
+
+
+def test_implicit_steps_stop_where_a_stop_reaches_zero():
+    """y = cos t on a stiff manifold, stopped at y = 0.2 (t = arccos 0.2), located on the
+    implicit steps' dense output."""
+    def f(t, y):
+        return STIFF_LAMBDA * (y - math.cos(t)) - math.sin(t)
+
+    traj = integrate(f, 0.0, 1.0, 2.0, jac=lambda t, y: STIFF_LAMBDA,
+                     stops=(Stop(StopReason.FORCE_LIMIT, lambda t, y: 0.2 - y),))
+    assert traj.reason is StopReason.FORCE_LIMIT and traj.stiff_steps > 0.5 * traj.steps
+    assert traj.t_end == pytest.approx(math.acos(0.2), abs=KINK_LOCATION)
+    assert traj.y_end == pytest.approx(0.2, abs=KINK_LOCATION)  # |dy/dt| < 1
+
+
+def test_implicit_steps_land_on_a_kink():
+    """The manifold y = cos t pulled by a second, one-sided spring below y = 0.5 (a kink of
+    f at y = 0.5): the stiff steps end on the kink (a step starts there) and the solution
+    matches a tight solve on either side."""
+    from scipy.integrate import solve_ivp
+
+    def f(t, y):
+        return STIFF_LAMBDA * (y - math.cos(t)) - math.sin(t) + 1e3 * max(0.5 - y, 0.0)
+
+    def jac(t, y):
+        return STIFF_LAMBDA - (1e3 if y < 0.5 else 0.0)
+
+    traj = integrate(f, 0.0, 1.0, 1.5, jac=jac, kinks=(Kink("y = 0.5", lambda t, y: y - 0.5),))
+    (c,) = traj.crossings
+    assert traj.ok and c.sign == -1 and traj.stiff_steps > 0.5 * traj.steps
+    assert np.any(traj.t0 == c.time)  # a step starts on the kink
+    ref = solve_ivp(lambda t, y: [f(t, y[0])], (0.0, 1.5), [1.0], method="Radau",
+                    jac=lambda t, y: [[jac(t, y[0])]], rtol=1e-12, atol=1e-14,
+                    dense_output=True)
+    t = np.linspace(0.0, 1.5, 301)
+    np.testing.assert_allclose(traj(t), ref.sol(t)[0], atol=1e-7)
