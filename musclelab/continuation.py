@@ -160,7 +160,9 @@ def follow(balance: Balance, L, c, first: float, jump: float, choose, out) -> fl
     from :func:`coarse_start`; at the first time whose solution jumps by more than ``jump``
     (another branch) or does not converge, the solution nearest its predecessor
     (:func:`near_root`, or ``choose(i, ref)`` if none is near), then the rest of the stretch
-    at once again from there. Returns the stretch's last muscle length."""
+    at once again from there, unless the next time's solution already follows on from it
+    (converged, within ``jump``: the rest, checked time by time, still holds). Returns the
+    stretch's last muscle length."""
     out[:], ok = newton(balance, L, c, coarse_start(balance, L, c, first))
     steps = np.abs(np.diff(np.concatenate([[first], out])))
     bad = np.flatnonzero(~ok | (steps > jump))
@@ -172,11 +174,14 @@ def follow(balance: Balance, L, c, first: float, jump: float, choose, out) -> fl
         out[i] = near if near is not None else choose(i, ref)
         if i + 1 == n:
             break
+        if ok[i + 1] and abs(out[i + 1] - out[i]) <= jump:
+            bad = bad[bad > i + 1]
+            continue
         rest = slice(i + 1, n)
-        out[rest], ok_rest = newton(balance, L[rest], c[rest],
-                                    coarse_start(balance, L[rest], c[rest], out[i]))
+        out[rest], ok[rest] = newton(balance, L[rest], c[rest],
+                                     coarse_start(balance, L[rest], c[rest], out[i]))
         steps = np.abs(np.diff(out[i:]))
-        bad = i + 1 + np.flatnonzero(~ok_rest | (steps > jump))
+        bad = i + 1 + np.flatnonzero(~ok[rest] | (steps > jump))
     return float(out[-1])
 
 
