@@ -263,6 +263,55 @@ def test_elastic_hill_reaches_its_vanishing_active_force_in_few_steps():
     assert np.max(np.abs(res.muscle_length - lm)) < ACCURACY
 
 
+def test_rigid_hill_follows_a_sampled_activation_without_a_scan_at_every_knot(monkeypatch):
+    """Reliability issue 3 (42 ms): a sampled activation of 29 knots on a gastrocnemius with
+    tendon_shape 0.8, whose balance jumps between branches 17 times. The full scan for a
+    root (choose_root) ran at every knot (46 scans, 67 Newton calls); at a corner the inputs
+    are continuous and the stretch starts near the last solution, and a time fixed after a
+    jump re-solves the rest only where it does not follow on."""
+    from musclelab import continuation
+    from musclelab.formulations import rigid_hill
+
+    calls = {"scan": 0, "newton": 0}
+    scan, newton = rigid_hill.choose_root, continuation.newton
+
+    def counted_scan(*args):
+        calls["scan"] += 1
+        return scan(*args)
+
+    def counted_newton(*args, **kwargs):
+        calls["newton"] += 1
+        return newton(*args, **kwargs)
+
+    monkeypatch.setattr(rigid_hill, "choose_root", counted_scan)
+    monkeypatch.setattr(continuation, "newton", counted_newton)
+    q = dataclasses.replace(ml.gastrocnemius_medialis(), tendon_shape=0.8)
+    activation = ml.sampled_activation(
+        [0.030064524885419632, 0.06539570355149087, 0.09662606258109453, 0.15630380003838726,
+         0.1933606790400143, 0.29015869054483184, 0.2917727226678953, 0.3358449482494946,
+         0.3426922132780424, 0.34998352255776255, 0.36814864773362804, 0.3801611390136865,
+         0.3807436775205725, 0.389642067294583, 0.39540698170675453, 0.4051494588420725,
+         0.41537734646324764, 0.42711263344145284, 0.495541976330969, 0.5194678304063082,
+         0.5231684702523843, 0.5332497158714544, 0.550034196442029, 0.5896758944324579,
+         0.5988449608109874, 0.604906125551869, 0.6075060750800616, 0.6088081963845289,
+         0.6192247493372176],
+        [0.3937859363141608, 0.2858757149350445, 0.2037121622909692, 0.7818571965750564,
+         0.36847367776836915, 0.1520123672699957, 0.9722480816811444, 0.5689232208361953,
+         0.7230442194142782, 0.26410536802996054, 0.13183197165313984, 1.0341577165309463,
+         0.2091371613437575, -0.050436430770159246, 1.0472344987077102, 0.018343134152547527,
+         0.5277175964478253, 0.6493238417833205, 0.6990238717911813, 0.04777887616382415,
+         0.09685513575536311, 0.40278385281585194, 0.3995051493474461, 0.5870220357178506,
+         0.47257788120008004, 0.9621460461998447, -0.009829668983925177, 0.3071731556894184,
+         0.9562609237956184], clip=True)
+    experiment = ml.Isometric(0.4698466742983516, 0.06275498597977491, activation)
+    res = ml.simulate(experiment, q, duration=0.5962888778155992, samples=1001,
+                      model="rigid_hill")
+    assert res.ok, res.message
+    assert calls["scan"] < 25 and calls["newton"] < 55, calls
+    phi3, LM3, _ = ml.rigid_tendon.required_activation(res, q)  # the balance holds
+    np.testing.assert_allclose(phi3, res.activation, atol=1e-6)
+
+
 def test_rigid_hill_without_a_balance_mid_run_stops_in_words(p):
     q = dataclasses.replace(p, tendon_slack_length=0.40)
     res = ml.simulate(ml.Generic(ml.exponential_length(0.43, 0.395, 4.0), 1.0), q,
