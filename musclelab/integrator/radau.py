@@ -9,22 +9,20 @@ ODEs II*, §IV.8) are solved by Newton's method with each stage's own derivative
 a 3×3 linear system (Cramer's rule). For a scalar state the derivatives cost little, and full
 Newton converges where the right-hand side changes much within a step (the elastic Hill model
 near its singularity, where ``df/dy`` changes several times over a step), where radau5.f's
-simplified Newton (one derivative per step, a complex and a real division) needs steps several
-times shorter. The rest is radau5.f's: the iterations' convergence control (rate ``theta``,
-stop when ``theta / (1 - theta) |dz|`` is below ``newton_tol`` times the tolerance, fail where
-``theta`` nears 1; radau5.f's test of a linear rate too slow to converge in time would refuse
-the quadratic convergence of the first full iterations), Hairer's
-embedded error estimate, refined by one evaluation after a rejection, Gustafsson's
-predictive step-size controller, and the extrapolated collocation polynomial of the last step
-as the start of the iterations.
+simplified Newton (one derivative per step) holds the step short. The rest is radau5.f's:
+the convergence control (rate ``theta``; converged when ``theta / (1 - theta) |dz|`` is below
+``newton_tol`` times the tolerance, failed where ``theta`` nears 1 or after MAX_ITERATIONS;
+without radau5.f's test of a linear rate too slow to converge in time, which refuses the
+quadratic first iterations of full Newton), Hairer's embedded error estimate, refined by one
+evaluation after a rejection, Gustafsson's predictive step-size controller, and the last
+step's collocation polynomial, extrapolated, as the start of the iterations.
 
 The dense output is the collocation polynomial, the cubic through ``(0, y)`` and
-``(c_i, y + z_i)``; its error, O(h^4) where the step's end is O(h^6), is estimated by its
+``(c_i, y + z_i)``. Its error, O(h^4) where the step's end is O(h^6), is estimated by its
 distance at the midpoint to the cubic Hermite interpolant through ``(y, f(t, y))`` and
-``(y_new, f(t + h, y_new))`` (an estimate somewhat above the collocation polynomial's own
-error on ``y' = lambda (y - cos t) - sin t`` for ``h |lambda|`` from 0.03 to 1e5), and the
-larger of the two estimates controls the step. On a scalar problem Hairer's estimate, its
-stiff part filtered by ``(1 - h gamma0 J)^-1``, shows little of an error between the samples.
+``(y_new, f(t + h, y_new))`` (which is the less accurate of the two), and the larger of this
+and Hairer's estimate controls the step: on a scalar problem Hairer's estimate, filtered by
+``(1 - h gamma0 J)^-1``, shows little of the error between the step's ends.
 """
 
 from __future__ import annotations
@@ -42,8 +40,9 @@ _EPS = 2.220446049250313e-16
 
 
 class NoConvergence(Exception):
-    """The Newton iterations of a step failed (diverged, too slow, or an iterate outside the
-    domain) after ``calls`` evaluations of ``f``: the step is retried shorter."""
+    """The Newton iterations of a step failed (diverged, did not converge in MAX_ITERATIONS, or
+    an iterate left the domain) after ``calls`` evaluations of ``f``: the step is retried
+    shorter."""
 
     def __init__(self, calls: int):
         super().__init__(calls)
