@@ -142,13 +142,11 @@ def integrate(f, t_start, y_start, t_stop, *, rtol=1e-7, atol=1e-10, jac=None,
                     break
                 continue
             if not err <= 1.0:  # also rejects a NaN error estimate
-                if err != err:
-                    h *= MIN_FACTOR
-                elif stiff:
-                    h *= radau.rejected(err)
+                if stiff:
+                    h *= radau.rejected(err) if err == err else MIN_FACTOR
                 else:
                     switch.rejected(hl)
-                    h *= max(MIN_FACTOR, SAFETY * err**-0.2)
+                    h *= max(MIN_FACTOR, SAFETY * err**-0.2) if err == err else MIN_FACTOR
                 if h < 1e-14 * max(1.0, abs(t)):
                     reason = StopReason.DOMAIN
                     break
