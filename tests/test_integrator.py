@@ -1,4 +1,5 @@
-"""The Dormand–Prince integrator on problems with known solutions."""
+"""The integrator (Dormand–Prince, Radau IIA where it is stiff) on problems with known
+solutions."""
 
 import math
 
@@ -8,8 +9,15 @@ from scipy.integrate._ivp.rk import RK45
 
 from musclelab.domain import StateOutOfDomain
 from musclelab.integrator import integrate
-from musclelab.integrator.steps import rosenbrock_step
-from musclelab.integrator.tableaux import DENSE_P
+from musclelab.integrator.radau import Radau
+from musclelab.integrator.tableaux import (
+    DENSE_P,
+    RADAU_A,
+    RADAU_C,
+    RADAU_E,
+    RADAU_GAMMA,
+    RADAU_P,
+)
 from musclelab.trajectory import Kink, Stop, StopReason
 
 KINK_LOCATION = 1e-8  # s; ten times the rtol of the kink test
@@ -63,35 +71,85 @@ def test_out_of_domain_stops_cleanly():
     assert traj.y_end == pytest.approx(0.4, abs=1e-9)
 
 
-def test_rodas4_has_order_four():
-    """Fixed steps of RODAS4 on y' = -5 y^2 + cos 3t: halving h divides the error by ~16
-    (the coefficients are right; one wrong digit in them breaks the order)."""
+def test_radau_coefficients_are_the_collocation_method():
+    """Radau IIA: c the zeros of the Radau polynomial with c_3 = 1, rows of A summing to c
+    and integrating x and x^2 exactly at each c_i (stage order 3); gamma the real
+    eigenvalue of A^-1; P the collocation polynomial through (c_i, z_i); E annihilates z
+    of a cubic through 0 (the estimate is O(h^4))."""
+    A, c = np.array(RADAU_A), np.array(RADAU_C)
+    for k in (1, 2, 3):  # sum_j a_ij c_j^(k-1) = c_i^k / k
+        np.testing.assert_allclose(A @ c ** (k - 1), c**k / k, rtol=1e-14)
+    np.testing.assert_allclose(A[2], [(16 - 6**0.5) / 36, (16 + 6**0.5) / 36, 1 / 9])
+    eig = np.linalg.eigvals(np.linalg.inv(A))
+    assert min(abs(eig - RADAU_GAMMA)) < 1e-13
+    V = np.array([[ci**k for k in (1, 2, 3)] for ci in c])
+    np.testing.assert_allclose(np.array(RADAU_P), np.linalg.inv(V).T, rtol=1e-13)
+    # the estimate's f(t, y) + E.z / h vanishes for z = h x + ... where y' = 1 exactly
+    np.testing.assert_allclose(1.0 + np.dot(RADAU_E, c), 0.0, atol=1e-14)
+
+
+def f_and_jac(t, y):
+    return -5.0 * y * y + math.cos(3.0 * t), -10.0 * y
+
+
+def jac(t, y):
+    return -10.0 * y
+
+
+def test_radau_has_order_five():
+    """Fixed Radau IIA steps on y' = -5 y^2 + cos 3t: halving h divides the error at the end
+    by ~32 (one wrong coefficient, or a Newton iteration stopped short, breaks the order)."""
     from scipy.integrate import solve_ivp
 
     def f(t, y):
         return -5.0 * y * y + math.cos(3.0 * t)
 
-    ref = solve_ivp(lambda t, y: [f(t, y[0])], (0.0, 1.0), [1.0], rtol=1e-13, atol=1e-15)
+    ref = solve_ivp(lambda t, y: [f(t, y[0])], (0.0, 1.0), [1.0], method="DOP853",
+                    rtol=1e-13, atol=1e-15)
     errors = []
-    for n in (20, 40, 80):
+    for n in (5, 10, 20):
+        stepper = Radau(1e-12, 1e-14)
         t, y, h = 0.0, 1.0, 1.0 / n
         for _ in range(n):
-            y = rosenbrock_step(f, lambda t, y: -10.0 * y, t, y, h, f(t, y), 1e-6, 1e-10)[0]
+            y, err = stepper.step(f, jac, f_and_jac, t, y, h, f(t, y))[:2]
             t += h
+            stepper.accepted(t, err)
         errors.append(abs(y - ref.y[0, -1]))
+    assert errors[0] / errors[1] > 24 and errors[1] / errors[2] > 24
+
+
+def test_radau_dense_output_has_order_three():
+    """Between the steps: the collocation polynomial's error, halving h, falls by ~16."""
+    def f(t, y):
+        return -5.0 * y * y + math.cos(3.0 * t)
+
+    from scipy.integrate import solve_ivp
+
+    ref = solve_ivp(lambda t, y: [f(t, y[0])], (0.0, 0.4), [1.0], method="DOP853",
+                    rtol=1e-13, atol=1e-15, dense_output=True)
+    errors = []
+    for h in (0.025, 0.0125, 0.00625):
+        q = Radau(1e-12, 1e-14).step(f, jac, f_and_jac, 0.0, 1.0, h, f(0.0, 1.0))[2]
+        x = np.linspace(0.0, 1.0, 41)
+        dense = 1.0 + h * x * (q[0] + x * (q[1] + x * (q[2] + x * q[3])))
+        errors.append(np.max(np.abs(dense - ref.sol(x * h)[0])))
     assert errors[0] / errors[1] > 12 and errors[1] / errors[2] > 12
 
 
 @pytest.mark.parametrize("lam", [-1e5, -1e3])
 def test_a_stiff_problem_switches_to_the_implicit_steps(lam):
     """y' = lam (y - cos t) - sin t, y = cos t: Dormand-Prince needs h |lam| < 3.3 (60 000
-    steps at lam = -1e5); with the Jacobian the integrator switches and keeps the accuracy."""
+    steps at lam = -1e5); with the Jacobian the integrator switches after a few explicit
+    steps (the evidence of stiffness, from a first step of 1e-5 s) and keeps the accuracy
+    between the steps as at their ends."""
     def f(t, y):
         return lam * (y - math.cos(t)) - math.sin(t)
 
     traj = integrate(f, 0.0, 1.0, 2.0, rtol=1e-7, atol=1e-10, jac=lambda t, y: lam)
     t = np.linspace(0, 2, 2001)
-    assert traj.ok and traj.stiff_steps > 0.9 * traj.steps and traj.steps < 600
+    explicit = traj.steps - traj.stiff_steps
+    assert traj.ok and explicit <= 10 and traj.steps < 100
+    assert traj.t0[explicit] < 0.02  # the implicit steps take all but the start
     np.testing.assert_allclose(traj(t), np.cos(t), atol=1e-6)
     explicit = integrate(f, 0.0, 1.0, 0.05, rtol=1e-7, atol=1e-10)  # no Jacobian: no switch
     # held by stability: h |lam| stays below ~3.3, so 0.05 s take more than 0.05 |lam| / 4
@@ -110,3 +168,42 @@ def test_a_stop_ends_the_integration_where_it_reaches_zero():
                      stops=(Stop(StopReason.FORCE_LIMIT, lambda t, y: y - 0.3),))
     assert not traj.ok and traj.reason is StopReason.FORCE_LIMIT and traj.status == 1
     assert traj.t_end == pytest.approx(0.3, abs=1e-9) and traj.y_end == pytest.approx(0.3)
+
+
+STIFF_LAMBDA = -1e5
+
+
+def test_implicit_steps_stop_where_a_stop_reaches_zero():
+    """y = cos t on a stiff manifold, stopped at y = 0.2 (t = arccos 0.2), located on the
+    implicit steps' dense output."""
+    def f(t, y):
+        return STIFF_LAMBDA * (y - math.cos(t)) - math.sin(t)
+
+    traj = integrate(f, 0.0, 1.0, 2.0, jac=lambda t, y: STIFF_LAMBDA,
+                     stops=(Stop(StopReason.FORCE_LIMIT, lambda t, y: 0.2 - y),))
+    assert traj.reason is StopReason.FORCE_LIMIT and traj.stiff_steps > 0.5 * traj.steps
+    assert traj.t_end == pytest.approx(math.acos(0.2), abs=KINK_LOCATION)
+    assert traj.y_end == pytest.approx(0.2, abs=KINK_LOCATION)  # |dy/dt| < 1
+
+
+def test_implicit_steps_land_on_a_kink():
+    """The manifold y = cos t pulled by a second, one-sided spring below y = 0.5 (a kink of
+    f at y = 0.5): the stiff steps end on the kink (a step starts there) and the solution
+    matches a tight solve on either side."""
+    from scipy.integrate import solve_ivp
+
+    def f(t, y):
+        return STIFF_LAMBDA * (y - math.cos(t)) - math.sin(t) + 1e3 * max(0.5 - y, 0.0)
+
+    def jac(t, y):
+        return STIFF_LAMBDA - (1e3 if y < 0.5 else 0.0)
+
+    traj = integrate(f, 0.0, 1.0, 1.5, jac=jac, kinks=(Kink("y = 0.5", lambda t, y: y - 0.5),))
+    (c,) = traj.crossings
+    assert traj.ok and c.sign == -1 and traj.stiff_steps > 0.5 * traj.steps
+    assert np.any(traj.t0 == c.time)  # a step starts on the kink
+    ref = solve_ivp(lambda t, y: [f(t, y[0])], (0.0, 1.5), [1.0], method="Radau",
+                    jac=lambda t, y: [[jac(t, y[0])]], rtol=1e-12, atol=1e-14,
+                    dense_output=True)
+    t = np.linspace(0.0, 1.5, 301)
+    np.testing.assert_allclose(traj(t), ref.sol(t)[0], atol=1e-7)
