@@ -14,7 +14,7 @@ from types import MappingProxyType
 
 import numpy as np
 
-from .domain import ModelDomainError
+from .domain import ModelDomainError, StateOutOfDomain
 from .experiments import Experiment, check_experiment
 from .formulations import get_formulation
 from .loading import phase_spans
@@ -33,6 +33,10 @@ TOUCH_FRACTION, TOUCH_TOLERANCE = 1e-2, 1e-7
 MAX_DURATION = 1e4  # s; a bound against typos (a day of muscle time is not a teaching case)
 #: Most output samples of one run (13 columns of 8 bytes: about 100 MB).
 MAX_SAMPLES = 1_000_000
+#: What refining an event on the dense output may meet: no clean sign change at its
+#: resolution, or a state between two samples just outside the formulation's domain (where
+#: the run ends at the domain's edge): the event is then placed at a sample.
+REFINE_ERRORS = (NoBracket, StateOutOfDomain, ArithmeticError)
 #: A solver that starts farther than this from the initial muscle length asked for [m] says
 #: so in the run's message (the rigid-tendon model starts in balance).
 MOVED_START = 1e-9
@@ -242,7 +246,7 @@ def _speed_events(t, v, vmax, speed_at, ok) -> list:
     for i in np.flatnonzero(np.sign(margin[:-1]) * np.sign(margin[1:]) < 0):
         try:
             tc = brentq(lambda tt: speed_at(tt) + vmax, t[i], t[i + 1], xtol=1e-12)
-        except NoBracket:  # not a clean sign change at the resolution of the dense output
+        except REFINE_ERRORS:
             tc = t[i]
         events.append(Event.make("speed_limit_reached" if margin[i + 1] < 0
                                  else "speed_limit_left", tc))
@@ -253,7 +257,10 @@ def _speed_events(t, v, vmax, speed_at, ok) -> list:
     for i in inner:
         if margin[i] > TOUCH_FRACTION * vmax:
             continue
-        t_min, m_min = _golden_minimum(lambda tt: speed_at(tt) + vmax, t[i - 1], t[i + 1])
+        try:
+            t_min, m_min = _golden_minimum(lambda tt: speed_at(tt) + vmax, t[i - 1], t[i + 1])
+        except REFINE_ERRORS:
+            t_min, m_min = float(t[i]), float(margin[i])
         if m_min <= TOUCH_TOLERANCE * vmax:
             events.append(Event.make("speed_limit_reached", t_min))
     threshold = STEADY_SPEED_FRACTION * vmax
