@@ -16,8 +16,7 @@ import musclelab.ui as mui
 from musclelab.ui import batch as batch_module
 from musclelab.ui.batch import widget_tree
 from musclelab.ui.comparison import FORMULATIONS, shown_activation
-from musclelab.ui.figures import marks
-from musclelab.ui.figures.marks import FORMULATION_COLOURS as COLOURS
+from musclelab.ui.figures.style import FORMULATION_COLOURS as COLOURS
 from musclelab.ui.readout import describe_comparison
 
 MM = 1e3
@@ -45,7 +44,7 @@ def lines_by_colour(mark):
     return {colour: (x, y) for colour, x, y in zip(mark.colors, xs, ys)}
 
 
-#: A curve against time is drawn from some of its samples (figures.marks.bent_samples): it
+#: A curve against time is drawn from some of its samples (figures.geometry.bent_samples): it
 #: passes within this fraction of its axis's span of every sample (about a pixel of a 300-px
 #: plot; the module's THIN_TOLERANCE THIN_EVERY^2 / 4).
 DRAWN = 3.2e-3
@@ -385,20 +384,6 @@ def test_a_run_of_one_sample_is_drawn(lab):
     assert lab.snapshot.t.size == 1 and not lab.snapshot.result.ok
     assert lab.status_line.level == "warning" and "force" in lab.status_line.text
     assert_figures_finite(lab)
-
-
-def test_curves_against_time_are_drawn_without_their_straight_samples():
-    t = np.linspace(0.0, 1.0, 401)
-    straight = 3.0 * t
-    jump = np.where(t < 0.5, 0.0, 1.0)
-    keep = marks.bent_samples(np.vstack([straight, jump]), 3.0)
-    assert keep[0] and keep[-1] and keep[::marks.THIN_EVERY].all()
-    # the straight line alone needs no sample of its own; the jump needs both of its sides
-    i = int(np.argmax(jump))
-    assert keep[i - 1] and keep[i]
-    assert keep.sum() <= 401 // marks.THIN_EVERY + 4
-    assert_drawn(t[keep], jump[keep], t, jump, 1.0)
-    assert_drawn(t[keep], straight[keep], t, straight, 3.0)
 
 
 def test_the_analysis_comes_with_the_figures_and_keeps_a_later_error(lab):

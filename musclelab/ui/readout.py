@@ -16,7 +16,7 @@ import math
 import ipywidgets as widgets
 
 from .comparison import FORMULATIONS, TITLES, WORDS
-from .figures.marks import FORMULATION_COLOURS
+from .figures.style import FORMULATION_COLOURS
 from .status import Status, describe
 
 #: A lag shorter than this [s] is "at the same time" (a sample of a 401-sample, 1-s run is

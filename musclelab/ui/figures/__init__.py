@@ -1,7 +1,9 @@
 """The bqplot figures of the labs, each built once and updated in place.
 
-* :mod:`.marks`: colours, scales, and the helpers every figure draws with (:func:`set_xy`,
-  :class:`LineSet`, :class:`PointSet`, ...);
+* :mod:`.geometry`: which samples are drawn, bands, ranges and sticky domains (plain numpy);
+* :mod:`.style`: colours and sizes; :mod:`.factories`: the bqplot marks built with them;
+* :mod:`.marks`: what reaches a mark, only what changed (:func:`set_xy`, :func:`set_attrs`,
+  :func:`set_scale`, :class:`LineSet`, :class:`PointSet`);
 * :mod:`.force_length`: :class:`ForceLengthFigure` (``ml-fig-force-length``);
 * :mod:`.time`: :class:`TimeFigure` (``ml-fig-time``) and :class:`TimeAxes`, the time axis,
   vertical lines and points every figure against time shares;
@@ -25,34 +27,26 @@ update, so each figure's legend is HTML above it (``fig.legend``, see :mod:`..le
 
 from __future__ import annotations
 
-from .force_length import ForceLengthFigure
-from .marks import (
-    BLACK,
-    BLUE,
-    DARK,
-    GREEN,
-    GREY,
-    LIGHT_GREY,
-    ORANGE,
-    PATH_SPACING,
-    PURPLE,
-    RED,
-    LineSet,
-    PointSet,
-    fraction_of,
-    padded,
-    set_attrs,
-    set_scale,
-    set_xy,
-    thinned_path,
-    value_of,
-)
-from .speed import SpeedFigure
-from .time import TimeAxes, TimeFigure
+import importlib
 
-__all__ = [
-    "BLACK", "BLUE", "DARK", "GREEN", "GREY", "LIGHT_GREY", "ORANGE", "PATH_SPACING",
-    "PURPLE", "RED", "ForceLengthFigure", "LineSet", "PointSet", "SpeedFigure", "TimeAxes",
-    "TimeFigure", "fraction_of", "padded", "set_attrs", "set_scale", "set_xy",
-    "thinned_path", "value_of",
-]
+#: The names of the package and the module each comes from: a figure module is imported
+#: (with bqplot) on first use of one of its names, so that the geometry and the style need
+#: no widget library.
+_NAMES = {
+    "ForceLengthFigure": "force_length", "SpeedFigure": "speed", "TimeAxes": "time",
+    "TimeFigure": "time", "LineSet": "marks", "PointSet": "marks", "set_attrs": "marks",
+    "set_scale": "marks", "set_xy": "marks", "PATH_SPACING": "geometry",
+    "fraction_of": "geometry", "padded": "geometry", "thinned_path": "geometry",
+    "value_of": "geometry", **{colour: "style" for colour in (
+        "BLACK", "BLUE", "DARK", "GREEN", "GREY", "LIGHT_GREY", "ORANGE", "PURPLE", "RED")},
+}
+
+__all__ = sorted(_NAMES)
+
+
+def __getattr__(name):
+    if name in _NAMES:
+        value = getattr(importlib.import_module(f"{__name__}.{_NAMES[name]}"), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -12,16 +12,9 @@ import numpy as np
 
 from ..legend import Legend, line_swatch
 from .comparison import HEIGHT, TOP_ROOM, ComparisonAxes, lines_mark, time_axis
-from .marks import (
-    BLACK,
-    FORMULATION_COLOURS,
-    LIGHT_GREY,
-    LineSet,
-    band_outline,
-    padded,
-    set_scale,
-    set_xy,
-)
+from .geometry import band_outline, padded
+from .marks import LineSet, set_scale, set_xy
+from .style import BLACK, FORMULATION_COLOURS, LIGHT_GREY
 
 
 class ActivationFigure(ComparisonAxes):

@@ -24,8 +24,11 @@ import numpy as np
 
 from ..comparison import FORMULATIONS, TITLES
 from ..legend import Legend, dot_swatch, line_swatch
+from .factories import figure_init
 from .force_length import ForceLengthFigure, equilibrium_points
-from .marks import (
+from .geometry import fraction_of, padded, thinned_path, value_of
+from .marks import LineSet, PointSet, set_attrs, set_scale, set_xy
+from .style import (
     DARK,
     EQ_SIZE,
     FORMULATION_COLOURS,
@@ -34,16 +37,6 @@ from .marks import (
     RED,
     STATE_SIZE,
     TIME_DOT_SIZE,
-    LineSet,
-    PointSet,
-    figure_init,
-    fraction_of,
-    padded,
-    set_attrs,
-    set_scale,
-    set_xy,
-    thinned_path,
-    value_of,
 )
 from .time import TimeAxes
 

@@ -19,14 +19,9 @@ from .comparison import (
     style_key,
     time_axis,
 )
-from .marks import (
-    FORMULATION_COLOURS,
-    RED,
-    LineSet,
-    band_outline,
-    padded,
-    set_scale,
-)
+from .geometry import band_outline, padded
+from .marks import LineSet, set_scale
+from .style import FORMULATION_COLOURS, RED
 
 
 class EnergyFigure(ComparisonAxes):

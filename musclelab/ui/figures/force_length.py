@@ -10,7 +10,10 @@ import bqplot as bq
 import numpy as np
 
 from ..legend import Legend
-from .marks import (
+from .factories import figure_init, legend_dot, point_scatter
+from .geometry import thinned_path, vertical_lines
+from .marks import PointSet, set_attrs, set_scale, set_xy
+from .style import (
     BLACK,
     BLUE,
     DARK,
@@ -22,15 +25,6 @@ from .marks import (
     ORANGE,
     RED,
     STATE_SIZE,
-    PointSet,
-    figure_init,
-    legend_dot,
-    point_scatter,
-    set_attrs,
-    set_scale,
-    set_xy,
-    thinned_path,
-    vertical_lines,
 )
 
 

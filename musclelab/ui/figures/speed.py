@@ -6,26 +6,10 @@ import bqplot as bq
 import numpy as np
 
 from ..legend import Legend
-from .marks import (
-    BLUE,
-    EQ_SIZE,
-    LEGEND_ROOM,
-    LIMIT_SIZE,
-    ORANGE,
-    PURPLE,
-    RED,
-    TIME_DOT_SIZE,
-    PointSet,
-    band_outline,
-    figure_init,
-    legend_dot,
-    legend_line,
-    padded,
-    set_attrs,
-    set_scale,
-    set_xy,
-    value_of,
-)
+from .factories import figure_init, legend_dot, legend_line
+from .geometry import band_outline, padded, value_of
+from .marks import PointSet, set_attrs, set_scale, set_xy
+from .style import BLUE, EQ_SIZE, LEGEND_ROOM, LIMIT_SIZE, ORANGE, PURPLE, RED, TIME_DOT_SIZE
 from .time import TimeAxes
 
 

@@ -11,7 +11,10 @@ import bqplot as bq
 import numpy as np
 
 from ..legend import Legend
-from .marks import (
+from .factories import figure_init, point_scatter
+from .geometry import fraction_of, padded, value_of
+from .marks import LineSet, PointSet, set_scale, set_xy
+from .style import (
     BLACK,
     BLUE,
     DARK,
@@ -22,15 +25,6 @@ from .marks import (
     PURPLE,
     RED,
     TIME_DOT_SIZE,
-    LineSet,
-    PointSet,
-    figure_init,
-    fraction_of,
-    padded,
-    point_scatter,
-    set_scale,
-    set_xy,
-    value_of,
 )
 
 #: Heights of the event pins on the time and speed plots, as fractions of the plot height,

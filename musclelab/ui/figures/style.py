@@ -1,0 +1,32 @@
+"""The look of the figures: colours, sizes, margins (numbers and strings only)."""
+
+from __future__ import annotations
+
+BLUE, ORANGE, GREEN, RED = "#1f77b4", "#ff7f0e", "#2ca02c", "#d62728"
+BLACK, GREY, LIGHT_GREY, DARK = "#111111", "#9e9e9e", "#c8c8c8", "#333333"
+PURPLE = "#9467bd"
+#: One colour per formulation, the same in every figure of the rigid-versus-elastic lab
+#: (Okabe–Ito blue, orange and reddish purple: told apart with every kind of colour vision).
+FORMULATION_COLOURS = {"evolution": "#0072B2", "elastic_hill": "#E69F00",
+                       "rigid_hill": "#CC79A7"}
+EVENT_COLOURS = {"tendon_taut": RED, "tendon_slack": "#8c564b",
+                 "speed_limit_reached": PURPLE, "domain_reached": BLACK}
+MARGIN = {"top": 40, "bottom": 56, "left": 64, "right": 24}
+#: Fraction of the data's span left empty above it in the time and speed plots (the event
+#: labels, and bqplot's legend in an export).
+LEGEND_ROOM = 0.55
+#: Where the legend-only lines lie: far outside every axis range (which the figures set).
+OFF_PLOT = -1e12
+#: Equilibrium markers: size, outline width, and (colour, filled, legend text) of each style.
+EQ_SIZE, EQ_STROKE = 110, 2.5
+#: Sizes relative to EQ_SIZE: the state point, the points where v reaches -vmax, the dots that
+#: mark the state on the time and speed plots, the event pins.
+STATE_SIZE, LIMIT_SIZE, TIME_DOT_SIZE, PIN_SIZE = 0.6, 0.45, 0.3, 0.08
+EQUILIBRIUM_STYLES = ((GREEN, True, "equilibrium, stable (filled)"),
+                      (GREEN, False, "equilibrium, unstable (hollow)"),
+                      (GREY, True, "outside [LM_min, LM_max] (grey)"))
+#: The legend box of an exported figure: bqplot sizes it as (longest label + 2) em of the
+#: box's own font size, so 7px makes it fit 11.5px text (it would be twice too wide otherwise).
+LEGEND_STYLE = {"fill": "white", "fill-opacity": 0.85, "stroke": LIGHT_GREY, "font-size": "7px"}
+LEGEND_TEXT = {"font-size": "11.5px"}
+TITLE_STYLE = {"font-size": "14px"}
