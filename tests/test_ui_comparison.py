@@ -353,27 +353,24 @@ def test_a_classic_run_that_stopped_early_is_said_and_drawn_so_far(lab):
     assert_figures_finite(lab)
 
 
-def test_an_internal_failure_of_a_classic_model_leaves_the_others(monkeypatch):
-    """A classic formulation raising something the core does not turn into words (a bug):
-    the comparison goes on without it and says so; the evolution law's own errors still
-    reach the status line as usual."""
-    real = ml.simulate
+def test_an_internal_failure_of_a_classic_model_is_not_hidden(monkeypatch):
+    """A classic formulation raising something the core does not turn into words is a bug:
+    the lab says "Something went wrong" (what the sweeps of test_ui_sweep.py look for), it
+    does not carry on without that formulation."""
+    real = comparison_module.simulate
 
     def simulate(*args, model="evolution", **kw):
         if model == "rigid_hill":
             raise ZeroDivisionError("a bug")
         return real(*args, model=model, **kw)
 
-    monkeypatch.setattr(ml, "simulate", simulate)
-    monkeypatch.setattr(comparison_module, "simulate", simulate)  # what ml.compare calls
     lab = mui.ComparisonLab()
-    run = lab.snapshot.runs["rigid_hill"]
-    assert run.refused and "internal ZeroDivisionError" in run.message
-    assert f"The rigid-tendon Hill model did not run. {run.message}" in \
-        lab.status_line.status.details
-    assert lab.status_line.level == "ok"
-    assert not lab.snapshot.runs["elastic_hill"].refused
-    assert_figures_finite(lab)
+    shown = lab.snapshot
+    monkeypatch.setattr(comparison_module, "simulate", simulate)  # what ml.compare calls
+    lab.total_length.value = 410.0
+    assert lab.status_line.text.startswith("Something went wrong: ZeroDivisionError: a bug")
+    assert lab.snapshot is shown  # the last valid plot stays
+    assert "Traceback" not in lab.status.value
 
 
 def test_a_run_of_one_sample_is_drawn(lab):

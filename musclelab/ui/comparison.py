@@ -15,12 +15,10 @@ from __future__ import annotations
 
 import warnings
 from dataclasses import dataclass, field
-from types import MappingProxyType
 
 import numpy as np
 
 import musclelab as ml
-from musclelab.comparison import summarise
 from musclelab.formulations import NAMES
 
 from .defaults import MM_PER_M
@@ -149,49 +147,18 @@ def shown_activation(values) -> np.ndarray:
         ACTIVATION_CAP))
 
 
-def _refused(experiment, p, name: str, message: str) -> ml.Result:
-    empty = {column: np.zeros(0) for column in ml.COLUMNS}
-    return ml.Result(**empty, ok=False, message=message, experiment=experiment, parameters=p,
-                     model=name)
-
-
-def compare(experiment, p, duration: float, samples: int) -> ml.Comparison:
-    """:func:`musclelab.compare`, and if a classic formulation fails in a way the core does not
-    turn into words (an internal exception: a bug), the comparison without it, the failure
-    said in a sentence; the evolution law's own errors are raised as usual."""
-    try:
-        return ml.compare(experiment, p, duration, samples)
-    except ValueError:  # ModelDomainError included: the evolution law refused the start
-        raise
-    except Exception:  # noqa: BLE001 - one formulation's internal failure: run them one by one
-        pass
-    results = {"evolution": ml.simulate(experiment, p, duration, samples)}
-    for name in FORMULATIONS[1:]:
-        try:
-            results[name] = ml.simulate(experiment, p, duration, samples, model=name)
-        except ml.ModelDomainError as exc:
-            results[name] = _refused(experiment, p, name, str(exc))
-        except Exception as exc:  # noqa: BLE001 - said in words, the others still shown
-            results[name] = _refused(
-                experiment, p, name, f"{WORDS[name][0].upper()}{WORDS[name][1:]} could not "
-                f"be computed for this setting (an internal {type(exc).__name__}: a bug, "
-                "please report the setting).")
-    return ml.Comparison(results=MappingProxyType(results), summary=summarise(results),
-                         experiment=experiment, parameters=p)
-
-
 def take_comparison(kind: str, experiment, p: ml.MuscleParameters, duration: float,
                     samples: int, level: float) -> ComparisonSnapshot:
     """Run the three formulations for one setting and collect what the lab's figures show,
     but for the rigid-tendon analysis (:func:`analyse`).
 
-    Raises what :func:`musclelab.compare` raises (ValueError, ml.ModelDomainError) when the
-    evolution law, the reference, cannot start; a classic formulation that cannot is kept as
-    a refused run with its reason.
+    Raises what :func:`musclelab.compare` raises: ValueError (ml.ModelDomainError) when the
+    evolution law, the reference, cannot start (a classic formulation that cannot is a
+    refused run with its reason), and any other exception a formulation raises (a bug).
     """
     with warnings.catch_warnings(), np.errstate(all="ignore"):
         warnings.simplefilter("ignore")
-        comparison = compare(experiment, p, duration, samples)
+        comparison = ml.compare(experiment, p, duration, samples)
         evolution = comparison.results["evolution"]
         base = snapshot_of(kind, evolution, duration, level)
         runs = {name: _run(name, res) for name, res in comparison.results.items()}
