@@ -1,20 +1,20 @@
 """Kernel-side time of one lab update (solve + equilibria + mark updates), per lab.
 
-Drags the main slider of each lab across its range, as a student would (the rigid-vs-elastic
-lab once per experiment: each of its updates solves three formulations, re-runs the evolution
-law with the rigid model's activation and audits the energy), and prints the median, 90th
-percentile and maximum of the two blocks of work a slider move gives the kernel (the target is
-under 10 ms for each): ``lab.last_update_seconds``, the runs and the force-length plane, and
-``lab.last_secondary_seconds``, the redraw of the other figures (with the rigid-tendon analysis
-they show), which a kernel runs as a callback of its own a moment later (SECONDARY_DELAY_S;
-moves that come faster share one redraw), so that other messages are served in between; and
-their sum, plus the time of one scrubber step. Those updates keep no run
-(musclelab/ui/cache.py), so each one solves; "kept ms" is the median of the same drag repeated
-with the runs kept, as a slider that comes back to a value, or steps onto one computed ahead,
-finds them. The widget messages go as they do to a browser that has answered
-(musclelab/ui/batch.py: one batch for the force-length plane and the status line, one for the
-time and speed figures) and are JSON-encoded as a kernel would send them (their binary buffers
-counted), so the serialisation cost is included; no front end is needed.
+Drags the main slider of each lab (its experiment's first input) across its range, as a student
+would (the rigid-vs-elastic lab once per experiment: each of its updates solves three
+formulations, re-runs the evolution law with the rigid model's activation and audits the
+energy), and prints the median, 90th percentile and maximum of the two blocks of work a slider
+move gives the kernel (the target is under 10 ms for each), as musclelab/ui/timing.py records
+them from outside the lab: the update, the runs and the force-length plane, and the redraw of
+the other figures (with the rigid-tendon analysis they show), which a kernel runs as a callback
+of its own a moment later (musclelab/ui/schedule.py; moves that come faster share one redraw),
+so that other messages are served in between; and their sum, plus the time of one scrubber
+step. Those updates keep no run (musclelab/ui/cache.py), so each one solves; "kept ms" is the
+median of the same drag repeated with the runs kept, as a slider that comes back to a value, or
+steps onto one computed ahead, finds them. The widget messages go as they do to a browser that
+has answered (musclelab/ui/batch.py: one batch for the force-length plane and the status line,
+one for the time and speed figures) and are JSON-encoded as a kernel would send them (their
+binary buffers counted), so the serialisation cost is included; no front end is needed.
 
     .venv/bin/python benchmarks/bench_ui_kernel.py [--steps 200]
 """
@@ -51,30 +51,29 @@ def _drag_values(s, steps):
     return np.round(np.concatenate([ramp, ramp[::-1]]) / s.step) * s.step
 
 
-def kept_run_ms(lab, control, steps) -> float:
+def kept_run_ms(lab, timer, control, steps) -> float:
     """Median update time of a drag over values whose runs are kept already."""
     from musclelab.ui.cache import SnapshotCache
 
     lab.cache = SnapshotCache()
     for value in _drag_values(control, steps):  # computes and keeps the runs
         control.value = float(value)
-    lab.update_times.clear()
+    timer.clear()
     for value in _drag_values(control, steps):
         control.value = float(value)
-    return statistics.median(np.array(lab.update_times) * 1e3)
+    return statistics.median(np.array(timer.updates) * 1e3)
 
 
-def bench_lab(lab, control, steps):
+def bench_lab(lab, timer, control, steps):
     from musclelab.ui.cache import SnapshotCache
 
     lab.cache = SnapshotCache(size=0)  # every update solves
-    lab.update_times.clear()
-    lab.secondary_times.clear()
+    timer.clear()
     EncodingComm.messages = EncodingComm.sent_bytes = 0
     for value in _drag_values(control, steps):
         control.value = float(value)
-    times = np.array(lab.update_times) * 1e3
-    redraws = np.array(lab.secondary_times) * 1e3
+    times = np.array(timer.updates) * 1e3
+    redraws = np.array(timer.redraws) * 1e3
     n_updates = len(times)
     per_update_kb = EncodingComm.sent_bytes / max(n_updates, 1) / 1024
     per_update_messages = EncodingComm.messages / max(n_updates, 1)
@@ -103,8 +102,9 @@ def main():
     comm.create_comm = EncodingComm
 
     t0 = time.perf_counter()
+    import musclelab as ml
     import musclelab.ui as mui
-    from musclelab.ui import batch
+    from musclelab.ui import batch, timing
 
     batch.channel().ready = True  # as once a page has loaded the channel's front end
 
@@ -117,8 +117,8 @@ def main():
     print(f"the rigid-vs-elastic lab built and first-drawn in "
           f"{(time.perf_counter() - t0) * 1e3:.0f} ms (three formulations, the rigid-tendon "
           f"analysis and the energy audits)")
-    for kind in ("isotonic", "generic"):
-        app.lab(kind)
+    for name in app.names:
+        app.lab(name)
     from musclelab.ui.app import freeze_heap
 
     freeze_heap()  # as App does inside a kernel once its labs are built
@@ -129,17 +129,16 @@ def main():
           f"{'kB':>6s} {'scrub ms':>9s} {'kept ms':>8s}")
     worst = 0.0
     comparison = app.comparison
-    cases = [("isometric", app.isometric, app.isometric.total_length, None),
-             ("isotonic", app.isotonic, app.isotonic.load, None),
-             ("generic", app.generic, app.generic.total_length, None)]
-    cases += [(f"comparison {kind}", comparison,
-               comparison.load if kind == "isotonic" else comparison.total_length, kind)
-              for kind in ("isometric", "isotonic", "generic")]
-    for name, lab, control, kind in cases:
+    cases = [(name, app.lab(name), None) for name in ml.EXPERIMENTS]
+    cases += [(f"comparison {name}", comparison, name) for name in ml.EXPERIMENTS]
+    for name, lab, kind in cases:
         if kind is not None:
             lab.experiment_kind.value = kind  # with that experiment's default setting
-        times, redraws, kb, messages, scrub = bench_lab(lab, control, args.steps)
-        kept = kept_run_ms(lab, control, args.steps)
+        control = next(iter(lab.form.sliders.values()))  # the experiment's first input
+        timer = timing.attach(lab)
+        times, redraws, kb, messages, scrub = bench_lab(lab, timer, control, args.steps)
+        kept = kept_run_ms(lab, timer, control, args.steps)
+        timer.detach()
         median = statistics.median(times)
         worst = max(worst, median, statistics.median(redraws))
         total = statistics.median(times + redraws)

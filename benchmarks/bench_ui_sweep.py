@@ -4,10 +4,10 @@ The seeded sweep of tests/test_ui_sweep.py (the same settings, and more of the s
 tests/ui_settings.py), timed:
 for each lab and preset it sets every control to a random in-range value and updates once,
 as a student's slider move does, and prints the median, 99th percentile and maximum of the
-two blocks of kernel-side work it gives (``lab.last_update_seconds``: the runs, the
-equilibria, the force-length plane; ``lab.last_secondary_seconds``: the other figures, with
-the rigid-tendon analysis they show, a callback of its own in a kernel) against the 10 ms
-budget for each, and of their sum, with the slowest settings in words. No run is kept or computed
+two blocks of kernel-side work it gives, as musclelab/ui/timing.py records them (the update:
+the runs, the equilibria, the force-length plane; the redraw: the other figures, with the
+rigid-tendon analysis they show, a callback of its own in a kernel) against the 10 ms budget
+for each, and of their sum, with the slowest settings in words. No run is kept or computed
 ahead (musclelab/ui/cache.py), so every update computes its runs; the widget messages are
 JSON-encoded as a kernel would send them (benchmarks/bench_ui_kernel.py).
 
@@ -29,7 +29,7 @@ sys.path.insert(0, str(REPO / "tests"))
 sys.path.insert(0, str(REPO / "benchmarks"))
 
 from bench_ui_kernel import BUDGET_MS, EncodingComm, load_average  # noqa: E402
-from ui_settings import SETTINGS_PER_PRESET, sweep, sweep_seed  # noqa: E402
+from ui_settings import BEFORE, SETTINGS_PER_PRESET, UPDATED, sweep, sweep_seed  # noqa: E402
 
 #: Settings per lab and preset: the test's, and more from the same seeded streams.
 BENCH_SETTINGS = 50
@@ -52,8 +52,9 @@ def main(argv=None) -> int:
     comm.create_comm = EncodingComm
 
     import musclelab as ml
-    from musclelab.ui import batch
+    from musclelab.ui import batch, timing
     from musclelab.ui.cache import SnapshotCache
+    from musclelab.ui.labs import lab_class
 
     batch.channel().ready = True  # as once a page has loaded the channel's front end
     print(f"bench_ui_sweep: {args.settings} random settings per lab and preset, seeded as "
@@ -66,23 +67,24 @@ def main(argv=None) -> int:
     every, every_redraw, totals, slow = [], [], [], []
     import musclelab.ui as mui
 
-    labs = (mui.IsometricLab, mui.IsotonicLab, mui.GenericLab, mui.ComparisonLab)  # the test's
+    # the test's: every experiment's lab, then the rigid-versus-elastic lab
+    labs = (*(lab_class(name) for name in ml.EXPERIMENTS), mui.ComparisonLab)
     from musclelab.ui.app import freeze_heap
 
     for k, cls in enumerate(labs):
         lab = cls()
         freeze_heap()  # as App does inside a kernel once a lab is built
         lab.cache = SnapshotCache(size=0)
+        timer = timing.attach(lab)
         for j, preset in enumerate(ml.PRESETS):
-            times, redraws, drawn = [], [], 0
-            for setting, seconds in sweep(lab, preset, sweep_seed(k, j), args.settings):
-                if setting is None:
+            times, redraws = [], []
+            for stage, setting in sweep(lab, preset, sweep_seed(k, j), args.settings):
+                if stage == BEFORE:
+                    timer.clear()
+                if stage != UPDATED:
                     continue
-                if seconds is None:  # before the update
-                    drawn = len(lab.secondary_times)
-                    continue
-                ms = seconds * 1e3
-                redraw = lab.secondary_times[-1] * 1e3 if len(lab.secondary_times) > drawn \
+                ms = timer.last_update * 1e3
+                redraw = timer.last_redraw * 1e3 if timer.redraws \
                     else 0.0  # a setting refused: nothing redrawn
                 times.append(ms)
                 redraws.append(redraw)

@@ -24,8 +24,9 @@ import musclelab.ui as mui
 from musclelab.result import COLUMNS
 from musclelab.ui import app as app_module
 from musclelab.ui import figures as figures_module
+from musclelab.ui import schedule as schedule_module
 from musclelab.ui.figures import GREEN, GREY
-from musclelab.ui.labs import base as labs_module
+from musclelab.ui.labs import experiment as experiment_module
 from musclelab.ui.snapshot import CURVE_POINTS, without_flat_interiors
 from musclelab.ui.status import Status, describe
 
@@ -197,10 +198,10 @@ def test_inside_a_kernel_the_labs_are_frozen_out_of_the_collector(monkeypatch):
 def test_a_lab_that_cannot_be_built_says_so_in_its_tab(monkeypatch):
     app = mui.App()
 
-    def broken(preset):
+    def broken(name, preset):
         raise RuntimeError("no such preset")
 
-    monkeypatch.setitem(app_module.LAB_CLASSES, "generic", broken)
+    monkeypatch.setattr(app_module, "build_lab", broken)
     app.tabs.selected_index = 2
     text = app.tabs.children[2].value
     assert "could not be built" in text and "RuntimeError: no such preset" in text
@@ -400,7 +401,10 @@ def test_generic_initial_length(generic):
     assert generic.initial_length.disabled
     assert generic.initial_length.value == pytest.approx(
         ml.passive_equilibrium(0.415, ml.soleus()) * MM, abs=0.05)
-    generic.passive_start.value = False
+    assert "ml-initial-length-default" in generic.initial_length_default._dom_classes
+    assert generic.initial_length_default.description == \
+        "start at the passive equilibrium at L(0), where FT = FPE"
+    generic.initial_length_default.value = False
     assert not generic.initial_length.disabled
     generic.initial_length.value = 30.0
     assert generic.experiment().initial_muscle_length == pytest.approx(0.030)
@@ -457,7 +461,7 @@ def test_unexpected_errors_are_short_and_without_traceback(isometric, monkeypatc
     def broken(*args, **kwargs):
         raise RuntimeError("solver exploded")
 
-    monkeypatch.setattr(labs_module, "take_snapshot", broken)
+    monkeypatch.setattr(experiment_module, "take_snapshot", broken)
     isometric.total_length.value = 420.0
     assert isometric.status_line.text.startswith("Something went wrong: RuntimeError: "
                                                  "solver exploded")
@@ -618,19 +622,30 @@ def test_an_exported_force_length_figure_names_the_setting(isometric, monkeypatc
     assert fl.title == "Force–length plane"
 
 
-# --- speed ----------------------------------------------------------------------------------
-
-
-def test_update_is_timed_and_fast(isometric):
-    times = isometric.time_update(10)
-    assert len(times) == 10 and all(np.isfinite(times))
-    # the target is 10 ms (benchmarks/bench_ui_kernel.py); a loaded CI machine gets slack
-    assert np.median(times) < 0.05
+# --- live runs ------------------------------------------------------------------------------
 
 
 def test_live_updates_are_small(isometric):
     assert isometric.samples <= 401
     assert len(isometric.snapshot.t) == isometric.samples
+
+
+def test_the_benchmarks_instrument_records_each_block_from_outside(isometric):
+    """musclelab/ui/timing.py (benchmarks/bench_ui_kernel.py times with it): one duration per
+    update and per redraw; a refused setting has no redraw; detached, nothing more."""
+    from musclelab.ui import timing
+
+    times = timing.attach(isometric)
+    assert np.isnan(times.last_update) and np.isnan(times.last_redraw)
+    isometric.total_length.value = 410.0
+    assert len(times.updates) == len(times.redraws) == 1
+    assert times.last_update >= 0.0 and times.last_redraw >= 0.0
+    isometric.initial_length.value = 62.0  # singular with this tendon: refused, no redraw
+    assert isometric.status_line.level == "error"
+    assert (len(times.updates), len(times.redraws)) == (2, 1)
+    times.detach()
+    isometric.total_length.value = 411.0
+    assert (len(times.updates), len(times.redraws)) == (2, 1)
 
 
 # --- what a change sends to the browser ---------------------------------------------------------
@@ -670,7 +685,7 @@ def test_an_unchanged_setting_sends_nothing_to_the_figures(isometric, sent):
 
 
 def test_time_and_speed_figures_follow_the_force_length_plane():
-    delay = labs_module.SECONDARY_DELAY_S
+    delay = schedule_module.SECONDARY_DELAY_S
 
     async def scenario():
         lab = mui.IsometricLab(defer=delay)  # as in a kernel: time and speed figures deferred
@@ -697,7 +712,7 @@ def test_time_and_speed_figures_follow_the_force_length_plane():
 
 def test_flush_draws_a_deferred_redraw_at_once():
     async def scenario():
-        lab = mui.IsometricLab(defer=labs_module.SECONDARY_DELAY_S)
+        lab = mui.IsometricLab(defer=schedule_module.SECONDARY_DELAY_S)
         lab.total_length.value = 423.0
         lab.time_index.value = 40  # while the redraw waits: it will show the state at 40
         assert lab.redraw_pending
@@ -737,7 +752,7 @@ def test_no_deferral_when_asked_or_outside_an_event_loop(isometric):
 
 def test_a_failing_deferred_redraw_becomes_a_message():
     async def scenario():
-        lab = mui.IsometricLab(defer=labs_module.SECONDARY_DELAY_S)
+        lab = mui.IsometricLab(defer=schedule_module.SECONDARY_DELAY_S)
 
         def broken(snap):
             raise RuntimeError("time plot exploded")
@@ -745,7 +760,7 @@ def test_a_failing_deferred_redraw_becomes_a_message():
         lab.fig_time.draw = broken
         lab.total_length.value = 423.0
         assert lab.redraw_pending  # the failure happens later, in the event loop's callback
-        await asyncio.sleep(5 * labs_module.SECONDARY_DELAY_S)
+        await asyncio.sleep(5 * schedule_module.SECONDARY_DELAY_S)
         assert lab.status_line.text.startswith("Something went wrong: RuntimeError: time plot "
                                                "exploded")
         assert "Traceback" not in lab.status.value

@@ -13,8 +13,9 @@ from threads import in_fresh_thread
 
 import musclelab as ml
 import musclelab.ui as mui
+from musclelab.ui import schedule as schedule_module
 from musclelab.ui.cache import SnapshotCache, neighbours, snapshot_key
-from musclelab.ui.labs import base as labs_module
+from musclelab.ui.labs import experiment as experiment_module
 
 MM = 1e3
 
@@ -23,13 +24,13 @@ MM = 1e3
 def counted(monkeypatch):
     """The number of runs the labs compute from now on (calls of take_snapshot)."""
     calls = []
-    real = labs_module.take_snapshot
+    real = experiment_module.take_snapshot
 
     def take(*args):
         calls.append(args)
         return real(*args)
 
-    monkeypatch.setattr(labs_module, "take_snapshot", take)
+    monkeypatch.setattr(experiment_module, "take_snapshot", take)
     return calls
 
 
@@ -146,20 +147,20 @@ def test_a_run_key_is_its_inputs():
 
 
 def test_inside_a_kernel_a_slider_move_computes_its_neighbours_soon(monkeypatch):
-    monkeypatch.setattr(labs_module, "_in_running_kernel", lambda: True)
+    monkeypatch.setattr(schedule_module, "in_running_kernel", lambda: True)
 
     async def scenario():
         lab = mui.IsometricLab(defer=0)
         lab.total_length.value = 410.0
-        assert lab._prefetch_timer is not None
+        assert lab.scheduler.prefetch_pending
         assert len(lab.cache) == 2  # 407 and 410 mm
-        await asyncio.sleep(3 * labs_module.PREFETCH_DELAY_S)
-        assert lab._prefetch_timer is None
+        await asyncio.sleep(3 * schedule_module.PREFETCH_DELAY_S)
+        assert not lab.scheduler.prefetch_pending
         hits = lab.cache.hits
         lab.total_length.value = 410.1
         assert lab.cache.hits == hits + 1
         lab.activation.value = 0.5  # not an experiment slider: nothing computed ahead
-        assert lab._prefetch_timer is None
+        assert not lab.scheduler.prefetch_pending
 
     in_fresh_thread(lambda: asyncio.run(scenario()))
 
@@ -167,7 +168,7 @@ def test_inside_a_kernel_a_slider_move_computes_its_neighbours_soon(monkeypatch)
 def test_outside_a_kernel_nothing_is_computed_ahead(counted):
     lab = mui.IsometricLab()
     lab.total_length.value = 410.0
-    assert lab._prefetch_timer is None and len(counted) == 2  # 407 and 410 mm, no neighbour
+    assert not lab.scheduler.prefetch_pending and len(counted) == 2  # 407 and 410 mm, no neighbour
 
 
 @pytest.mark.parametrize("make", [mui.GenericLab, mui.IsotonicLab])

@@ -187,27 +187,45 @@ def test_a_rigid_tendon_stretched_faster_than_b_is_refused_in_words(lab):
     assert_figures_finite(lab)
 
 
-def test_the_experiment_selector_shows_its_sliders_and_the_thesis_case(lab):
-    shown = {name: getattr(lab, name).layout.display != "none"
-             for name in ("total_length", "load", "final_length", "rate")}
-    assert shown == {"total_length": True, "load": False, "final_length": False, "rate": False}
-    lab.experiment_kind.value = "generic"  # a click: the generic thesis case
+def test_the_experiment_choice_shows_each_experiment_s_form_at_its_thesis_case(lab):
+    """One choice per experiment of ml.EXPERIMENTS; the chosen one's form only is on the
+    page, at its description's starting values, and the run is of that experiment."""
+    assert [value for _, value in lab.experiment_kind.options] == list(ml.EXPERIMENTS)
+    p = ml.soleus()
+    for name, description in ml.EXPERIMENTS.items():
+        lab.experiment_kind.value = name  # a click
+        form = lab.form
+        assert form.description is description
+        assert lab._form_box.children == (form.box,)
+        values, defaults = form.values(), description.defaults(p)
+        for item in description.inputs:  # the description's case, on the sliders' grid
+            if item.optional:
+                assert values[item.name] is None
+            else:
+                assert values[item.name] == pytest.approx(defaults[item.name],
+                                                          abs=item.step / 2)
+        assert lab.snapshot.experiment == form.experiment(lab.activation_panel.profile())
+        assert lab.settings_text.startswith(f"Rigid vs elastic tendon: {name}, ")
+    lab.experiment_kind.value = "generic"
     assert (lab.total_length.value, lab.final_length.value, lab.rate.value) == \
         (415.0, 405.0, 8.0)
     assert lab.total_length.description.startswith("initial total length L0")
-    assert lab.initial_length.disabled
+    assert lab.initial_length.disabled  # the passive equilibrium at L(0), as the run used
     assert lab.initial_length.value == pytest.approx(
         ml.passive_equilibrium(0.415, ml.soleus()) * MM, abs=0.05)
-    assert isinstance(lab.snapshot.experiment, ml.Generic)
-    assert lab.settings_text.startswith("Rigid vs elastic tendon: generic, L0 = 415.0 mm")
     lab.experiment_kind.value = "isotonic"
     assert (lab.load.value, lab.initial_length.value) == (1300.0, 25.0)
-    assert lab.load.layout.display != "none" and lab.total_length.layout.display == "none"
     # under a constant load the rigid and the elastic tendon are the same model
     runs = lab.snapshot.runs
     assert np.array_equal(runs["rigid_hill"].muscle_length, runs["elastic_hill"].muscle_length)
+    lab.load.value = 1200.0
+    lab.experiment_kind.value = "isometric"
+    lab.experiment_kind.value = "isotonic"  # a form keeps its values while another is shown
+    assert lab.load.value == 1200.0
     lab.reset()
     assert lab.experiment_kind.value == "isometric" and lab.total_length.value == 407.0
+    lab.experiment_kind.value = "isotonic"
+    assert lab.load.value == 1300.0
 
 
 def test_phi3e_outside_0_1_is_shaded_and_said(lab):
@@ -341,8 +359,7 @@ def test_a_classic_run_that_stopped_early_is_said_and_drawn_so_far(lab):
     status = describe_comparison(copy)
     assert "The elastic-tendon Hill model stopped early. Stopped at t = 0.500 s" in \
         status.details
-    lab._draw(copy)
-    lab.flush()
+    lab.view.redraw(copy, lab.view.show(copy, lab.settings_words()))
     # drawn up to where it stopped (a multi-line mark pads a shorter line with its last point)
     drawn = lab.fig_time.series(lab.fig_time.forces, COLOURS["elastic_hill"])
     assert np.allclose(drawn[:half], cut["tendon_force"], rtol=1e-9, atol=1e-9)
@@ -390,11 +407,10 @@ def test_the_analysis_comes_with_the_figures_and_keeps_a_later_error(lab):
     snap = lab.snapshot
     assert snap.analysed and snap.analysis is not None
     assert f"lags its own run by {snap.analysis.lag * MM:.0f} ms" in lab.status_line.text
-    assert lab.last_update_seconds > 0 and lab.last_secondary_seconds > 0
     fresh = lab._take(*lab._inputs())  # as an update computes it: not analysed yet
     assert not fresh.analysed and fresh.analysis is None
     lab.parameter_sliders["min_muscle_length"].value = 45.0  # above LM_opt: refused
     assert lab.status_line.level == "error"
-    lab._pending = (snap, len(snap.t) - 1)  # the earlier run's redraw, still waiting
+    lab.scheduler.pending = (snap, len(snap.t) - 1)  # the earlier run's redraw, still waiting
     lab.flush()
     assert lab.status_line.level == "error"

@@ -2,26 +2,26 @@
 
 Nothing may escape a callback, the status line is always set, and no NaN or inf ever reaches a
 figure. Settings outside the model are fine, as long as the status line says so. The sweep runs
-every lab with every preset; it records the kernel-side time of each update (in the test
-report's properties), whose budget benchmarks/bench_ui_sweep.py checks on the same settings.
+every lab with every preset; benchmarks/bench_ui_sweep.py times the same settings.
 """
 
 from __future__ import annotations
 
-import numpy as np
 import pytest
 from test_ui import assert_figures_finite
-from ui_settings import SETTINGS_PER_PRESET, sweep, sweep_seed
+from ui_settings import BEFORE, SCRUBBED, SETTINGS_PER_PRESET, sweep, sweep_seed
 
 import musclelab as ml
 import musclelab.ui as mui
+from musclelab.ui.labs import lab_class
 from musclelab.ui.status import Status
 
 SENTINEL = Status("info", "sentinel: no update yet")
 #: Values tried on every slider: min, max and these fractions of the range in between.
 FRACTIONS = (0.0, 1.0, 0.13, 0.5, 0.87)
 
-LABS = (mui.IsometricLab, mui.IsotonicLab, mui.GenericLab, mui.ComparisonLab)
+#: Every experiment's lab (ml.EXPERIMENTS), then the rigid-versus-elastic lab.
+LABS = (*(lab_class(name) for name in ml.EXPERIMENTS), mui.ComparisonLab)
 
 
 @pytest.fixture(scope="module", params=LABS, ids=lambda c: c.kind)
@@ -68,24 +68,19 @@ def test_every_control_accepts_its_whole_range(lab):
 
 
 @pytest.mark.parametrize("preset", list(ml.PRESETS))
-def test_randomized_sweep(lab, preset, record_property):
+def test_randomized_sweep(lab, preset):
     """Random in-range settings of every control, with ``preset`` loaded first (the seeded
     sweep of tests/ui_settings.py, which benchmarks/bench_ui_sweep.py times)."""
     seed = sweep_seed(LABS.index(type(lab)), list(ml.PRESETS).index(preset))
     outcomes = {"ok": 0, "info": 0, "warning": 0, "error": 0}
-    times = []
-    for setting, seconds in sweep(lab, preset, seed):
-        if setting is None:  # the scrubber moved: the state point only
+    for stage, _ in sweep(lab, preset, seed):
+        if stage == SCRUBBED:  # the state point only
             assert_figures_finite(lab)
-        elif seconds is None:  # about to apply the setting
+        elif stage == BEFORE:
             lab.status_line.show(SENTINEL)
         else:
             assert_updated(lab)
             outcomes[lab.status_line.level] += 1
-            times.append(seconds)
-    ms = np.array(times) * 1e3
-    record_property("update_ms_median", round(float(np.median(ms)), 2))
-    record_property("update_ms_max", round(float(ms.max()), 2))
     # the sweep is not all errors: most random settings are valid runs
     assert outcomes["ok"] + outcomes["info"] + outcomes["warning"] > SETTINGS_PER_PRESET // 3
     lab.choose_preset("soleus")

@@ -31,11 +31,12 @@ def random_value(control, rng):
 def random_setting(lab, rng) -> dict:
     """Random in-range values for every control of ``lab`` that changes its run (its
     experiment's controls, the activation panel, the duration) and for a few of the muscle
-    parameters (none, one, two or all of them). The generic lab mostly starts at its passive
-    equilibrium, as students leave it."""
+    parameters (none, one, two or all of them). An optional input is mostly left to its
+    default (the generic experiment's passive start), as students leave it."""
+    defaulted = {id(box) for form in lab.forms() for box in form.defaulted.values()}
     setting = {}
     for control in lab.experiment_controls:
-        if control is getattr(lab, "passive_start", None):
+        if id(control) in defaulted:
             setting[control] = bool(rng.random() < 0.7)
         else:
             setting[control] = random_value(control, rng)
@@ -54,24 +55,30 @@ def sweep_seed(lab_index: int, preset_index: int) -> int:
     return SEED + 1000 * lab_index + preset_index
 
 
+#: What :func:`sweep` yields: about to apply a setting, the setting applied (one update), the
+#: scrubber moved.
+BEFORE, UPDATED, SCRUBBED = "before", "updated", "scrubbed"
+
+
 def sweep(lab, preset: str, seed: int, settings: int = SETTINGS_PER_PRESET):
     """Load ``preset``, then apply ``settings`` random settings one after another, each with
     one update (the controls set without an update each, as one slider move would have them
-    reach the lab); yields ``(setting, update seconds)`` after each, and ``(None, None)``
-    after a scrubber move to a random sample (every SCRUB_EVERY settings). Between settings
-    the parameters go back to the preset's, so a setting does not leak into the next."""
+    reach the lab); yields ``(BEFORE, setting)`` before each (the caller may prepare),
+    ``(UPDATED, setting)`` after it, and ``(SCRUBBED, None)`` after a scrubber move to a
+    random sample (every SCRUB_EVERY settings). Between settings the parameters go back to
+    the preset's, so a setting does not leak into the next."""
     rng = np.random.default_rng(seed)
     lab.choose_preset(preset)
     for i in range(settings):
         setting = random_setting(lab, rng)
-        yield setting, None  # the caller may prepare (a sentinel in the status line)
+        yield BEFORE, setting
         with lab._quiet():
             for control, value in setting.items():
                 control.value = value
         lab.update()
-        yield setting, lab.last_update_seconds
+        yield UPDATED, setting
         if i % SCRUB_EVERY == 0:
             lab.time_index.value = int(rng.integers(0, lab.time_index.max + 1))
-            yield None, None
+            yield SCRUBBED, None
         with lab._quiet():
             lab.parameter_panel.load(lab.parameter_panel.base)

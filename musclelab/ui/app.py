@@ -1,4 +1,4 @@
-"""The whole teaching app: the four labs as tabs, each built when it is first wanted."""
+"""The whole teaching app: a tab per experiment and the comparison, each built when wanted."""
 
 from __future__ import annotations
 
@@ -8,92 +8,95 @@ import os
 
 import ipywidgets as widgets
 
-from .labs import ComparisonLab, GenericLab, IsometricLab, IsotonicLab
-from .labs.base import _in_running_kernel
+import musclelab as ml
 
-TAB_TITLES = ("Isometric", "Isotonic", "Generic", "Rigid vs elastic")
-KINDS = ("isometric", "isotonic", "generic", "comparison")
-LAB_CLASSES = {"isometric": IsometricLab, "isotonic": IsotonicLab, "generic": GenericLab,
-               "comparison": ComparisonLab}
+from .labs import ComparisonLab, lab_class
+from .schedule import in_running_kernel as _in_running_kernel
+
+#: The last tab's lab, after one per experiment of ``ml.EXPERIMENTS``.
+COMPARISON = "comparison"
+COMPARISON_TITLE = "Rigid vs elastic"
 #: Set to "1" in the environment, ``App()`` builds every lab at once (see ``build_all``): the
 #: HTML export sets it for the kernels it runs, so that every tab of an exported page has its lab.
 BUILD_ALL_ENV = "MUSCLELAB_BUILD_ALL_LABS"
 
 
-class App(widgets.VBox):
-    """``ml.ui.App()``: a VBox holding a Tab with the isometric, isotonic and generic labs and
-    the rigid-versus-elastic comparison.
+def build_lab(name: str, preset: str):
+    """The lab called ``name`` (an experiment of ``ml.EXPERIMENTS``, or "comparison")."""
+    return ComparisonLab(preset) if name == COMPARISON else lab_class(name)(preset)
 
-    The labs are ``app.isometric``, ``app.isotonic``, ``app.generic`` and ``app.comparison``;
-    the Tab is ``app.tabs``. Only the isometric lab is built at once: a lab's widgets are a
-    third of the page, and the browser draws every tab's widgets when the page opens. The
-    others are built
-    when their tab is first selected (a line of text holds their place until then) or when
-    Python first asks for them. ``build_all=True`` builds them all at once, for a page without
-    a kernel (the HTML export); the default ``None`` reads ``BUILD_ALL_ENV`` from the
-    environment ("1": build all).
+
+class App(widgets.VBox):
+    """``ml.ui.App()``: a VBox holding a Tab with one lab per experiment of
+    ``ml.EXPERIMENTS`` (in its order) and the rigid-versus-elastic comparison last.
+
+    ``app.lab(name)`` is the lab of an experiment (``app.lab("isometric")``, also
+    ``app.isometric``) or ``app.comparison``; the Tab is ``app.tabs``. Only the first lab is
+    built at once: a lab's widgets are a third of the page, and the browser draws every
+    tab's widgets when the page opens. The others are built when their tab is first selected
+    (a line of text holds their place until then) or when Python first asks for them.
+    ``build_all=True`` builds them all at once, for a page without a kernel (the HTML
+    export); the default ``None`` reads ``BUILD_ALL_ENV`` from the environment ("1": build
+    all).
     """
 
     def __init__(self, preset: str = "soleus", *, build_all: bool | None = None):
         self.preset = preset
+        #: the labs' names, in tab order
+        self.names = (*ml.EXPERIMENTS, COMPARISON)
+        titles = (*(d.title for d in ml.EXPERIMENTS.values()), COMPARISON_TITLE)
         self._labs: dict = {}
-        self._placeholders = [_placeholder(title) for title in TAB_TITLES]
-        self.tabs = widgets.Tab(children=list(self._placeholders), titles=TAB_TITLES)
+        self._placeholders = [_placeholder(title) for title in titles]
+        self.tabs = widgets.Tab(children=list(self._placeholders), titles=titles)
         self.tabs.add_class("ml-tabs")
         if build_all is None:
             build_all = os.environ.get(BUILD_ALL_ENV, "") == "1"
-        for kind in KINDS if build_all else KINDS[:1]:
-            self.lab(kind)
+        for name in self.names if build_all else self.names[:1]:
+            self.lab(name)
         self.tabs.observe(self._on_tab, "selected_index")
         super().__init__(children=[self.tabs], layout=widgets.Layout(width="100%"))
         self.add_class("ml-app")
 
     def lab(self, kind: str):
-        """The lab of ``kind`` ("isometric", "isotonic", "generic" or "comparison"), built and
-        put in its tab on first use."""
-        if kind not in LAB_CLASSES:
-            raise ValueError(f"kind must be one of {', '.join(KINDS)}; got {kind!r}")
+        """The lab of ``kind`` (an experiment's name, or "comparison"), built and put in its
+        tab on first use."""
+        if kind not in self.names:
+            raise ValueError(f"kind must be one of {', '.join(self.names)}; got {kind!r}")
         if kind not in self._labs:
-            lab = LAB_CLASSES[kind](self.preset)
+            lab = build_lab(kind, self.preset)
             self._labs[kind] = lab
             children = list(self.tabs.children)
-            children[KINDS.index(kind)] = lab
+            children[self.names.index(kind)] = lab
             self.tabs.children = children
             if _in_running_kernel():
                 freeze_heap()
         return self._labs[kind]
 
-    @property
-    def isometric(self):
-        return self.lab("isometric")
-
-    @property
-    def isotonic(self):
-        return self.lab("isotonic")
-
-    @property
-    def generic(self):
-        return self.lab("generic")
+    def __getattr__(self, name):
+        # app.isometric, app.isotonic, ...: the lab of each registered experiment
+        if not name.startswith("_") and name in self.__dict__.get("names", ()):
+            return self.lab(name)
+        raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
 
     @property
     def comparison(self):
-        return self.lab("comparison")
+        return self.lab(COMPARISON)
 
     @property
     def labs(self) -> tuple:
-        """All four labs (built if they were not yet)."""
-        return tuple(self.lab(kind) for kind in KINDS)
+        """Every lab, in tab order (built if they were not yet)."""
+        return tuple(self.lab(name) for name in self.names)
 
     def built(self) -> tuple:
-        """The kinds of the labs built so far."""
-        return tuple(kind for kind in KINDS if kind in self._labs)
+        """The names of the labs built so far, in tab order."""
+        return tuple(name for name in self.names if name in self._labs)
 
     def _on_tab(self, change) -> None:
         index = change["new"]
-        if index is None or not 0 <= index < len(KINDS):
+        if index is None or not 0 <= index < len(self.names):
             return
         try:
-            self.lab(KINDS[index])
+            self.lab(self.names[index])
         except Exception as exc:  # noqa: BLE001 - a callback: never a traceback on the page
             self._placeholders[index].value = (
                 f"<p class='ml-lab-error'>This lab could not be built: "

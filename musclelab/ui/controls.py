@@ -1,7 +1,7 @@
 """Controls of a lab: unit sliders, the activation profile, the muscle parameters, the scrubber.
 
-Every slider shows display units (mm, N, s) and says so in its description; the labs convert to
-SI (see :mod:`musclelab.ui.defaults`) when they build an experiment.
+Every slider shows display units (mm, N, s; :data:`~.defaults.DISPLAY_UNITS`) and says so in
+its description; an experiment's own controls are built from its description (:mod:`.form`).
 """
 
 from __future__ import annotations
@@ -14,7 +14,7 @@ import ipywidgets as widgets
 import musclelab as ml
 from musclelab.parameters import PARAMETER_NAMES
 
-from .defaults import ACTIVATION_RANGE, ACTIVATION_TIME_RANGE, MM_PER_M, Range
+from .defaults import ACTIVATION_RANGE, ACTIVATION_TIME_RANGE, Range, display_unit
 
 DESCRIPTION_WIDTH = "195px"
 PARAMETER_DESCRIPTION_WIDTH = "120px"
@@ -126,13 +126,10 @@ class ActivationControls:
 
 # --- muscle parameters --------------------------------------------------------------------
 
-#: How a unit of the parameter metadata is shown: (display unit, factor from SI).
-DISPLAY_UNITS = {"m": ("mm", MM_PER_M), "N": ("N", 1.0), "1": ("", 1.0),
-                 "N m": ("N·m", 1.0), "1/s": ("1/s", 1.0)}
 SYMBOLS = {"eps0": "ε0", "vmax/LM_opt": "vmax/LM_opt"}
 
 
-def _format(step: float, extra: int = 0) -> str:
+def readout_format(step: float, extra: int = 0) -> str:
     """Readout format with as many decimals as ``step`` has (plus ``extra``)."""
     text = f"{step:.6g}"
     decimals = len(text.split(".")[1]) if "." in text else 0
@@ -145,11 +142,11 @@ def parameter_slider(name: str) -> tuple[widgets.FloatSlider, float]:
     Returns the slider (display units) and the factor from SI to display units.
     """
     info = ml.parameter_info(name)
-    unit, factor = DISPLAY_UNITS.get(info["unit"], (info["unit"], 1.0))
+    unit, factor = display_unit(info["unit"])
     lo, hi, step = info["slider"]
     symbol = SYMBOLS.get(info["symbol"], info["symbol"])
     description = f"{symbol} [{unit}]" if unit else symbol
-    fmt = _format(step * factor, 1 if unit == "N·m" else 0)
+    fmt = readout_format(step * factor, 1 if unit == "N·m" else 0)
     s = slider(description, lo * factor, Range(lo * factor, hi * factor, step * factor),
                css=f"ml-param-{name.replace('_', '-')}", fmt=fmt,
                tooltip=f"{name}: {info['meaning']}")

@@ -18,7 +18,7 @@ import numpy as np
 import musclelab as ml
 
 from .defaults import EXPORT_SAMPLES
-from .figures import set_attrs
+from .figures.marks import set_attrs
 
 
 def csv_text(result: ml.Result) -> str:
@@ -41,10 +41,15 @@ def download_link(text: str, filename: str, label: str) -> str:
 
 
 class ExportPanel:
-    """Buttons: prepare the CSV link, save a figure as PNG or SVG."""
+    """Buttons: prepare the CSV link, save a figure as PNG or SVG.
 
-    def __init__(self, lab):
-        self.lab = lab
+    ``view`` is what is on screen (:class:`~.view.LabView`: its snapshot, figures, kind and
+    setting in words); ``flush`` is called before a figure is saved (a redraw still waiting
+    goes first)."""
+
+    def __init__(self, view, flush=None):
+        self.view = view
+        self.flush = flush
         self.csv_button = widgets.Button(description="CSV of this run", icon="table",
                                          tooltip="prepare a CSV file of the run shown "
                                                  f"({EXPORT_SAMPLES} samples, SI units)")
@@ -52,7 +57,7 @@ class ExportPanel:
         self.csv_link = widgets.HTML("")
         self.csv_link.add_class("ml-csv-link")
         self.figure_choice = widgets.Dropdown(
-            options=[(name.replace("-", "–"), name) for name in lab.named_figures()],
+            options=[(name.replace("-", "–"), name) for name in view.named_figures()],
             value="force-length", layout=widgets.Layout(width="130px"),
             tooltip="which figure to save")
         self.png_button = widgets.Button(description="PNG", icon="image",
@@ -76,11 +81,11 @@ class ExportPanel:
         return (self.csv_button, self.png_button, self.svg_button)
 
     def filename(self, suffix: str) -> str:
-        return f"musclelab-{self.lab.kind}{suffix}"
+        return f"musclelab-{self.view.kind}{suffix}"
 
     def prepare_csv(self) -> str:
         """Recompute the run on screen at full resolution and put its CSV behind the link."""
-        snap = self.lab.snapshot
+        snap = self.view.snapshot
         if snap is None:
             raise ValueError("there is no valid run to export yet")
         with warnings.catch_warnings(), np.errstate(all="ignore"):
@@ -100,18 +105,17 @@ class ExportPanel:
             self._stamp = None
 
     def figure(self):
-        return self.lab.named_figures()[self.figure_choice.value]
+        return self.view.named_figures()[self.figure_choice.value]
 
     def titled_figure(self):
         """The chosen figure, up to date; the force-length plane gets the setting in its title
         (on screen the status line names it and the title stays fixed; the next update puts
         the fixed title back)."""
-        flush = getattr(self.lab, "flush", None)
-        if flush is not None:  # a deferred redraw of the time and speed figures goes first
-            flush()
+        if self.flush is not None:  # a deferred redraw of the other figures goes first
+            self.flush()
         fig = self.figure()
-        words = getattr(self.lab, "settings_text", "")
-        if fig is self.lab.fig_force_length and words:
+        words = self.view.settings_text
+        if fig is self.view.fig_force_length and words:
             set_attrs(fig, title=words)
         return fig
 

@@ -1,27 +1,17 @@
-"""The shared base of the labs, :class:`Lab`: controls, figures, status, scrubber, export.
+"""The shared base of the labs, :class:`Lab`: a form, a view and a scheduler, wired together.
 
-A lab is an ``ipywidgets.VBox`` (CSS class ``ml-lab-<kind>``) holding its controls, its
-figures (the force-length plane, time and speed; the comparison lab has two more), the status
-line, the time scrubber and the export buttons, all reachable as attributes
-(``lab.total_length``, ``lab.fig_force_length``, ``lab.status``, ...). Any control change calls
-:meth:`Lab.update`: one ``ml.simulate`` + ``ml.equilibria`` (see :mod:`..snapshot`; the
-comparison lab's :meth:`Lab._take` runs three formulations), then the marks are updated in
-place, the force-length plane first. What the plane and the status line change leaves in one
-message (:mod:`..batch`), and the other figures in a second one.
-Inside a kernel that second one follows SECONDARY_DELAY_S later (one redraw with the latest run,
-however many changes came meanwhile), so that the browser draws the force-length plane in its
-next frame; :meth:`Lab.flush` draws them at once, and without a running event loop (headless
-tests, scripts) they are drawn at once anyway. The runs one slider step either side are
-computed ahead (:mod:`..cache`). Every callback is guarded, the deferred redraw too: an exception
-never reaches the notebook, it becomes a sentence in the status line and the last valid plot
-stays.
+A lab is an ``ipywidgets.VBox`` (CSS class ``ml-lab-<kind>``): on the left the experiment's
+controls (its form, :mod:`..form`), the activation panel, the simulated time, the muscle
+parameters, reset and export; on the right what its view shows (:mod:`..view`: status line,
+scrubber, figures). Any control change calls :meth:`Lab.update`: the run of the setting (one
+``ml.simulate`` + ``ml.equilibria``, :mod:`..snapshot`; the comparison lab runs three
+formulations), kept by its inputs (:mod:`..cache`), drawn by the view in two blocks whose
+timing is the scheduler's (:mod:`..schedule`). Every callback is guarded: an exception never
+reaches the notebook, it becomes a sentence in the status line and the last valid plot stays.
 """
 
 from __future__ import annotations
 
-import asyncio
-import time
-from collections import deque
 from contextlib import contextmanager
 
 import ipywidgets as widgets
@@ -29,107 +19,42 @@ import ipywidgets as widgets
 import musclelab as ml
 
 from .. import defaults as d
-from ..batch import channel, widget_tree
 from ..cache import SnapshotCache, neighbours, snapshot_key
-from ..controls import (
-    ActivationControls,
-    ParameterPanel,
-    Scrubber,
-    set_range,
-    slider,
-)
-from ..export import ExportPanel
-from ..figures import ForceLengthFigure, SpeedFigure, TimeFigure
-from ..snapshot import take_snapshot
-from ..status import StatusLine, describe
-
-HELP = """
-<div style="font-size:12.5px;line-height:1.4">
-<b>Force–length plane.</b> Black: what the muscle can hold at zero speed, the passive parallel
-element (blue) plus the active element at the current activation (orange). Red: the load the
-tendon puts on the muscle. Where they cross the muscle can rest: the points A, B, C.
-A <b>filled</b> point is stable (a small push dies out), a <b>hollow</b> one unstable (the muscle
-runs away from it), a <b>grey</b> one lies outside [LM_min, LM_max], where the contractile
-element makes almost no force. The dotted line is the run (LM(t), FT(t)), the dark dot the
-state at the time of the scrubber.<br>
-<b>Time plot.</b> Tendon force and the force the muscle can deliver (left axis), muscle length
-and tendon stretch (right axis). Dashed lines mark events.<br>
-<b>Speeds.</b> The muscle cannot shorten faster than vmax: at −vmax the contractile element
-gives no force at all (shaded).
-</div>
-"""
-
-
-#: Inside a kernel the time and speed figures are redrawn this long after a change [s]: their
-#: message then reaches the browser after the force-length plane's has been handled, so that
-#: the plane is drawn in the next animation frame (bench_ui.py: 4 ms did better than 20 ms, and
-#: better for the plane than one message for all three figures; README); a fast drag redraws
-#: the time and speed figures about every SECONDARY_DELAY_S.
-SECONDARY_DELAY_S = 0.004
-#: Inside a kernel, the runs one step either side of the slider just moved are computed this
-#: long after the move [s] (when the browser has drawn it), so that an arrow key finds its run
-#: ready (see .cache).
-PREFETCH_DELAY_S = 0.03
-
-
-def _in_running_kernel() -> bool:
-    """True inside an IPython kernel whose event loop is running (Voila, JupyterLab); not in
-    scripts and tests, whose runs are never computed ahead."""
-    try:
-        from ipykernel.kernelbase import Kernel
-    except ImportError:
-        return False
-    if not Kernel.initialized():
-        return False
-    try:
-        asyncio.get_running_loop()
-    except RuntimeError:
-        return False
-    return True
+from ..controls import ActivationControls, ParameterPanel, slider
+from ..schedule import Scheduler
+from ..view import LabView
 
 
 class Lab(widgets.VBox):
-    """Base of the labs: controls, figures, status, scrubber, export.
+    """Base of the labs (see the module docstring).
 
-    Subclasses set ``kind``, ``title`` and ``intro`` and implement ``_make_controls``,
-    ``_ranges``, ``_defaults``, ``experiment`` and ``settings_words``. A lab with other
-    figures or another run (the rigid-versus-elastic lab) overrides ``_make_figures``,
-    ``_figure_rows``, ``_take``, ``_describe``, ``_before_secondary`` and
-    ``_after_secondary``.
+    A lab has a ``form`` (:class:`~..form.ExperimentForm`, the one shown), whose controls are
+    also its attributes by name (``lab.total_length``); ``view`` (``lab.fig_force_length``,
+    ``lab.status_line``, ... are the view's); ``scheduler``. Subclasses set ``kind``,
+    ``title``, ``intro`` and ``view_class`` and implement :meth:`_make_controls`,
+    :meth:`forms`, :meth:`_take` and :meth:`settings_words`.
     """
 
     kind = ""
     title = ""
     intro = ""
-    help_html = HELP
+    view_class = LabView
 
     def __init__(self, preset: str = "soleus", *, samples: int = d.LIVE_SAMPLES,
                  defer: float | None = None):
         super().__init__()
         self._quiet_depth = 0
-        #: seconds the time and speed figures wait after a change (see :meth:`flush`); None:
-        #: SECONDARY_DELAY_S when an event loop runs (a kernel), else 0; 0: never deferred
-        self.defer = defer
-        self._pending = None  # (snapshot, index) the time and speed figures have yet to show
-        self._timer = None
-        #: runs computed so far, by their inputs (see :mod:`.cache`)
-        self.cache = SnapshotCache()
-        self._prefetch_timer = None
         self.initial_preset = preset
         self.samples = int(samples)
-        self.snapshot = None
-        #: kernel-side seconds of the most recent updates (solve + equilibria + marks)
-        self.update_times: deque = deque(maxlen=2000)
-        self.last_update_seconds = float("nan")
-        self.secondary_times: deque = deque(maxlen=2000)
-        self.last_secondary_seconds = float("nan")
-        self._scrub_time = None  # None: the state point follows the end of the run
-
+        #: runs computed so far, by their inputs (see :mod:`..cache`)
+        self.cache = SnapshotCache()
         self.parameter_panel = ParameterPanel(preset)
         self.preset = self.parameter_panel.preset
         self.parameter_sliders = self.parameter_panel.sliders
         p = self.parameter_panel.base
-        self.experiment_controls = self._make_controls(p)
+        self.view = self.view_class(self.kind, self.title, flush=self.flush)
+        #: the controls that change the experiment, in the order shown
+        self.experiment_controls = self._make_controls()
         self.activation_panel = ActivationControls()
         self.activation = self.activation_panel.level
         self.duration = slider("simulated time [s]", d.DEFAULT_DURATION, d.DURATION_RANGE,
@@ -137,118 +62,107 @@ class Lab(widgets.VBox):
         self.reset_button = widgets.Button(description="Reset lab", icon="undo",
                                            tooltip="back to the starting setting of this lab")
         self.reset_button.add_class("ml-reset")
-
-        #: the setting of the run on screen, in words; the status line shows it on its first
-        #: line (the figure titles stay fixed: a title change costs the browser a relayout)
-        self.settings_text = ""
-        self._make_figures()
-        self.status_line = StatusLine()
-        self.status = self.status_line.widget
-        self.scrubber = Scrubber()
-        self.time_index = self.scrubber.index
-        self.play = self.scrubber.play
-        self.export = ExportPanel(self)
-
+        self.scheduler = Scheduler(self._update_block, self._redraw_block, self.prefetch,
+                                   self.view.status_line.show_error, defer=defer)
+        view = self.view
+        self.status_line, self.status = view.status_line, view.status_line.widget
+        self.scrubber, self.export = view.scrubber, view.export
+        self.time_index, self.play = view.scrubber.index, view.scrubber.play
         self._layout()
         self.add_class(f"ml-lab-{self.kind}")
-        #: the widgets whose changes leave together, as one message (see .batch): the figures'
-        #: column (status line, scrubber, legends, figures with their marks)
-        self.batch = channel()
-        self.batch_members = widget_tree(self._figures_box)
         with self._quiet():
             self._apply_preset(p)
         self._connect()
         self.update()
         self.flush()  # the first picture is complete at once
 
-    # --- subclass hooks -----------------------------------------------------------------
-    def _make_controls(self, p) -> list:
+    # --- what a subclass says -------------------------------------------------------------
+    def _make_controls(self) -> list:
+        """Build the experiment's controls (the form, and any other); return them in order."""
         raise NotImplementedError
 
-    def _make_figures(self) -> None:
-        """The figures: ``fig_force_length`` first (the primary message), then those of
-        :meth:`secondary_figures`."""
-        self.fig_force_length = ForceLengthFigure()
-        self.fig_time = TimeFigure()
-        self.fig_speed = SpeedFigure()
+    def forms(self) -> tuple:
+        """Every form of the lab (the one shown first)."""
+        raise NotImplementedError
 
-    def secondary_figures(self) -> tuple:
-        """The figures drawn after the force-length plane, in the second message."""
-        return (self.fig_time, self.fig_speed)
-
-    def _figure_rows(self, with_legend) -> list:
-        """The figures (each ``with_legend(fig, flex)``) below the status line and scrubber."""
-        return [with_legend(self.fig_force_length),
-                widgets.HBox([with_legend(self.fig_time, "1 1 380px"),
-                              with_legend(self.fig_speed, "1 1 380px")],
-                             layout=widgets.Layout(width="100%", flex_flow="row wrap"))]
+    def _control_rows(self) -> list:
+        """The widgets above the activation panel (default: the form's controls)."""
+        return [self.form.box]
 
     def _take(self, *inputs):
         """Compute the snapshot of ``inputs`` (see :meth:`_inputs`)."""
-        return take_snapshot(*inputs)
-
-    def _prepare(self, snap) -> None:
-        """Work out ahead what the force-length plane sends for ``snap`` (a run computed
-        ahead then leaves no work for the update)."""
-        self.fig_force_length.payload(snap, len(snap.t) - 1)
-
-    def _describe(self, snap):
-        """The status line's :class:`~..status.Status` for ``snap``."""
-        return describe(snap)
-
-    def _before_secondary(self, snap) -> None:
-        """Hook: what the time and speed figures need beyond the run (the comparison lab's
-        rigid-tendon analysis), computed as they are drawn."""
-
-    def _after_secondary(self, snap, index: int) -> None:
-        """Hook: drawn with the time and speed figures (the comparison lab's readout)."""
-
-    def _ranges(self, p) -> dict:
         raise NotImplementedError
-
-    def _defaults(self, p) -> dict:
-        raise NotImplementedError
-
-    def experiment(self, values=None):
-        """The experiment the controls describe (SI units); raises ValueError if invalid.
-
-        ``values`` maps controls to values to use instead of theirs (a run computed ahead)."""
-        raise NotImplementedError
-
-    @staticmethod
-    def _value(control, values):
-        """``control``'s value, or the one ``values`` gives it."""
-        return values[control] if values and control in values else control.value
 
     def settings_words(self) -> str:
+        """The setting in words (the status line's first line)."""
         raise NotImplementedError
+
+    # --- the form's controls and the view's parts as the lab's own ------------------------
+    def __getattr__(self, name):
+        # only for names the lab does not have: the shown form's controls by their name
+        if name.startswith("_") or name == "form":
+            raise AttributeError(name)
+        try:
+            form = self.form
+        except AttributeError:  # not built yet
+            form = None
+        if form is not None and name in form:
+            return form.control(name)
+        raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
+
+    @property
+    def snapshot(self):
+        """The snapshot on screen (None before the first valid run)."""
+        return self.view.snapshot
+
+    @property
+    def settings_text(self) -> str:
+        """The setting plotted, in words, after the lab's title."""
+        return self.view.settings_text
+
+    @property
+    def fig_force_length(self):
+        return self.view.fig_force_length
+
+    @property
+    def fig_time(self):
+        return self.view.fig_time
+
+    @property
+    def fig_speed(self):
+        return self.view.fig_speed
+
+    def figures(self) -> tuple:
+        return self.view.figures()
+
+    def secondary_figures(self) -> tuple:
+        return self.view.secondary_figures()
+
+    def named_figures(self) -> dict:
+        return self.view.named_figures()
+
+    @property
+    def batch(self):
+        return self.view.batch
+
+    @property
+    def batch_members(self) -> list:
+        return self.view.members
 
     # --- layout and wiring --------------------------------------------------------------
     def _layout(self) -> None:
         header = widgets.HTML(f"<div style='font-size:13px;line-height:1.4'>{self.intro}</div>")
-        help_box = widgets.Accordion(children=[widgets.HTML(self.help_html)],
+        help_box = widgets.Accordion(children=[widgets.HTML(self.view.help_html)],
                                      titles=("How to read the figures",), selected_index=None)
         controls = widgets.VBox(
-            [header, *self.experiment_controls, self.activation_panel.box, self.duration,
+            [header, *self._control_rows(), self.activation_panel.box, self.duration,
              self.preset, self.parameter_panel.accordion,
              widgets.HBox([self.reset_button]), widgets.HTML("<b>Export</b>"),
              self.export.box, help_box],
             layout=widgets.Layout(width="410px", min_width="340px", padding="0 12px 0 0"),
         )
         controls.add_class("ml-controls")
-        def with_legend(fig, flex=None):
-            # the figure's legend is HTML above it (see .legend)
-            return widgets.VBox([fig.legend.widget, fig],
-                                layout=widgets.Layout(width="100%" if flex is None else "auto",
-                                                      flex=flex))
-
-        figures = widgets.VBox(
-            [self.status, self.scrubber.box, *self._figure_rows(with_legend)],
-            layout=widgets.Layout(flex="1 1 600px", min_width="340px"),
-        )
-        figures.add_class("ml-figures")
-        self._figures_box = figures
-        self.children = [widgets.HBox([controls, figures],
+        self.children = [widgets.HBox([controls, self.view.box],
                                       layout=widgets.Layout(width="100%", flex_flow="row wrap"))]
 
     @property
@@ -287,7 +201,9 @@ class Lab(widgets.VBox):
     def _on_setting(self, change) -> None:
         if self._quiet_depth == 0:
             self._guarded(self.update)
-            self._schedule_prefetch(change.get("owner"))
+            control = change.get("owner")
+            self.scheduler.prefetch_soon(
+                control if control in self.form.sliders.values() else None)
 
     def _on_preset(self, change) -> None:
         if self._quiet_depth == 0:
@@ -313,10 +229,8 @@ class Lab(widgets.VBox):
     def _apply_preset(self, p) -> None:
         self.parameter_panel.load(p)
         self.parameter_panel.accordion.set_title(0, f"Muscle parameters ({p.name})")
-        for name, rng in self._ranges(p).items():
-            set_range(getattr(self, name), rng)
-        for name, value in self._defaults(p).items():
-            getattr(self, name).value = value
+        for form in self.forms():
+            form.apply(p)
 
     def choose_preset(self, name: str) -> None:
         """Load preset ``name``: its parameters, ranges and default setting; then update."""
@@ -333,7 +247,7 @@ class Lab(widgets.VBox):
             self.preset.value = self.initial_preset
             self.activation_panel.reset()
             self.duration.value = d.DEFAULT_DURATION
-            self._scrub_time = None
+            self.view.follow_end()
             self._apply_preset(ml.preset(self.initial_preset))
         self.update()
 
@@ -356,35 +270,63 @@ class Lab(widgets.VBox):
                 control.value = value
         self.update()
 
-    def update(self) -> bool:
-        """Recompute the run for the current controls and redraw in place.
+    def experiment(self, values=None):
+        """The experiment the controls describe (SI units); raises ValueError if invalid.
 
-        Returns True if the setting was valid. A setting outside the model leaves the last
-        valid plot and says why in the status line. The kernel-side time is stored in
-        ``last_update_seconds`` (and ``update_times``): the run and the force-length plane;
-        the redraw of the other figures (deferred in a kernel, see ``defer_seconds``, a block
-        of work of its own) in ``last_secondary_seconds`` (and ``secondary_times``).
-        """
-        start = time.perf_counter()
-        ok = False
-        with self.batch.hold(self.batch_members):
+        ``values`` maps sliders to values to use instead of theirs (a run computed ahead)."""
+        return self.form.experiment(self.activation_panel.profile(), values)
+
+    def update(self) -> bool:
+        """Recompute the run for the current controls and redraw in place; True if the
+        setting was valid. A setting outside the model leaves the last valid plot and says
+        why in the status line. The figures other than the force-length plane follow at once
+        or, in a kernel, a moment later (see :meth:`flush`)."""
+        return self.scheduler.update()
+
+    def flush(self) -> None:
+        """Draw a redraw of the other figures that still waits, now (tests, exports)."""
+        self.scheduler.flush()
+
+    @property
+    def redraw_pending(self) -> bool:
+        """True while the figures other than the force-length plane wait for their redraw."""
+        return self.scheduler.redraw_pending
+
+    @property
+    def defer(self):
+        """Seconds the other figures wait after a change (see :class:`~..schedule.Scheduler`)."""
+        return self.scheduler.defer
+
+    @defer.setter
+    def defer(self, seconds) -> None:
+        self.scheduler.defer = seconds
+
+    def defer_seconds(self) -> float:
+        return self.scheduler.defer_seconds()
+
+    def _update_block(self) -> bool:
+        """The run of the setting and the first block of the view; True if valid."""
+        view = self.view
+        with view.held():
             try:
                 snap = self.run()
-                status = self._describe(snap)
+                status = view.describe(snap)
             except Exception as exc:  # noqa: BLE001
                 self.status_line.show_error(exc)
-            else:
-                try:
-                    self._draw(snap)
-                    self.status_line.show(status)
-                    ok = True
-                except Exception as exc:  # noqa: BLE001
-                    self.status_line.show_error(exc)
-        self.last_update_seconds = time.perf_counter() - start
-        self.update_times.append(self.last_update_seconds)
-        if self._pending is not None:
-            self._schedule_secondary()  # the time and speed figures: a message of their own
-        return ok
+                return False
+            try:
+                with self._quiet():
+                    index = view.show(snap, self.settings_words())
+                    self.form.show_used(snap.result)
+                self.scheduler.pending = (snap, index)
+                self.status_line.show(status)
+            except Exception as exc:  # noqa: BLE001
+                self.status_line.show_error(exc)
+                return False
+        return True
+
+    def _redraw_block(self, snap, index: int) -> None:
+        self.view.redraw(snap, index)
 
     def _inputs(self, values=None) -> tuple:
         """What the run of the current setting depends on (``values``: see :meth:`experiment`):
@@ -394,7 +336,7 @@ class Lab(widgets.VBox):
 
     def run(self, values=None):
         """The snapshot of the current setting (``values``: see :meth:`experiment`), taken
-        from the runs kept (:mod:`.cache`) or computed and kept."""
+        from the runs kept (:mod:`..cache`) or computed and kept."""
         inputs = self._inputs(values)
         key = snapshot_key(*inputs)
         snap = self.cache.get(key)
@@ -403,7 +345,6 @@ class Lab(widgets.VBox):
             self.cache.put(key, snap)
         return snap
 
-    # --- runs computed ahead --------------------------------------------------------------
     def prefetch(self, control) -> int:
         """Compute and keep the runs one step either side of slider ``control`` (and what the
         force-length plane sends for them), unless kept already; returns how many were
@@ -418,118 +359,10 @@ class Lab(widgets.VBox):
                 snap = self._take(*inputs)
             except Exception:  # noqa: BLE001 - a setting outside the model: nothing to keep
                 continue
-            self._prepare(snap)
+            self.view.prepare(snap)
             self.cache.put(key, snap)
             done += 1
         return done
-
-    def _schedule_prefetch(self, control) -> None:
-        """Inside a running kernel, prefetch ``control``'s neighbours PREFETCH_DELAY_S from
-        now (after the browser has drawn this update); a newer change reschedules it."""
-        if self._prefetch_timer is not None:
-            self._prefetch_timer.cancel()
-            self._prefetch_timer = None
-        if not isinstance(control, (widgets.FloatSlider, widgets.IntSlider)) or \
-                control not in self.experiment_controls or not _in_running_kernel():
-            return
-        loop = asyncio.get_running_loop()
-        self._prefetch_timer = loop.call_later(PREFETCH_DELAY_S, self._on_prefetch, control)
-
-    def _on_prefetch(self, control) -> None:
-        self._prefetch_timer = None
-        try:
-            self.prefetch(control)
-        except Exception:  # noqa: BLE001 - never reaches the event loop; nothing was shown
-            pass
-
-    def _draw(self, snap) -> None:
-        self.snapshot = snap
-        index = self._index_for(snap)
-        # The force-length plane's load line and points first: they are what the student
-        # watches while dragging, and what a slider move changes (two messages, sent before
-        # anything else so that the browser draws them in one frame). The rest of the plane
-        # (scales, curves, legend) rarely changes.
-        self.fig_force_length.show_state(snap, index)
-        self.fig_force_length.draw(snap)
-        self._show_settings(self.settings_words())
-        with self._quiet():
-            self.scrubber.set_samples(len(snap.t), index)
-        self.scrubber.label.value = f"t = {snap.t[index]:.3f} s"
-        self.export.invalidate(snap)
-        self._after_draw(snap)
-        self._pending = (snap, index)
-
-    # --- the time and speed figures: drawn at once, or a moment later ----------------------
-    def defer_seconds(self) -> float:
-        """How long the time and speed figures wait after a change: ``defer`` if set, else
-        SECONDARY_DELAY_S inside a running event loop (a kernel) and 0 outside one."""
-        if self.defer is not None:
-            return max(float(self.defer), 0.0)
-        return SECONDARY_DELAY_S if _in_running_kernel() else 0.0
-
-    def _schedule_secondary(self) -> None:
-        """Redraw the time and speed figures now, or schedule one redraw with the latest run.
-
-        While a redraw is scheduled, further changes only replace the run it will show, so a
-        fast drag redraws them at most once per ``defer_seconds()`` (and never later than
-        that after the last change)."""
-        delay = self.defer_seconds()
-        try:
-            loop = asyncio.get_running_loop() if delay > 0.0 else None
-        except RuntimeError:  # no event loop to wait in: draw now
-            loop = None
-        if loop is None:
-            self.flush()
-            return
-        if self._timer is None:
-            self._timer = loop.call_later(delay, self._on_timer)
-
-    def _on_timer(self) -> None:
-        self._timer = None
-        self._guarded(self._draw_secondary)  # an exception here would reach the event loop
-
-    @property
-    def redraw_pending(self) -> bool:
-        """True while the time and speed figures wait for a deferred redraw."""
-        return self._pending is not None
-
-    def flush(self) -> None:
-        """Draw a deferred redraw of the time and speed figures now (tests, exports)."""
-        if self._timer is not None:
-            self._timer.cancel()
-            self._timer = None
-        self._draw_secondary()
-
-    def _draw_secondary(self) -> None:
-        if self._pending is None:
-            return
-        start = time.perf_counter()
-        snap, index = self._pending
-        self._pending = None
-        with self.batch.hold(self.batch_members):
-            self._before_secondary(snap)
-            for fig in self.secondary_figures():
-                fig.draw(snap)
-                fig.show_state(snap, index)
-            self._after_secondary(snap, index)
-        self.last_secondary_seconds = time.perf_counter() - start
-        self.secondary_times.append(self.last_secondary_seconds)
-
-    def _show_settings(self, words: str) -> None:
-        """The setting plotted, in words: first line of the status line (sent with its next
-        message), and the title of an exported force-length figure."""
-        self.settings_text = f"{self.title}: {words}"
-        self.status_line.caption = self.settings_text
-
-    def _after_draw(self, snap) -> None:
-        """Hook for subclasses (the generic lab shows the initial length it used)."""
-
-    def _index_for(self, snap) -> int:
-        n = len(snap.t)
-        if self._scrub_time is None or n < 2:
-            return n - 1
-        dt = (snap.t[-1] - snap.t[0]) / (n - 1)
-        return int(min(max(round(self._scrub_time / dt), 0), n - 1)) if dt > 0 else n - 1
 
     def show_time(self, index: int) -> None:
         """Move the state point of every figure to sample ``index`` of the run shown."""
@@ -537,38 +370,7 @@ class Lab(widgets.VBox):
         if snap is None:
             return
         index = int(min(max(index, 0), len(snap.t) - 1))
-        self._scrub_time = None if index == len(snap.t) - 1 else float(snap.t[index])
-        with self.batch.hold(self.batch_members):
-            self._show_index(snap, index)
-
-    def _show_index(self, snap, index: int) -> None:
-        self.fig_force_length.show_state(snap, index)
-        if self._pending is not None:  # the time and speed figures are drawn with it soon
-            self._pending = (self._pending[0], index)
-        else:
-            for fig in self.secondary_figures():
-                fig.show_state(snap, index)
-        self.scrubber.label.value = f"t = {snap.t[index]:.3f} s"
-
-    def time_update(self, repeats: int = 20) -> list:
-        """Kernel-side seconds of ``repeats`` updates (the same setting each time)."""
-        out = []
-        for _ in range(repeats):
-            self.update()
-            out.append(self.last_update_seconds)
-        return out
-
-    def named_figures(self) -> dict:
-        """The figures by the names the export offers ("force-length", "time", ...)."""
-        return {"force-length": self.fig_force_length, "time": self.fig_time,
-                "speed": self.fig_speed}
-
-    def figures(self) -> tuple:
-        """Every figure, the force-length plane first."""
-        return (self.fig_force_length, *self.secondary_figures())
-
-
-def length_slider(description, css=None, tooltip=""):
-    """A length slider [mm] whose range and value the lab sets from the preset."""
-    return slider(description, 0.0, d.Range(0.0, 1.0, 0.1), css=css, fmt=".1f",
-                  tooltip=tooltip)
+        pending = self.scheduler.pending
+        if pending is not None:  # the other figures are drawn with it soon: at this index
+            self.scheduler.pending = (pending[0], index)
+        self.view.show_index(snap, index, secondary=pending is None)

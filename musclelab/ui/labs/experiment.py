@@ -1,0 +1,73 @@
+"""The lab of one experiment, built from its description (:class:`ExperimentLab`).
+
+Its controls are the description's form (:mod:`..form`), its introduction the description's
+title and text; its run is one ``ml.simulate`` + ``ml.equilibria`` (:mod:`..snapshot`).
+:func:`lab_class` gives every registered experiment (``ml.EXPERIMENTS``) its own subclass,
+named after it (``IsometricLab`` for "isometric"), so that a new experiment has a lab, a tab
+and an entry in the comparison lab without a line of code here.
+"""
+
+from __future__ import annotations
+
+import html
+
+import musclelab as ml
+
+from .. import lab_class_name
+from ..form import ExperimentForm
+from ..snapshot import take_snapshot
+from .base import Lab
+
+
+class ExperimentLab(Lab):
+    """The lab of the experiment ``description`` (an
+    :class:`~musclelab.experiments.ExperimentDescription`; default: the class's own, see
+    :func:`lab_class`)."""
+
+    description = None
+
+    def __init__(self, preset: str = "soleus", *, description=None, **kw):
+        if description is not None:
+            self.description = description
+        if self.description is None:
+            raise ValueError("ExperimentLab needs an experiment description (see "
+                             "musclelab.ui.labs.lab_class)")
+        d = self.description
+        self.kind = d.name
+        self.title = d.title
+        self.intro = f"<b>{html.escape(d.title)} experiment.</b> {html.escape(d.text)}"
+        super().__init__(preset, **kw)
+
+    def _make_controls(self) -> list:
+        self.form = ExperimentForm(self.description)
+        return list(self.form.controls)
+
+    def forms(self) -> tuple:
+        return (self.form,)
+
+    def _take(self, *inputs):
+        return take_snapshot(*inputs)
+
+    def settings_words(self) -> str:
+        return ", ".join(w for w in (self.form.words(), self.activation_panel.describe()) if w)
+
+
+_CLASSES: dict = {}
+
+
+def lab_class(name: str) -> type:
+    """The :class:`ExperimentLab` subclass of the registered experiment ``name`` (one class
+    per description, made on first use); ValueError for a name not in ``ml.EXPERIMENTS``."""
+    if name not in ml.EXPERIMENTS:
+        raise ValueError(f"no experiment {name!r}; the experiments are "
+                         f"{', '.join(ml.EXPERIMENTS)}")
+    description = ml.EXPERIMENTS[name]
+    cls = _CLASSES.get(name)
+    if cls is None or cls.description is not description:
+        cls = type(lab_class_name(name), (ExperimentLab,), {
+            "description": description, "kind": description.name,
+            "title": description.title, "__module__": __name__,
+            "__doc__": f"The {description.name} lab: {description.summary}. "
+                       f"{description.text}"})
+        _CLASSES[name] = cls
+    return cls
