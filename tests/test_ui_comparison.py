@@ -196,7 +196,9 @@ def test_the_experiment_choice_shows_each_experiment_s_form_at_its_thesis_case(l
         lab.experiment_kind.value = name  # a click
         form = lab.form
         assert form.description is description
-        assert lab._form_box.children == (form.box,)
+        on_page = {id(w) for w in widget_tree(lab)}
+        assert id(form.box) in on_page
+        assert not any(id(f.box) in on_page for f in lab.forms() if f is not form)
         values, defaults = form.values(), description.defaults(p)
         for item in description.inputs:  # the description's case, on the sliders' grid
             if item.optional:
