@@ -16,7 +16,7 @@ from musclelab.parameters import PARAMETER_NAMES
 
 from .defaults import ACTIVATION_RANGE, ACTIVATION_TIME_RANGE, Range, display_unit
 
-DESCRIPTION_WIDTH = "195px"
+DESCRIPTION_WIDTH = "210px"
 PARAMETER_DESCRIPTION_WIDTH = "120px"
 SLIDER_WIDTH = "100%"
 
