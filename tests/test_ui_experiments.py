@@ -111,7 +111,8 @@ def test_an_optional_input_is_a_box_and_a_slider_that_shows_what_the_run_used(na
 
 
 def hanging_weight():
-    """A fifth description for the test: the isotonic loading under other words and names."""
+    """A description registered later, for the test: the isotonic loading under other words
+    and names."""
     isotonic = ml.EXPERIMENTS["isotonic"]
     weight = dataclasses.replace(isotonic.input("load"), name="weight", symbol="W",
                                  label="weight", meaning="the weight hanging on the tendon",
