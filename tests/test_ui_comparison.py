@@ -16,8 +16,7 @@ import musclelab.ui as mui
 from musclelab.ui import batch as batch_module
 from musclelab.ui.batch import widget_tree
 from musclelab.ui.comparison import FORMULATIONS, shown_activation
-from musclelab.ui.figures import marks
-from musclelab.ui.figures.marks import FORMULATION_COLOURS as COLOURS
+from musclelab.ui.figures.style import FORMULATION_COLOURS as COLOURS
 from musclelab.ui.readout import describe_comparison
 
 MM = 1e3
@@ -45,7 +44,7 @@ def lines_by_colour(mark):
     return {colour: (x, y) for colour, x, y in zip(mark.colors, xs, ys)}
 
 
-#: A curve against time is drawn from some of its samples (figures.marks.bent_samples): it
+#: A curve against time is drawn from some of its samples (figures.geometry.bent_samples): it
 #: passes within this fraction of its axis's span of every sample (about a pixel of a 300-px
 #: plot; the module's THIN_TOLERANCE THIN_EVERY^2 / 4).
 DRAWN = 3.2e-3
@@ -188,27 +187,47 @@ def test_a_rigid_tendon_stretched_faster_than_b_is_refused_in_words(lab):
     assert_figures_finite(lab)
 
 
-def test_the_experiment_selector_shows_its_sliders_and_the_thesis_case(lab):
-    shown = {name: getattr(lab, name).layout.display != "none"
-             for name in ("total_length", "load", "final_length", "rate")}
-    assert shown == {"total_length": True, "load": False, "final_length": False, "rate": False}
-    lab.experiment_kind.value = "generic"  # a click: the generic thesis case
+def test_the_experiment_choice_shows_each_experiment_s_form_at_its_thesis_case(lab):
+    """One choice per experiment of ml.EXPERIMENTS; the chosen one's form only is on the
+    page, at its description's starting values, and the run is of that experiment."""
+    assert [value for _, value in lab.experiment_kind.options] == list(ml.EXPERIMENTS)
+    p = ml.soleus()
+    for name, description in ml.EXPERIMENTS.items():
+        lab.experiment_kind.value = name  # a click
+        form = lab.form
+        assert form.description is description
+        on_page = {id(w) for w in widget_tree(lab)}
+        assert id(form.box) in on_page
+        assert not any(id(f.box) in on_page for f in lab.forms() if f is not form)
+        values, defaults = form.values(), description.defaults(p)
+        for item in description.inputs:  # the description's case, on the sliders' grid
+            if item.optional:
+                assert values[item.name] is None
+            else:
+                assert values[item.name] == pytest.approx(defaults[item.name],
+                                                          abs=item.step / 2)
+        assert lab.snapshot.experiment == form.experiment(lab.activation_panel.profile())
+        assert lab.settings_text.startswith(f"Rigid vs elastic tendon: {name}, ")
+    lab.experiment_kind.value = "generic"
     assert (lab.total_length.value, lab.final_length.value, lab.rate.value) == \
         (415.0, 405.0, 8.0)
     assert lab.total_length.description.startswith("initial total length L0")
-    assert lab.initial_length.disabled
+    assert lab.initial_length.disabled  # the passive equilibrium at L(0), as the run used
     assert lab.initial_length.value == pytest.approx(
         ml.passive_equilibrium(0.415, ml.soleus()) * MM, abs=0.05)
-    assert isinstance(lab.snapshot.experiment, ml.Generic)
-    assert lab.settings_text.startswith("Rigid vs elastic tendon: generic, L0 = 415.0 mm")
     lab.experiment_kind.value = "isotonic"
     assert (lab.load.value, lab.initial_length.value) == (1300.0, 25.0)
-    assert lab.load.layout.display != "none" and lab.total_length.layout.display == "none"
     # under a constant load the rigid and the elastic tendon are the same model
     runs = lab.snapshot.runs
     assert np.array_equal(runs["rigid_hill"].muscle_length, runs["elastic_hill"].muscle_length)
+    lab.load.value = 1200.0
+    lab.experiment_kind.value = "isometric"
+    lab.experiment_kind.value = "isotonic"  # a form keeps its values while another is shown
+    assert lab.load.value == 1200.0
     lab.reset()
     assert lab.experiment_kind.value == "isometric" and lab.total_length.value == 407.0
+    lab.experiment_kind.value = "isotonic"
+    assert lab.load.value == 1300.0
 
 
 def test_phi3e_outside_0_1_is_shaded_and_said(lab):
@@ -342,8 +361,7 @@ def test_a_classic_run_that_stopped_early_is_said_and_drawn_so_far(lab):
     status = describe_comparison(copy)
     assert "The elastic-tendon Hill model stopped early. Stopped at t = 0.500 s" in \
         status.details
-    lab._draw(copy)
-    lab.flush()
+    lab.view.redraw(copy, lab.view.show(copy, lab.settings_words()))
     # drawn up to where it stopped (a multi-line mark pads a shorter line with its last point)
     drawn = lab.fig_time.series(lab.fig_time.forces, COLOURS["elastic_hill"])
     assert np.allclose(drawn[:half], cut["tendon_force"], rtol=1e-9, atol=1e-9)
@@ -354,27 +372,24 @@ def test_a_classic_run_that_stopped_early_is_said_and_drawn_so_far(lab):
     assert_figures_finite(lab)
 
 
-def test_an_internal_failure_of_a_classic_model_leaves_the_others(monkeypatch):
-    """A classic formulation raising something the core does not turn into words (a bug):
-    the comparison goes on without it and says so; the evolution law's own errors still
-    reach the status line as usual."""
-    real = ml.simulate
+def test_an_internal_failure_of_a_classic_model_is_not_hidden(monkeypatch):
+    """A classic formulation raising something the core does not turn into words is a bug:
+    the lab says "Something went wrong" (what the sweeps of test_ui_sweep.py look for), it
+    does not carry on without that formulation."""
+    real = comparison_module.simulate
 
     def simulate(*args, model="evolution", **kw):
         if model == "rigid_hill":
             raise ZeroDivisionError("a bug")
         return real(*args, model=model, **kw)
 
-    monkeypatch.setattr(ml, "simulate", simulate)
-    monkeypatch.setattr(comparison_module, "simulate", simulate)  # what ml.compare calls
     lab = mui.ComparisonLab()
-    run = lab.snapshot.runs["rigid_hill"]
-    assert run.refused and "internal ZeroDivisionError" in run.message
-    assert f"The rigid-tendon Hill model did not run. {run.message}" in \
-        lab.status_line.status.details
-    assert lab.status_line.level == "ok"
-    assert not lab.snapshot.runs["elastic_hill"].refused
-    assert_figures_finite(lab)
+    shown = lab.snapshot
+    monkeypatch.setattr(comparison_module, "simulate", simulate)  # what ml.compare calls
+    lab.total_length.value = 410.0
+    assert lab.status_line.text.startswith("Something went wrong: ZeroDivisionError: a bug")
+    assert lab.snapshot is shown  # the last valid plot stays
+    assert "Traceback" not in lab.status.value
 
 
 def test_a_run_of_one_sample_is_drawn(lab):
@@ -387,20 +402,6 @@ def test_a_run_of_one_sample_is_drawn(lab):
     assert_figures_finite(lab)
 
 
-def test_curves_against_time_are_drawn_without_their_straight_samples():
-    t = np.linspace(0.0, 1.0, 401)
-    straight = 3.0 * t
-    jump = np.where(t < 0.5, 0.0, 1.0)
-    keep = marks.bent_samples(np.vstack([straight, jump]), 3.0)
-    assert keep[0] and keep[-1] and keep[::marks.THIN_EVERY].all()
-    # the straight line alone needs no sample of its own; the jump needs both of its sides
-    i = int(np.argmax(jump))
-    assert keep[i - 1] and keep[i]
-    assert keep.sum() <= 401 // marks.THIN_EVERY + 4
-    assert_drawn(t[keep], jump[keep], t, jump, 1.0)
-    assert_drawn(t[keep], straight[keep], t, straight, 3.0)
-
-
 def test_the_analysis_comes_with_the_figures_and_keeps_a_later_error(lab):
     """The rigid-tendon analysis is computed with the time, activation and energy figures
     (their block of work, after the plane's); the status line then adds the re-run's lag, but
@@ -408,11 +409,10 @@ def test_the_analysis_comes_with_the_figures_and_keeps_a_later_error(lab):
     snap = lab.snapshot
     assert snap.analysed and snap.analysis is not None
     assert f"lags its own run by {snap.analysis.lag * MM:.0f} ms" in lab.status_line.text
-    assert lab.last_update_seconds > 0 and lab.last_secondary_seconds > 0
     fresh = lab._take(*lab._inputs())  # as an update computes it: not analysed yet
     assert not fresh.analysed and fresh.analysis is None
     lab.parameter_sliders["min_muscle_length"].value = 45.0  # above LM_opt: refused
     assert lab.status_line.level == "error"
-    lab._pending = (snap, len(snap.t) - 1)  # the earlier run's redraw, still waiting
+    lab.scheduler.pending = (snap, len(snap.t) - 1)  # the earlier run's redraw, still waiting
     lab.flush()
     assert lab.status_line.level == "error"
