@@ -204,8 +204,13 @@ class SampledProfile(Profile):
         # per interval: y = ((c0 dx + c1) dx + c2) dx + c3, dx = t - t_k
         self._c = np.column_stack([c2 / h, (secant - slopes[:-1]) / h - c2, slopes[:-1],
                                    self.y[:-1]])
+        # each interval's cubic lies between its two samples; rounding can leave it a few ulps
+        # outside (at the interval's far end, say): its values are held to those bounds
+        self._low = np.minimum(self.y[:-1], self.y[1:])
+        self._high = np.maximum(self.y[:-1], self.y[1:])
         self._knots = self.t.tolist()
         self._coefficients = self._c.tolist()
+        self._bounds = list(zip(self._low.tolist(), self._high.tolist()))
         self._last = 0  # the interval of the last scalar call
         self.breakpoints = (float(self.t[0]), float(self.t[-1]))
         self.corners = tuple(self._knots[1:-1]) + self._clip_crossings()
@@ -244,7 +249,8 @@ class SampledProfile(Profile):
     def _raw(self, t):
         i, dx = self._locate(t)
         c = self._c[i]
-        return ((c[..., 0] * dx + c[..., 1]) * dx + c[..., 2]) * dx + c[..., 3]
+        y = ((c[..., 0] * dx + c[..., 1]) * dx + c[..., 2]) * dx + c[..., 3]
+        return np.clip(y, self._low[i], self._high[i])
 
     def __call__(self, t):
         y = self._raw(t)
@@ -265,7 +271,8 @@ class SampledProfile(Profile):
             i, dx = self._interval(t)
             self._last = i
         c0, c1, c2, c3 = self._coefficients[i]
-        y = ((c0 * dx + c1) * dx + c2) * dx + c3
+        low, high = self._bounds[i]
+        y = min(max(((c0 * dx + c1) * dx + c2) * dx + c3, low), high)
         if self._clip is not None:
             y = min(max(y, self._clip[0]), self._clip[1])
         return y

@@ -116,3 +116,24 @@ def test_profiles_of_a_few_numbers_are_values():
     s1 = ml.sampled_activation([0.0, 1.0], [0.0, 1.0])
     s2 = ml.sampled_activation([0.0, 1.0], [0.0, 1.0])
     assert s1 == s1 and s1 != s2 and len({s1, s2}) == 2
+
+
+from hypothesis import given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.lists(st.floats(0.0, 1.0), min_size=2, max_size=12),
+       st.lists(st.floats(0.01, 1.0), min_size=11, max_size=11))
+def test_sampled_interpolant_stays_between_each_intervals_samples(values, gaps):
+    # PCHIP's cubic on an interval lies between its two samples; evaluated in floating point
+    # at the interval's far end it came out a few ulps outside (-3e-14 after a last sample of 0:
+    # a negative activation, and a negative contractile force, in an ok run)
+    t = np.concatenate([[0.0], np.cumsum(gaps[:len(values) - 1])])
+    y = np.asarray(values)
+    profile = ml.sampled_activation(t, y)
+    times = np.concatenate([t, np.linspace(t[0], t[-1], 97)])
+    i = np.clip(np.searchsorted(t, times, side="right") - 1, 0, t.size - 2)
+    low, high = np.minimum(y[i], y[i + 1]), np.maximum(y[i], y[i + 1])
+    for values_at in (profile(times), np.array([profile.scalar(float(x)) for x in times])):
+        assert np.all(values_at >= low) and np.all(values_at <= high)
