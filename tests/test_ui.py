@@ -11,6 +11,7 @@ import base64
 import dataclasses
 import html as html_module
 import re
+import types
 
 import bqplot as bq
 import independent as ind
@@ -28,7 +29,7 @@ from musclelab.ui import schedule as schedule_module
 from musclelab.ui.figures import GREEN, GREY
 from musclelab.ui.labs import experiment as experiment_module
 from musclelab.ui.snapshot import CURVE_POINTS, without_flat_interiors
-from musclelab.ui.status import Status, describe
+from musclelab.ui.status import Status, describe, measures_summary
 
 #: Muscle lengths on the figures are in mm; the API's in m. Labels print one decimal, so a
 #: label and the API agree to 0.05 mm; marks carry the exact value (float round-off only).
@@ -794,3 +795,12 @@ def test_set_xy_drops_non_finite_points():
                      scales={"x": bq.LinearScale(), "y": bq.LinearScale()})
     set_xy(label, [0.0, np.nan], [1.0, 1.0], text=np.array(["kept", "dropped"]))
     assert list(np.atleast_1d(label.text)) == ["kept"]
+
+
+def test_the_status_details_give_an_experiments_measures_in_display_units():
+    result = types.SimpleNamespace(measures={
+        "step": ml.Measure(0.007248, "m", "the step in total length"),
+        "speed": ml.Measure(-0.1273, "m/s", "the speed after it")})
+    assert measures_summary(result) == ("Measured: the step in total length = 7.248 mm; the "
+                                        "speed after it = -0.1273 m/s.")
+    assert measures_summary(types.SimpleNamespace(measures={})) == ""

@@ -55,7 +55,7 @@ def _where(mark) -> str:
 def describe(snap) -> Status:
     """Plain-words summary of a run: the steady state reached and its force, or why it stopped."""
     res = snap.result
-    details = events_summary(snap)
+    details = " ".join(part for part in (measures_summary(res), events_summary(snap)) if part)
     if not res.ok:
         return Status("warning", f"{res.message} The plots show the run up to that point.",
                       details)
@@ -75,6 +75,18 @@ def describe(snap) -> Status:
         target = min(ahead, key=lambda mk: abs(mk.length_mm - LM))
         text += f" It is moving towards {target.label} ({target.length_mm:.1f} mm)."
     return Status("info", text, details)
+
+
+def measures_summary(result) -> str:
+    """``"Measured: <meaning> = 7.25 mm; ..."`` for the figures an experiment measures
+    (:attr:`musclelab.Result.measures`), lengths in mm."""
+    items = []
+    for measure in result.measures.values():
+        value, unit = measure.value, measure.unit
+        if unit == "m":
+            value, unit = value * 1e3, "mm"
+        items.append(f"{measure.meaning} = {value:.4g} {unit}")
+    return ("Measured: " + "; ".join(items) + ".") if items else ""
 
 
 def events_summary(snap) -> str:
