@@ -14,7 +14,7 @@ from .comparison import Comparison, ComparisonSummary, compare
 from .domain import ModelDomainError
 from .energy import EnergyAudit, energy_audit
 from .equilibria import Equilibrium, equilibria, passive_equilibrium
-from .experiments import EXPERIMENTS, Generic, Isometric, Isotonic
+from .experiments import EXPERIMENTS, Generic, Isometric, Isotonic, QuickRelease
 from .formulations import ElasticHill, EvolutionLaw, Formulation, RigidHill
 from .parameters import (
     PRESETS,
@@ -52,8 +52,8 @@ def __getattr__(name):
 __all__ = [
     "COLUMNS", "EXPERIMENTS", "PRESETS", "Comparison", "ComparisonSummary", "ElasticHill",
     "EnergyAudit", "Equilibrium", "Event", "EvolutionLaw", "Formulation", "Generic",
-    "Isometric", "Isotonic", "Measure", "ModelDomainError", "MuscleParameters", "Result",
-    "RigidHill", "RigidTendonAnalysis", "io",
+    "Isometric", "Isotonic", "Measure", "ModelDomainError", "MuscleParameters", "QuickRelease",
+    "Result", "RigidHill", "RigidTendonAnalysis", "io",
     "compare", "constant_activation", "energy_audit", "equilibria", "exponential_length",
     "gastrocnemius_medialis", "parameter_info", "passive_equilibrium", "preset",
     "ramp_activation", "rigid_tendon_analysis", "sampled_activation", "sampled_length",

@@ -187,11 +187,12 @@ def _integrate(rhs, span, y0, events):
 
 
 def tight_solve(kind, value, lm0, phi=1.0, t_end=1.0, samples=1001, length=None, P=SOLEUS,
-                law="evolution", breakpoints=()):
+                law="evolution", breakpoints=(), t_start=0.0, times=None):
     """Muscle length at ``samples`` times for an isometric (value = L), isotonic (value = F)
     or generic (``length`` = callable L(t)) experiment; ``phi`` a number or a callable of t
     (then piecewise smooth between ``breakpoints``, integrated as separate pieces); ``law``:
-    "evolution" or "elastic_hill"."""
+    "evolution" or "elastic_hill"; ``t_start`` and ``times`` (inside [t_start, t_end]): a solve
+    from t_start, sampled at those times instead."""
     activation = phi if callable(phi) else (lambda t: phi)
     rate = speed if law == "evolution" else hill_speed
 
@@ -214,8 +215,8 @@ def tight_solve(kind, value, lm0, phi=1.0, t_end=1.0, samples=1001, length=None,
     # adaptive step that straddles one loses the method's order
     kinks = [lambda s, y: total_length(s, y[0]) - y[0] - P.LST, lambda s, y: y[0] - P.L0M]
 
-    t = np.linspace(0, t_end, samples)
-    edges = [0.0, *sorted({b for b in breakpoints if 0.0 < b < t_end}), t_end]
+    t = np.linspace(t_start, t_end, samples) if times is None else np.asarray(times, float)
+    edges = [t_start, *sorted({b for b in breakpoints if t_start < b < t_end}), t_end]
     out = np.empty_like(t)
     y0 = lm0
     for a, b in zip(edges[:-1], edges[1:]):
@@ -327,6 +328,19 @@ def solve_experiment(experiment, parameters, t_end, samples, law="evolution"):
     phi, breakpoints = _activation_of(experiment.activation)
     kind, length, value = experiment.kind, None, None
     lm0 = experiment.initial_muscle_length
+    if kind == "quick_release":  # held at L until t_r, then the load F: two solves
+        t = np.linspace(0.0, t_end, samples)
+        tr, lm = experiment.release_time, np.empty(samples)
+        before = t < tr
+        if tr > 0.0:
+            _, held = tight_solve("isometric", experiment.total_length, lm0, phi, t_end=tr,
+                                  P=P, law=law, breakpoints=breakpoints,
+                                  times=np.append(t[before], tr))
+            lm[before], lm0 = held[:-1], float(held[-1])  # the muscle does not jump
+        _, lm[~before] = tight_solve("isotonic", experiment.load, lm0, phi, t_end=t_end, P=P,
+                                     law=law, breakpoints=breakpoints, t_start=tr,
+                                     times=t[~before])
+        return lm
     if kind == "isometric":
         value = experiment.total_length
     elif kind == "isotonic":

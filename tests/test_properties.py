@@ -19,6 +19,7 @@ from strategies import settings
 import musclelab as ml
 from musclelab.formulations import get_formulation
 from musclelab.formulations.base import ATOL, RTOL
+from musclelab.loading import phase_spans
 from musclelab.response import integral
 
 #: The accuracy claim of simulate: every muscle length within 2e-6 m of a tight solve, where
@@ -264,29 +265,39 @@ def test_rigid_hill_is_finite_physical_and_in_balance(setting):
     assert_physical(res)
     assume(res.t.size >= 2)
     P = ind.numbers_of(p)
-    if experiment.description.response == "tendon_force":  # the total length is prescribed
-        v = np.gradient(res.total_length, res.t)
-        fv = np.where(res.contraction_speed < -P.VMAX, 0.0, 0.25 * (P.VMAX + res.contraction_speed)
-                      / (0.25 * P.VMAX - res.contraction_speed))
-        balance = (ind.ft(res.total_length - res.muscle_length, P) - ind.fpe(res.muscle_length, P)
-                   - res.activation * P.F0M * ind.fl(res.muscle_length, P) * fv)
-        assert np.max(np.abs(balance)) <= 1e-6 * P.F0M
-        assert np.all(res.tendon_speed == 0.0)
-        # v = dL/dt: central differences, away from the ends and the corners of L(t)
-        corners = np.array([*getattr(experiment.total_length, "breakpoints", ()),
-                            *getattr(experiment.total_length, "corners", ())])
-        dt = res.t[1] - res.t[0]
-        smooth = np.ones(res.t.size, dtype=bool)
-        smooth[:2] = smooth[-2:] = False
-        for corner in corners:
-            smooth &= np.abs(res.t - corner) > 1.5 * dt
-        np.testing.assert_allclose(res.contraction_speed[smooth], v[smooth],
-                                   atol=0.05 * P.VMAX + 1e-9)
-    else:
-        np.testing.assert_allclose(
-            res.contraction_speed,
-            ind.hill_speed(res.tendon_force, res.muscle_length, res.activation, P),
-            rtol=FIT_PRECISION, atol=FIT_PRECISION * P.VMAX)
+    dt = res.t[1] - res.t[0]
+    # each phase of the loading on its own samples (a quick release: held, then loaded)
+    spans = phase_spans(experiment.loading(p), float(res.t[-1]))
+    for k, (start, end, loading) in enumerate(spans):
+        # the samples strictly inside the phase, and the run's first and last (a sample at a
+        # phase's start may hold either side's state)
+        inside = ((res.t > start) | (k == 0)) & ((res.t < end) | (k == len(spans) - 1))
+        if loading.controls == "length":  # the total length is prescribed
+            t, L, LM = res.t[inside], res.total_length[inside], res.muscle_length[inside]
+            speed, phi = res.contraction_speed[inside], res.activation[inside]
+            fv = np.where(speed < -P.VMAX, 0.0,
+                          0.25 * (P.VMAX + speed) / (0.25 * P.VMAX - speed))
+            balance = (ind.ft(L - LM, P) - ind.fpe(LM, P)
+                       - phi * P.F0M * ind.fl(LM, P) * fv)
+            assert np.max(np.abs(balance), initial=0.0) <= 1e-6 * P.F0M
+            assert np.all(res.tendon_speed[inside] == 0.0)
+            if t.size < 5:
+                continue
+            # v = dL/dt: central differences, away from the phase's ends and L(t)'s corners
+            v = np.gradient(L, t)
+            corners = np.array([*getattr(experiment.total_length, "breakpoints", ()),
+                                *getattr(experiment.total_length, "corners", ())])
+            smooth = np.ones(t.size, dtype=bool)
+            smooth[:2] = smooth[-2:] = False
+            for corner in corners:
+                smooth &= np.abs(t - corner) > 1.5 * dt
+            np.testing.assert_allclose(speed[smooth], v[smooth], atol=0.05 * P.VMAX + 1e-9)
+        else:  # a constant load: the elastic model's speed, from independent formulas
+            np.testing.assert_allclose(
+                res.contraction_speed[inside],
+                ind.hill_speed(res.tendon_force[inside], res.muscle_length[inside],
+                               res.activation[inside], P),
+                rtol=FIT_PRECISION, atol=FIT_PRECISION * P.VMAX)
 
 
 @given(settings())

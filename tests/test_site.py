@@ -255,8 +255,8 @@ def test_model_page_is_the_markdown_with_its_math_for_mathjax(exported_site):
 
 def test_the_export_takes_one_kernel_per_notebook_and_reports_it(exported_site):
     pages = {p.file: p for p in exported_site.pages}
-    # three labs of three figures and the comparison lab's five
-    assert pages["app.html"].figures == 14
+    # four labs of three figures and the comparison lab's five
+    assert pages["app.html"].figures == 17
     for nb in NOTEBOOKS:
         if nb.stem != "app":
             expected = 5 if nb.stem == "04-rigid-vs-elastic" else 3

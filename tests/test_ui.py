@@ -121,15 +121,17 @@ def assert_figures_finite(lab):
 # --- the DOM/class contract -------------------------------------------------------------
 
 
-def test_app_is_a_widget_with_four_tabs(app):
+def test_app_is_a_widget_with_a_tab_per_experiment_and_the_comparison(app):
     assert isinstance(app, widgets.Widget)
     assert isinstance(app.tabs, widgets.Tab)
     assert app.tabs in app.children
-    assert tuple(app.tabs.titles) == ("Isometric", "Isotonic", "Generic", "Rigid vs elastic")
+    assert tuple(app.tabs.titles) == ("Isometric", "Isotonic", "Generic", "Quick release",
+                                      "Rigid vs elastic")
     app.labs  # noqa: B018 - builds every lab (the module's App may have built them already)
     assert list(app.tabs.children) == [app.isometric, app.isotonic, app.generic,
-                                       app.comparison]
-    for lab, kind in zip(app.labs, ("isometric", "isotonic", "generic", "comparison"),
+                                       app.quick_release, app.comparison]
+    for lab, kind in zip(app.labs, ("isometric", "isotonic", "generic", "quick_release",
+                                    "comparison"),
                          strict=True):
         assert f"ml-lab-{kind}" in lab._dom_classes
     assert isinstance(app.comparison, mui.ComparisonLab)
@@ -143,14 +145,15 @@ def test_only_the_first_lab_is_built_until_its_tab_is_chosen():
     app.tabs.selected_index = 1  # as a click on the tab does
     assert app.built() == ("isometric", "isotonic")
     assert app.tabs.children[1] is app.isotonic and app.tabs.selected_index == 1
-    assert tuple(app.tabs.titles) == ("Isometric", "Isotonic", "Generic", "Rigid vs elastic")
+    assert tuple(app.tabs.titles) == ("Isometric", "Isotonic", "Generic", "Quick release",
+                                      "Rigid vs elastic")
     assert app.isotonic.status_line.level == "ok"
     app.tabs.selected_index = 0
     assert app.tabs.children[0] is app.isometric
     assert app.generic is app.lab("generic") and app.built() == ("isometric", "isotonic",
                                                                    "generic")
-    app.tabs.selected_index = 3
-    assert app.built()[-1] == "comparison" and app.tabs.children[3] is app.comparison
+    app.tabs.selected_index = 4
+    assert app.built()[-1] == "comparison" and app.tabs.children[4] is app.comparison
     with pytest.raises(ValueError, match="kind must be one of"):
         app.lab("eccentric")
 

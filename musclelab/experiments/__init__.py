@@ -13,9 +13,10 @@ from .description import ExperimentDescription, FileInput, Input
 from .generic import Generic
 from .isometric import Isometric
 from .isotonic import Isotonic
+from .quick_release import QuickRelease
 
 #: The experiment classes (what ``simulate`` and ``equilibria`` take), in the order shown.
-EXPERIMENT_CLASSES = (Isometric, Isotonic, Generic)
+EXPERIMENT_CLASSES = (Isometric, Isotonic, Generic, QuickRelease)
 #: Name -> description of every experiment.
 EXPERIMENTS = {cls.description.name: cls.description for cls in EXPERIMENT_CLASSES}
 
@@ -41,4 +42,4 @@ def check_experiment(experiment) -> Experiment:
 
 __all__ = ["EXPERIMENTS", "EXPERIMENT_CLASSES", "MIN_LENGTH", "Experiment",
            "ExperimentDescription", "FileInput", "Generic", "Input", "Isometric", "Isotonic",
-           "check_experiment"]
+           "QuickRelease", "check_experiment"]

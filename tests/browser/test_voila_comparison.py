@@ -1,4 +1,4 @@
-"""The fourth tab of the app, "Rigid vs elastic" (musclelab.ui.ComparisonLab), in a real Voila
+"""The last tab of the app, "Rigid vs elastic" (musclelab.ui.ComparisonLab), in a real Voila
 and Chromium: it is built when chosen, draws its five figures without console errors, redraws
 its force-length plane on a key press, and says in words why a formulation did not run.
 Selectors: lab root ``ml-lab-comparison``; figures ``ml-fig-force-length``, ``ml-fig-time``,
@@ -23,7 +23,7 @@ TAB = re.compile("rigid vs elastic", re.IGNORECASE)
 
 
 def open_comparison(page, url):
-    """Load the app, choose the fourth tab, and return the lab once its figures are drawn."""
+    """Load the app, choose its tab, and return the lab once its figures are drawn."""
     open_lab(page, url)
     lab = page.locator(".ml-lab-comparison")
     expect(lab).to_have_count(0)  # built when its tab is first chosen
