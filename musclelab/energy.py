@@ -15,6 +15,9 @@ with the contractile element a friction clutch driven at ``r omega = vmax``, is
 functions at the first and last sample, plus the energy dissipated, ``∫ D dt``. The residual
 of that balance is no identity: it closes only if the run's speeds really are the rates of its
 lengths (``v = dLM/dt``, ``vT = dLT/dt``) and the forces the derivatives of the energies.
+Where the loading changes at an instant (a quick release) each phase is integrated on its own
+samples, closed by the states on both sides, and the tendon's jump adds a step: the work of the
+load through it and the recoil's loss (model.md §10).
 The contractile force of eq. 2.9 is clamped to 0 below ``-vmax``; ``clamp=False`` audits the
 run with the unclamped ``k (v + vmax)`` instead, which is where the second law fails.
 
@@ -25,7 +28,9 @@ speeds: the classic Hill models have no damper (``FD = 0``), and the rigid-tendo
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
+from functools import partial
 
 import numpy as np
 
@@ -51,6 +56,9 @@ class EnergyAudit:
     ``dissipated`` = ∫ D dt and ``residual`` = work_in - stored_change - dissipated (small
     for a consistent run; :attr:`relative_residual` relates it to the largest of the three).
     ``clamped``: whether the contractile force is eq. 2.9's, clamped at -vmax.
+    ``phase_changes``: per instant where the run's loading changes (a quick release), the step
+    of the balance there: (time [s], work on the unit, stored change, dissipated [J]), included
+    in the totals (model.md §10).
 
     Parameters
     ----------
@@ -66,6 +74,8 @@ class EnergyAudit:
         The integrated balance [J].
     clamped : bool, optional
         Whether FCE is clamped at -vmax (eq. 2.9).
+    phase_changes : tuple, optional
+        (time, work, stored change, dissipated) at each phase change [s, J, J, J].
     """
 
     t: np.ndarray
@@ -81,6 +91,7 @@ class EnergyAudit:
     dissipated: float
     residual: float
     clamped: bool = True
+    phase_changes: tuple = ()
 
     @property
     def relative_residual(self) -> float:
@@ -126,31 +137,86 @@ def energy_audit(result, parameters=None, *, clamp: bool = True) -> EnergyAudit:
         raise ValueError(f"clamp must be True or False, got {clamp!r}")
     c = curves_for(p)
     vmax = p.max_contraction_speed
-    LM, LT = result.muscle_length, result.tendon_length
-    FT, FPE = result.tendon_force, result.parallel_force
-    v, vT = result.contraction_speed, result.tendon_speed
-    FCE = result.contractile_force
-    if not clamp:
-        if result.model != "evolution":
-            raise ValueError("clamp=False recomputes the evolution law's contractile force "
-                             f"(eq. 2.9); this run is of the {result.model!r} formulation")
-        k = p.damping_constant * c.force_length(LM) * result.activation
-        FCE = k * (v + vmax)
-    FD = FT - FCE - FPE
-    stored = c.parallel.energy(LM) + c.tendon.energy(LT)
-    external = FT * (v + vT)
-    motor = FCE * vmax
-    # eq. 2.5 term by term (FPE v + FT vT + FCE (v + vmax) + FD v): equal to external + motor
-    power = FPE * v + FT * vT + FCE * (v + vmax) + FD * v
-    stored_power = FPE * v + FT * vT
+    if not clamp and result.model != "evolution":
+        raise ValueError("clamp=False recomputes the evolution law's contractile force "
+                         f"(eq. 2.9); this run is of the {result.model!r} formulation")
+    flows = _flows(result, p, c, clamp)
+    power, stored_power, stored = flows["power"], flows["stored_power"], flows["stored"]
     dissipation = power - stored_power
     violated = dissipation < -VIOLATION_TOLERANCE * p.max_isometric_force * vmax
     t = result.t
-    work_in = integral(power, t)
+    # each phase of the loading integrated on its own samples, closed by its states at the
+    # phase changes (a quick release: the power jumps there, and the tendon's recoil is no
+    # integral but a step of its own, _jump)
+    changes = [change for change in result.phase_changes if t.size and change.time <= t[-1]]
+    times = [-np.inf, *(change.time for change in changes), np.inf]
+    work_in = dissipated = 0.0
+    for k in range(len(changes) + 1):
+        inside = (t > times[k]) & (t < times[k + 1])
+        ends = ([(times[k], changes[k - 1].after)] if k else []), \
+            ([(times[k + 1], changes[k].before)] if k < len(changes) else [])
+        lead, tail = ([(when, _flows(side, p, c, clamp)) for when, side in part]
+                      for part in ends)
+        seg_t = [*(when for when, _ in lead), *t[inside], *(when for when, _ in tail)]
+        for total, values in ((0, power), (1, dissipation)):
+            at_ends = [f["power"] - (f["stored_power"] if total else 0.0) for _, f in lead], \
+                [f["power"] - (f["stored_power"] if total else 0.0) for _, f in tail]
+            value = integral([*at_ends[0], *values[inside], *at_ends[1]], seg_t)
+            if total:
+                dissipated += value
+            else:
+                work_in += value
+    steps = []
+    for change in changes:
+        work, stored_jump = _jump(change, c)
+        work_in += work
+        dissipated += work - stored_jump
+        steps.append((change.time, work, stored_jump, work - stored_jump))
     stored_change = float(stored[-1] - stored[0]) if t.size else 0.0
-    dissipated = integral(dissipation, t)
     return EnergyAudit(
-        t=t, stored_energy=stored, input_power=power, external_power=external,
-        motor_power=motor, stored_power=stored_power, dissipation=dissipation,
+        t=t, stored_energy=stored, input_power=power, external_power=flows["external"],
+        motor_power=flows["motor"], stored_power=stored_power, dissipation=dissipation,
         violated=violated, work_in=work_in, stored_change=stored_change,
-        dissipated=dissipated, residual=work_in - stored_change - dissipated, clamped=clamp)
+        dissipated=dissipated, residual=work_in - stored_change - dissipated, clamped=clamp,
+        phase_changes=tuple(steps))
+
+
+def _flows(state, p, c, clamp: bool) -> dict:
+    """Eq. 2.5's powers and the stored energy at the samples of ``state`` (a Result, or a
+    mapping of its columns at one instant)."""
+    get = state.__getitem__ if isinstance(state, Mapping) else partial(getattr, state)
+    LM, LT = np.asarray(get("muscle_length")), np.asarray(get("tendon_length"))
+    FT, FPE = np.asarray(get("tendon_force")), np.asarray(get("parallel_force"))
+    v, vT = np.asarray(get("contraction_speed")), np.asarray(get("tendon_speed"))
+    vmax = p.max_contraction_speed
+    FCE = np.asarray(get("contractile_force"))
+    if not clamp:
+        k = p.damping_constant * c.force_length(LM) * np.asarray(get("activation"))
+        FCE = k * (v + vmax)
+    FD = FT - FCE - FPE
+    return {
+        "stored": c.parallel.energy(LM) + c.tendon.energy(LT),
+        "external": FT * (v + vT),
+        "motor": FCE * vmax,
+        # eq. 2.5 term by term (FPE v + FT vT + FCE (v + vmax) + FD v): external + motor
+        "power": FPE * v + FT * vT + FCE * (v + vmax) + FD * v,
+        "stored_power": FPE * v + FT * vT,
+    }
+
+
+def _jump(change, c) -> tuple[float, float]:
+    """The work on the unit and the change of its stored energy [J] at a phase change, where
+    the massless tendon jumps from its length before to its length after (the muscle's is
+    continuous). Released to a load F, the unit's length changes under F: work F (L+ - L-), and
+    the tendon's energy beyond it is dissipated (Hill's quick release: the recoil's lost
+    energy, never negative, as FT lies between the two forces along the way). A prescribed
+    length that jumps stretches the tendon along its own curve: work = the stored change."""
+    before, after = change.before, change.after
+    stored = float(c.tendon.energy(after["tendon_length"]) - c.tendon.energy(
+        before["tendon_length"]))
+    if change.controls == "force":
+        work = after["tendon_force"] * (after["total_length"] - before["total_length"])
+    else:
+        work = stored
+    return work, stored
+

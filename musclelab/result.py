@@ -107,6 +107,30 @@ class Event:
 
 
 @dataclass(frozen=True)
+class PhaseChange:
+    """The state on both sides of an instant where the loading changes (a quick release's).
+
+    The muscle length is continuous there; the tendon's length, the total length and the
+    forces may jump (a massless tendon recoils at once).
+
+    Parameters
+    ----------
+    time : float
+        When the new phase starts [s].
+    before, after : mapping
+        Column name -> value (SI units, as :data:`COLUMNS` but ``t``) just before and just
+        after.
+    controls : str
+        What the new phase prescribes: ``"force"`` (a load on the tendon) or ``"length"``.
+    """
+
+    time: float
+    before: MappingProxyType
+    after: MappingProxyType
+    controls: str
+
+
+@dataclass(frozen=True)
 class Result:
     """Sampled trajectory of one simulation (SI units; every array has the same length).
 
@@ -148,6 +172,9 @@ numpy.ndarray
         The formulation.
     measures : mapping, optional
         Name -> :class:`Measure`: the figures the experiment defines.
+    phase_changes : tuple of PhaseChange, optional
+        The states on both sides of each instant the run passed where its loading changes
+        (none for a single phase).
     """
 
     t: np.ndarray
@@ -172,6 +199,7 @@ numpy.ndarray
     model: str = "evolution"
     measures: MappingProxyType = field(default_factory=lambda: MappingProxyType({}),
                                        repr=False)
+    phase_changes: tuple[PhaseChange, ...] = field(default=(), repr=False)
 
     def __post_init__(self):
         for name in COLUMNS:

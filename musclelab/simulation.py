@@ -19,7 +19,7 @@ from .experiments import Experiment, check_experiment
 from .formulations import get_formulation
 from .loading import phase_spans
 from .parameters import MuscleParameters, check_parameters
-from .result import COLUMNS, Event, Result
+from .result import COLUMNS, Event, PhaseChange, Result
 from .roots import NoBracket, brentq
 from .trajectory import PiecewiseTrajectory, StopReason
 from .validation import check_range
@@ -153,7 +153,23 @@ def simulate(experiment: Experiment, parameters: MuscleParameters, duration: flo
                   experiment=experiment, parameters=parameters, model=formulation.name,
                   stats={"steps": traj.steps, "rhs_evaluations": traj.n_rhs,
                          "stiff_steps": traj.stiff_steps},
-                  measures=MappingProxyType(experiment.measures(phases)))
+                  measures=MappingProxyType(experiment.measures(phases)),
+                  phase_changes=_phase_changes(phases, activation))
+
+
+def _phase_changes(phases, activation) -> tuple[PhaseChange, ...]:
+    """The columns on both sides of each phase's start after the first (each side from its
+    own phase's solver)."""
+    changes = []
+    for before, after in zip(phases, phases[1:]):
+        t = np.array([after.start])
+        sides = [MappingProxyType({name: float(np.asarray(value).reshape(-1)[0])
+                                   for name, value in phase.solver.outputs(
+                                       t, phase.trajectory(t), phase.loading,
+                                       activation).items()})
+                 for phase in (before, after)]
+        changes.append(PhaseChange(after.start, *sides, after.loading.controls))
+    return tuple(changes)
 
 
 def _solve(formulation, loading, activation, LM0, t, duration):

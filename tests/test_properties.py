@@ -117,8 +117,12 @@ def integrator_drift(res, p):
     tight = independent_solve(res, p)
     law = get_formulation("evolution", p)
     experiment = res.experiment
-    v_tight = law.outputs(res.t, tight, experiment.loading(p),
-                          experiment.activation_profile)["contraction_speed"]
+    v_tight = np.empty(res.t.size)
+    spans = phase_spans(experiment.loading(p), float(res.t[-1]))
+    for k, (start, end, loading) in enumerate(spans):  # each phase's samples, its loading
+        inside = (res.t >= start) & ((res.t < end) | (k == len(spans) - 1))
+        v_tight[inside] = law.outputs(res.t[inside], tight[inside], loading,
+                                      experiment.activation_profile)["contraction_speed"]
     speed_gap = integral(np.abs(res.contraction_speed - v_tight), res.t)
     error_variation = np.sum(np.abs(np.diff(res.muscle_length - tight)))
     force = max(np.max(res.tendon_force), np.max(res.parallel_force), 0.0)

@@ -13,6 +13,7 @@ import re
 import independent as ind
 import numpy as np
 import pytest
+from scipy.integrate import quad
 from scipy.optimize import brentq
 
 import musclelab as ml
@@ -189,3 +190,23 @@ def test_the_lab_shows_the_step_and_the_speed():
                      details)
     assert re.search(r"the muscle's speed just after the release, under the load F = "
                      r"-0\.127\d* m/s", details)
+
+
+@pytest.mark.parametrize("model", ["evolution", "elastic_hill"])
+@pytest.mark.parametrize("load", [300.0, 849.0, 3200.0])
+def test_the_energy_balance_closes_with_the_recoils_loss(model, load, p):
+    """The tendon's recoil at the release is no integral: once it was left out, the balance
+    of a quick release missed 12 J of 618 (2 %). The loss at the step, from independent
+    formulas: the tendon's energy between LT- and LT(F) beyond the load's work."""
+    e = ml.QuickRelease(L_HELD, 0.04, 0.3, load)
+    res = ml.simulate(e, p, samples=4001, model=model)
+    audit = ml.energy_audit(res)
+    assert not audit.violated.any()
+    assert audit.relative_residual < 1e-6
+    ((time, work, stored, lost),) = audit.phase_changes
+    before = L_HELD - res.phase_changes[0].before["muscle_length"]
+    after = ind.lt_of_force(load)
+    expected_stored = quad(ind.ft, before, after, epsabs=1e-12)[0]
+    assert time == 0.3 and stored == pytest.approx(expected_stored, rel=1e-9)
+    assert work == pytest.approx(load * (after - before), rel=1e-12)
+    assert lost == pytest.approx(work - expected_stored, rel=1e-8) and lost >= 0.0
