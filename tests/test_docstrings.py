@@ -31,7 +31,7 @@ REQUIRED = {
     "RT01": "no Returns section",
     "RT03": "a return value without a description",
 }
-MODULES = ("musclelab", "musclelab.io")
+MODULES = ("musclelab", "musclelab.io", "musclelab.ui")
 
 
 def public_names():

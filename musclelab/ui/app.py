@@ -37,6 +37,14 @@ class App(widgets.VBox):
     ``build_all=True`` builds them all at once, for a page without a kernel (the HTML
     export); the default ``None`` reads ``BUILD_ALL_ENV`` from the environment ("1": build
     all).
+
+    Parameters
+    ----------
+    preset : str, optional
+        The muscle preset every lab starts with (a name of ``ml.PRESETS``).
+    build_all : bool or None, optional
+        Build every lab at once (True), only the first (False), or as ``BUILD_ALL_ENV`` says
+        (None).
     """
 
     def __init__(self, preset: str = "soleus", *, build_all: bool | None = None):

@@ -33,6 +33,16 @@ class Lab(widgets.VBox):
     ``lab.status_line``, ... are the view's); ``scheduler``. Subclasses set ``kind``,
     ``title``, ``intro`` and ``view_class`` and implement :meth:`_make_controls`,
     :meth:`forms`, :meth:`_take` and :meth:`settings_words`.
+
+    Parameters
+    ----------
+    preset : str, optional
+        The muscle preset the lab starts with (a name of ``ml.PRESETS``).
+    samples : int, optional
+        Samples of each live run (the figures' resolution).
+    defer : float or None, optional
+        Seconds the redraw waits after a change (None: a short delay in a running kernel, 0
+        elsewhere; 0: never deferred).
     """
 
     kind = ""

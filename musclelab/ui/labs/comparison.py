@@ -19,7 +19,18 @@ from .base import Lab
 
 
 class ComparisonLab(Lab):
-    """The three formulations on one experiment (model.md §9, §10)."""
+    """The three formulations on one experiment (model.md §9, §10).
+
+    Parameters
+    ----------
+    preset : str, optional
+        The muscle preset the lab starts with (a name of ``ml.PRESETS``).
+    samples : int, optional
+        Samples of each live run.
+    defer : float or None, optional
+        Seconds the redraw waits after a change (None: a short delay in a running kernel, 0
+        elsewhere; 0: never deferred).
+    """
 
     kind = "comparison"
     title = "Rigid vs elastic tendon"

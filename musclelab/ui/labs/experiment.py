@@ -18,11 +18,24 @@ from ..form import ExperimentForm
 from ..snapshot import take_snapshot
 from .base import Lab
 
+#: The Parameters section of every experiment's lab (numpydoc).
+LAB_PARAMETERS = """
+    Parameters
+    ----------
+    preset : str, optional
+        The muscle preset the lab starts with (a name of ``ml.PRESETS``).
+    description : ExperimentDescription, optional
+        The experiment (default: the class's own).
+    **kw
+        ``samples`` and ``defer``, as for :class:`~musclelab.ui.labs.base.Lab`.
+    """
+
 
 class ExperimentLab(Lab):
-    """The lab of the experiment ``description`` (an
+    __doc__ = """The lab of the experiment ``description`` (an
     :class:`~musclelab.experiments.ExperimentDescription`; default: the class's own, see
-    :func:`lab_class`)."""
+    :func:`lab_class`).
+""" + LAB_PARAMETERS
 
     description = None
 
@@ -67,7 +80,7 @@ def lab_class(name: str) -> type:
         cls = type(lab_class_name(name), (ExperimentLab,), {
             "description": description, "kind": description.name,
             "title": description.title, "__module__": __name__,
-            "__doc__": f"The {description.name} lab: {description.summary}. "
-                       f"{description.text}"})
+            "__doc__": f"The {description.name} lab: {description.summary}.\n\n    "
+                       f"{description.text}\n" + LAB_PARAMETERS})
         _CLASSES[name] = cls
     return cls
