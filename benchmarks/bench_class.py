@@ -66,6 +66,7 @@ sys.path.insert(0, str(REPO / "benchmarks"))
 import bench_ui  # noqa: E402  (DRAWN_JS, ARM_JS: the same measurements as the UI benchmark)
 import browser_harness as harness  # noqa: E402
 import class_client as cc  # noqa: E402
+import results  # noqa: E402  (benchmarks/results.py: RESULTS.md)
 
 STATUS = "musclelab/status"
 CHEAP, BROWSERS, PRESSES = 24, 6, 10
@@ -516,4 +517,6 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    with results.recorded():
+        code = main()
+    sys.exit(code)

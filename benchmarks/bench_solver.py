@@ -44,6 +44,7 @@ from musclelab.ui import defaults as d
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 import independent as ind  # noqa: E402  (the second statement of the model)
+import results  # noqa: E402  (benchmarks/results.py: RESULTS.md)
 
 DURATION, SAMPLES = 1.0, 1001
 ACCURACY_GOAL = 2e-6  # m
@@ -352,4 +353,6 @@ def main():
 
 
 if __name__ == "__main__":
-    main()
+    with results.recorded():
+        code = main()
+    sys.exit(code)

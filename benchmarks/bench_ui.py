@@ -68,6 +68,7 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "tests" / "browser"))
 
 import browser_harness as harness  # noqa: E402
+import results  # noqa: E402  (benchmarks/results.py: RESULTS.md)
 
 # Fresh page loads per case for the first-render median.
 LOADS, QUICK_LOADS = 5, 2
@@ -416,4 +417,6 @@ def print_table(
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    with results.recorded():
+        code = main()
+    sys.exit(code)

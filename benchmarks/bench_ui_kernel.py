@@ -24,10 +24,12 @@ from __future__ import annotations
 import argparse
 import json
 import statistics
+import sys
 import time
 
 import comm
 import numpy as np
+import results  # noqa: E402  (benchmarks/results.py: RESULTS.md)
 
 BUDGET_MS = 10.0
 
@@ -152,4 +154,6 @@ def main():
 
 
 if __name__ == "__main__":
-    main()
+    with results.recorded():
+        code = main()
+    sys.exit(code)

@@ -28,6 +28,7 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "tests"))
 sys.path.insert(0, str(REPO / "benchmarks"))
 
+import results  # noqa: E402  (benchmarks/results.py: RESULTS.md)
 from bench_ui_kernel import BUDGET_MS, EncodingComm, load_average  # noqa: E402
 from ui_settings import BEFORE, SETTINGS_PER_PRESET, UPDATED, sweep, sweep_seed  # noqa: E402
 
@@ -113,7 +114,8 @@ def main(argv=None) -> int:
 
 
 if __name__ == "__main__":
-    t0 = time.perf_counter()
-    code = main()
-    print(f"({time.perf_counter() - t0:.0f} s)")
+    with results.recorded():
+        t0 = time.perf_counter()
+        code = main()
+        print(f"({time.perf_counter() - t0:.0f} s)")
     sys.exit(code)

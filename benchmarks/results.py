@@ -72,9 +72,12 @@ class _Tee(io.TextIOBase):
 
 
 @contextlib.contextmanager
-def recorded(name: str, argv=None):
-    """Print as usual; at a clean end, write what was printed as the section ``name``."""
+def recorded(name: str | None = None, argv=None):
+    """Print as usual; at a clean end, write what was printed as the section ``name`` (by
+    default the script's name and its arguments: ``bench_ui.py --preheat``)."""
     argv = sys.argv if argv is None else argv
+    if name is None:
+        name = " ".join([Path(argv[0]).name, *argv[1:]])
     command = ".venv/bin/python " + " ".join(shlex.quote(a) for a in
                                              [f"benchmarks/{Path(argv[0]).name}", *argv[1:]])
     tee = _Tee(sys.stdout)

@@ -9,6 +9,8 @@ See ``docs/model.md`` (the model; "model.md §N" in the code means its section N
 1434
 """
 
+import importlib
+
 from . import io
 from .comparison import Comparison, ComparisonSummary, compare
 from .domain import ModelDomainError
@@ -44,8 +46,6 @@ __version__ = "0.1.0"
 def __getattr__(name):
     # ``ml.ui`` on first use: the solver never imports the widget stack unless asked to.
     if name == "ui":
-        import importlib
-
         return importlib.import_module(".ui", __name__)
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 

@@ -89,8 +89,6 @@ def _address(text: str) -> str:
 
 
 def _network(text: str) -> str:
-    import ipaddress
-
     try:
         return str(ipaddress.ip_network(text, strict=False))
     except ValueError:
