@@ -18,3 +18,4 @@ def test_readme_python_example(tmp_path):
     assert "A 31.8 mm stable True" in out and "B 48.2 mm unstable True" in out
     assert "C 63.0 mm stable False" in out
     assert (tmp_path / "isometric.csv").exists()
+    assert "0.007249 m: the step in total length at the release" in out

@@ -155,7 +155,7 @@ def test_the_app_page_shows_every_lab_in_its_tab(exported_site):
     labs = models.refs(tab.get("children"))
     assert [lab.dom_classes for lab in labs] == [
         ("ml-lab-isometric",), ("ml-lab-isotonic",), ("ml-lab-generic",),
-        ("ml-lab-comparison",)]
+        ("ml-lab-quick_release",), ("ml-lab-comparison",)]
     for lab in labs:
         figures = _reachable_figures(models, lab)
         # three figures per lab; the comparison lab adds the activations and the energy

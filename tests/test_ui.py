@@ -162,16 +162,16 @@ def test_build_all_builds_every_lab_at_once(monkeypatch):
     """What the HTML export asks for: every tab holds its lab, no placeholder is left."""
     monkeypatch.delenv(app_module.BUILD_ALL_ENV, raising=False)
     app = mui.App(build_all=True)
-    assert app.built() == ("isometric", "isotonic", "generic", "comparison")
+    assert app.built() == ("isometric", "isotonic", "generic", "quick_release", "comparison")
     assert list(app.tabs.children) == [app.isometric, app.isotonic, app.generic,
-                                       app.lab("comparison")]
+                                       app.quick_release, app.lab("comparison")]
     assert app.tabs.selected_index == 0
     for lab in app.labs:
         assert lab.status_line.level == "ok"
 
 
 @pytest.mark.parametrize(("value", "built"), [("1", ("isometric", "isotonic", "generic",
-                                                      "comparison")),
+                                                      "quick_release", "comparison")),
                                               ("0", ("isometric",)), ("", ("isometric",))])
 def test_the_environment_asks_for_every_lab(monkeypatch, value, built):
     monkeypatch.setenv(app_module.BUILD_ALL_ENV, value)
@@ -236,12 +236,14 @@ def test_controls_and_figures_carry_their_css_classes(app):
 
 
 def test_defaults_are_the_thesis_cases(app):
-    iso, ton, gen, comparison = app.labs
+    iso, ton, gen, quick, comparison = app.labs
     assert (iso.total_length.value, iso.initial_length.value, iso.activation.value) == \
         (407.0, 52.0, 1.0)
     assert (ton.load.value, ton.initial_length.value, ton.activation.value) == (1300.0, 25.0, 1.0)
     assert (gen.total_length.value, gen.final_length.value, gen.rate.value,
             gen.activation.value) == (415.0, 405.0, 8.0, 1.0)
+    assert (quick.total_length.value, quick.initial_length.value, quick.release_time.value,
+            quick.load.value) == (434.9, 40.0, 0.3, 849.0)
     assert (comparison.experiment_kind.value, comparison.total_length.value,
             comparison.initial_length.value) == ("isometric", 407.0, 52.0)
     for lab in app.labs:

@@ -132,7 +132,7 @@ DESCRIPTION = ExperimentDescription(
                               "muscle length LM at t = 0, shorter than the total length"),
         Input("release_time", "t_r", "s", "release time",
               "when the load on the tendon becomes F", "--release-time", "release_time",
-              lambda p: 0.3, lambda p: (0.0, 2.0), 0.01),
+              lambda p: 0.3, lambda p: (0.0, 1.0), 0.01),
         load_input(lambda p: float(round(0.3 * p.max_isometric_force)),
                    "the constant load F on the tendon after the release, >= 0"),
     ),

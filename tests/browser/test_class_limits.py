@@ -21,6 +21,7 @@ import psutil
 import pytest
 from browser_harness import ARTIFACTS, LOCALHOST, REPO, free_port, running_server
 from playwright.sync_api import expect
+from tornado.websocket import WebSocketClosedError
 
 from musclelab.classroom.kernels import ENDED
 from musclelab.classroom.server import STATUS_PATH
@@ -226,8 +227,11 @@ def test_a_kernel_over_its_memory_is_stopped_and_its_page_says_so(page, limits_s
             first = max(1, KERNEL_MEMORY_MB - held_mb - 48)
             steps = [first] + [16 + i for i in range(12) if 16 + i != first]  # each a change
             for mb in steps:
-                sock.send("comm_msg", {"comm_id": box, "data": {
-                    "method": "update", "state": {"value": mb}, "buffer_paths": []}})
+                try:
+                    sock.send("comm_msg", {"comm_id": box, "data": {
+                        "method": "update", "state": {"value": mb}, "buffer_paths": []}})
+                except WebSocketClosedError:  # stopped since the last look: what we wait for
+                    break
                 await asyncio.sleep(0.3)
                 if sock.closed:
                     break
