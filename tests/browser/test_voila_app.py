@@ -7,6 +7,7 @@ lab roots ``ml-lab-<experiment>``; sliders ``ml-total-length``, ``ml-initial-len
 import re
 
 from browser_harness import (
+    ARTIFACTS,
     MAX_PRESSES,
     PRESS_SETTLE_S,
     equilibrium_labels,
@@ -117,4 +118,24 @@ def test_isotonic_tab_load_moves_labels(page, page_log, voila_app_url):
                                         timeout_s=LABEL_TIMEOUT_S,
                                         what="the isotonic equilibrium labels")
     assert labels or after, "no equilibrium labels on the isotonic force-length figure"
+    assert page_log.page_errors == []
+
+
+def test_quick_release_tab_shows_the_step_and_follows_its_slider(page, page_log, voila_app_url):
+    """The fourth experiment's lab, built from its description alone: its figures drawn, the
+    step and the speed in the status line, a release-time key press redrawing the run."""
+    open_lab(page, voila_app_url)
+    page.locator(".widget-tab .lm-TabBar-tab", has_text=re.compile("quick release", re.I)).click()
+    lab = page.locator(".ml-lab-quick_release")
+    expect_figures_drawn(lab)
+    status = lab.locator(".ml-status")
+    expect(status).to_contain_text("Measured: the step in total length at the release")
+    expect(status).to_contain_text(re.compile(r"= 7\.2\d* mm"))
+    time_figure = lab.locator(".ml-fig-time")
+    before = line_paths(time_figure)
+    release = slider_handle(lab, "ml-release-time")
+    key = move_slider(release)
+    keep_pressing_until_changed(release, key, lambda: line_paths(time_figure), before,
+                                timeout_s=LABEL_TIMEOUT_S, what="the quick release's run")
+    page.screenshot(path=str(ARTIFACTS / "quick-release-lab.png"), full_page=True)
     assert page_log.page_errors == []
