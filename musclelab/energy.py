@@ -152,20 +152,24 @@ def energy_audit(result, parameters=None, *, clamp: bool = True) -> EnergyAudit:
     times = [-np.inf, *(change.time for change in changes), np.inf]
     work_in = dissipated = 0.0
     for k in range(len(changes) + 1):
+        # the phase's own states at its ends: just after the change before it, just before
+        # the change after it
+        lead = [(times[k], _flows(changes[k - 1].after, p, c, clamp))] if k else []
+        tail = [(times[k + 1], _flows(changes[k].before, p, c, clamp))] \
+            if k < len(changes) else []
+        if not lead and not tail:
+            work_in += integral(power, t)
+            dissipated += integral(dissipation, t)
+            continue
         inside = (t > times[k]) & (t < times[k + 1])
-        ends = ([(times[k], changes[k - 1].after)] if k else []), \
-            ([(times[k + 1], changes[k].before)] if k < len(changes) else [])
-        lead, tail = ([(when, _flows(side, p, c, clamp)) for when, side in part]
-                      for part in ends)
-        seg_t = [*(when for when, _ in lead), *t[inside], *(when for when, _ in tail)]
-        for total, values in ((0, power), (1, dissipation)):
-            at_ends = [f["power"] - (f["stored_power"] if total else 0.0) for _, f in lead], \
-                [f["power"] - (f["stored_power"] if total else 0.0) for _, f in tail]
-            value = integral([*at_ends[0], *values[inside], *at_ends[1]], seg_t)
-            if total:
-                dissipated += value
-            else:
-                work_in += value
+        seg_t = np.concatenate([[w for w, _ in lead], t[inside], [w for w, _ in tail]])
+        seg_power = np.concatenate([[f["power"] for _, f in lead], power[inside],
+                                    [f["power"] for _, f in tail]])
+        seg_dissipation = np.concatenate(
+            [[f["power"] - f["stored_power"] for _, f in lead], dissipation[inside],
+             [f["power"] - f["stored_power"] for _, f in tail]])
+        work_in += integral(seg_power, seg_t)
+        dissipated += integral(seg_dissipation, seg_t)
     steps = []
     for change in changes:
         work, stored_jump = _jump(change, c)

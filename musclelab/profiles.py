@@ -187,10 +187,12 @@ class SampledProfile(Profile):
     loses its order there), as are the times where a clipped interpolant meets a bound.
     ``scalar`` evaluates the cubic of one interval in pure Python (the integrator calls it at
     every stage); each interval's cubic lies between its two samples and is monotone.
+    ``knots_are_corners=False`` leaves the knots out of ``corners``, for samples of a smooth
+    history taken as densely as the integrator steps (the rigid-tendon analysis's phi3E).
     """
 
     def __init__(self, t, y, *, name_t="time samples", name_y="values", clip=None,
-                 quantity=None):
+                 quantity=None, knots_are_corners=True):
         self.t, self.y = check_samples(name_t, t, name_y, y)
         if self.t.size > MAX_KNOTS:
             raise ValueError(f"{name_t} has {self.t.size} samples; at most {MAX_KNOTS} are "
@@ -213,7 +215,11 @@ class SampledProfile(Profile):
         self._bounds = list(zip(self._low.tolist(), self._high.tolist()))
         self._last = 0  # the interval of the last scalar call
         self.breakpoints = (float(self.t[0]), float(self.t[-1]))
-        self.corners = tuple(self._knots[1:-1]) + self._clip_crossings()
+        # knots_are_corners=False: samples of a smooth history at every step the integrator
+        # would take anyway (the rigid-tendon analysis's phi3E), where stopping at each knot
+        # costs a step per sample and gains nothing
+        knots = tuple(self._knots[1:-1]) if knots_are_corners else ()
+        self.corners = knots + self._clip_crossings()
         self.final = float(self.y[-1]) if clip is None else float(np.clip(self.y[-1], *clip))
         self.clipped_samples = 0 if clip is None else int(np.count_nonzero(
             (self.y < clip[0]) | (self.y > clip[1])))

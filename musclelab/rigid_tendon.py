@@ -31,7 +31,7 @@ import numpy as np
 from .comparison import external_work
 from .curves import curves_for
 from .domain import ModelDomainError
-from .profiles import sampled_activation
+from .profiles import SampledProfile
 from .response import integral, lag
 from .result import Measure, Result, run_parameters
 from .simulation import simulate
@@ -182,8 +182,12 @@ def rigid_tendon_analysis(result: Result, parameters=None) -> RigidTendonAnalysi
     phi3, LM, v = required_activation(result, p)
     outside = spans(t, ~((phi3 >= -ACTIVATION_ROUNDING) & (phi3 <= 1.0 + ACTIVATION_ROUNDING)))
     rerun_input = np.clip(np.nan_to_num(phi3, nan=0.0, posinf=1.0, neginf=0.0), 0.0, 1.0)
-    experiment = dataclasses.replace(result.experiment,
-                                     activation=sampled_activation(t, rerun_input),
+    # phi3E at every sample of a run of a smooth model: its knots are no corners (a step
+    # onto each, one per sample, made the re-run 10-15 times slower for 1e-9 m)
+    activation = SampledProfile(t, rerun_input, name_t="the run's times",
+                                name_y="phi3E, clipped to [0, 1]", quantity="activation",
+                                knots_are_corners=False)
+    experiment = dataclasses.replace(result.experiment, activation=activation,
                                      initial_muscle_length=float(result.muscle_length[0]))
     message = _words(t, phi3, outside)
     try:

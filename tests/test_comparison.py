@@ -1,5 +1,6 @@
 """ml.compare and the thesis's rigid-tendon comparison recreated (model.md §9)."""
 
+import independent as ind
 import numpy as np
 import pytest
 
@@ -107,3 +108,17 @@ def test_the_work_figures_have_units_and_meaning(p):
     # -∫ FT v dt = ∫ FT vT dt = PsiT(end) - PsiT(start)
     stored = ml.energy_audit(res).stored_energy
     assert figures["muscle_work"].value == pytest.approx(stored[-1] - stored[0], rel=1e-3)
+
+
+@pytest.mark.parametrize("name", list(THESIS_CASES))
+@pytest.mark.parametrize("samples", [401, 1001])
+def test_the_rerun_with_phi3e_follows_a_tight_solve(name, samples, p):
+    """The re-run's phi3E, sampled at every one of the run's samples, is stepped over (its
+    knots are no corners: a step onto each made it 10-15 times slower); it still follows a
+    tight solve that stops at every knot (tests/independent.py) within the 2e-6 m promise."""
+    res = ml.simulate(THESIS_CASES[name], p, samples=samples, model="rigid_hill")
+    a = ml.rigid_tendon_analysis(res)
+    assert a.rerun is not None and a.rerun.ok, a.message
+    expected = ind.solve_experiment(a.rerun.experiment, p, float(a.rerun.t[-1]),
+                                    int(a.rerun.t.size))
+    assert np.max(np.abs(a.rerun.muscle_length - expected)) <= 2e-6
