@@ -39,6 +39,7 @@ from scipy.integrate import solve_ivp
 import musclelab as ml
 from musclelab.curves import curves_for
 from musclelab.integrator import MAX_STEPS
+from musclelab.loading import phase_spans
 from musclelab.parameters import PARAMETER_NAMES, parameter_info
 from musclelab.ui import defaults as d
 
@@ -200,15 +201,21 @@ def growth(res, p, law):
 
 def rigid_residual(res, p):
     """The rigid-tendon run's largest balance residual over F0M, FT(L - LM) - FPE - phi F0M
-    fL fV(dL/dt) from tests/independent.py's formulas, where the length is prescribed; None
-    under a load (there it is the elastic model, checked as such)."""
-    if res.experiment.description.response != "tendon_force" or res.t.size < 2:
+    fL fV(dL/dt) from tests/independent.py's formulas, on the samples of the phases where the
+    length is prescribed; None if no phase prescribes it (under a load it is the elastic
+    model, checked as such)."""
+    spans = phase_spans(res.experiment.loading(p), float(res.t[-1])) if res.t.size else []
+    held = np.zeros(res.t.size, dtype=bool)
+    for k, (start, end, loading) in enumerate(spans):
+        if loading.controls == "length":  # the samples strictly inside, and the run's ends
+            held |= ((res.t > start) | (k == 0)) & ((res.t < end) | (k == len(spans) - 1))
+    if not held.any() or res.t.size < 2:
         return None
     P = ind.numbers_of(p)
-    v = res.contraction_speed
+    v, LM = res.contraction_speed[held], res.muscle_length[held]
     fv = np.where(v < -P.VMAX, 0.0, 0.25 * (P.VMAX + v) / (0.25 * P.VMAX - v))
-    balance = (ind.ft(res.total_length - res.muscle_length, P) - ind.fpe(res.muscle_length, P)
-               - res.activation * P.F0M * ind.fl(res.muscle_length, P) * fv)
+    balance = (ind.ft(res.total_length[held] - LM, P) - ind.fpe(LM, P)
+               - res.activation[held] * P.F0M * ind.fl(LM, P) * fv)
     return float(np.max(np.abs(balance))) / P.F0M
 
 
@@ -273,9 +280,15 @@ def sweep(n, seed=20261215, check_accuracy=True):
                 tally.unchecked += 1
                 continue
             err = float(np.max(np.abs(res.muscle_length - lm)))
-            if err > ACCURACY_GOAL and growth(res, p, law) >= CONDITION:
-                tally.ill += 1  # ill conditioned: the claim does not apply
-                continue
+            if err > ACCURACY_GOAL:
+                try:
+                    condition = growth(res, p, law)
+                except Exception:  # the reference cannot solve the nudged start
+                    tally.unchecked += 1
+                    continue
+                if condition >= CONDITION:
+                    tally.ill += 1  # ill conditioned: the claim does not apply
+                    continue
             if err > tally.worst[0]:
                 tally.worst = (err, (setting, model))
     return tallies
