@@ -54,6 +54,10 @@ class Experiment:
     def check_duration(self, duration: float) -> None:
         """Raise ValueError where the experiment cannot run for ``duration`` [s]."""
 
+    def initial_muscle_length_for(self, p) -> float:
+        """The initial muscle length, checked against the limits of ``p``."""
+        return check_against_limits("initial_muscle_length", self.initial_muscle_length, p, "m")
+
     def measures(self, phases) -> dict:
         """Figures of the run that the experiment defines (name ->
         :class:`~musclelab.result.Measure`), from its solved ``phases`` (see

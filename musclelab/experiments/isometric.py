@@ -31,11 +31,7 @@ class Isometric(Experiment):
     activation: float | Profile = 1.0
 
     def __post_init__(self):
-        L = check_length("total_length", self.total_length)
-        LM0 = check_range("initial_muscle_length", self.initial_muscle_length, 0.0, L, unit="m",
-                          low_inclusive=False, high_inclusive=False)
-        object.__setattr__(self, "total_length", L)
-        object.__setattr__(self, "initial_muscle_length", LM0)
+        check_held_lengths(self)
         as_activation(self.activation)  # raises ValueError for a bad activation
 
     def loading(self, p) -> IsometricLoading:
@@ -43,9 +39,16 @@ class Isometric(Experiment):
         check_against_limits("total_length", self.total_length, p, "m")
         return IsometricLoading(self.total_length, curves_for(p).tendon)
 
-    def initial_muscle_length_for(self, p) -> float:
-        """The initial muscle length, checked against the limits of ``p``."""
-        return check_against_limits("initial_muscle_length", self.initial_muscle_length, p, "m")
+
+def check_held_lengths(experiment) -> None:
+    """Check (and store as floats) a held experiment's ``total_length``, at least 1 um, and
+    its ``initial_muscle_length``, between 0 and it (the isometric one's, the quick
+    release's)."""
+    L = check_length("total_length", experiment.total_length)
+    LM0 = check_range("initial_muscle_length", experiment.initial_muscle_length, 0.0, L,
+                      unit="m", low_inclusive=False, high_inclusive=False)
+    object.__setattr__(experiment, "total_length", L)
+    object.__setattr__(experiment, "initial_muscle_length", LM0)
 
 
 def total_length_range(p) -> tuple[float, float]:

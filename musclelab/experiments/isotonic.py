@@ -43,10 +43,6 @@ class Isotonic(Experiment):
         check_against_limits("load", self.load, p, "N")
         return IsotonicLoading(self.load, curves_for(p).tendon)
 
-    def initial_muscle_length_for(self, p) -> float:
-        """The initial muscle length, checked against the limits of ``p``."""
-        return check_against_limits("initial_muscle_length", self.initial_muscle_length, p, "m")
-
 
 def load_range(p) -> tuple[float, float]:
     """Load F [N] a slider offers: 0 to 1.25 F0M (rounded up to 10 N)."""

@@ -19,9 +19,9 @@ from ..loading import IsometricLoading, IsotonicLoading, Phase, PhasedLoading
 from ..profiles import Profile, as_activation
 from ..result import Measure
 from ..validation import check_range, format_value
-from .base import Experiment, check_against_limits, check_length
+from .base import Experiment, check_against_limits
 from .description import ExperimentDescription, Input
-from .isometric import LENGTH_STEP, initial_muscle_length, total_length_range
+from .isometric import LENGTH_STEP, check_held_lengths, initial_muscle_length, total_length_range
 from .isotonic import load_input
 
 
@@ -50,11 +50,7 @@ class QuickRelease(Experiment):
     activation: float | Profile = 1.0
 
     def __post_init__(self):
-        L = check_length("total_length", self.total_length)
-        LM0 = check_range("initial_muscle_length", self.initial_muscle_length, 0.0, L, unit="m",
-                          low_inclusive=False, high_inclusive=False)
-        object.__setattr__(self, "total_length", L)
-        object.__setattr__(self, "initial_muscle_length", LM0)
+        check_held_lengths(self)
         object.__setattr__(self, "release_time",
                            check_range("release_time", self.release_time, 0.0, None, unit="s"))
         object.__setattr__(self, "load", check_range("load", self.load, 0.0, None, unit="N"))
@@ -81,10 +77,6 @@ class QuickRelease(Experiment):
             return PhasedLoading((Phase(0.0, released.loading),))
         return PhasedLoading((Phase(0.0, IsometricLoading(self.total_length, tendon)),
                               released))
-
-    def initial_muscle_length_for(self, p) -> float:
-        """The initial muscle length, checked against the limits of ``p``."""
-        return check_against_limits("initial_muscle_length", self.initial_muscle_length, p, "m")
 
     def measures(self, phases) -> dict:
         """The release's figures, where the run reached it: the step in total length, the
