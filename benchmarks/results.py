@@ -24,9 +24,9 @@ HEADER = """# Benchmark results
 
 What each benchmark printed the last time it ran to the end on this project's machine, with the
 date, the machine and the command (each benchmark writes its own section: `benchmarks/results.py`).
-Figures vary between runs: by some 10 % on a quiet machine, up to twice as much when the virtual
-machine is slowed from outside (the LSODA column of bench_solver.py and the isometric lab's update in
-bench_ui_kernel.py do the same work every time: read the others against them).
+Figures vary between runs: by some 10 % on a quiet machine, up to twice as much when the
+virtual machine is slowed from outside (the LSODA column of bench_solver.py and the isometric
+lab's update in bench_ui_kernel.py do the same work every time: read the others against them).
 """
 
 
