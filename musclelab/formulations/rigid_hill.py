@@ -21,7 +21,7 @@ from __future__ import annotations
 import numpy as np
 
 from .. import domain
-from ..continuation import Balance, NoBalance, choose_root, follow, near_root, sign_crossings
+from ..continuation import Balance, NoBalance, choose_root, follow, sign_crossings
 from ..curves import curves_for
 from ..domain import ModelDomainError, force_limit, force_limit_message
 from ..trajectory import SampledTrajectory, StopReason
@@ -113,11 +113,12 @@ class PrescribedLength:
 
     def solve(self, loading, activation, LM0: float, t_start: float, t_end: float,
               times=None) -> SampledTrajectory:
-        """The balance at the sample times and at least MIN_GRID times in all, followed in
-        time stretch by stretch between the breakpoints of the inputs: a stretch starts at
-        the solution the muscle goes to (:func:`~musclelab.continuation.choose_root`) or, at
-        an activation's corner, where the inputs are continuous, at the solution nearest the
-        last one (:func:`~musclelab.continuation.near_root`) if one is near. The run stops,
+        """The balance at the sample times (the inputs' corners among them) and at least
+        MIN_GRID times in all, followed in time stretch by stretch between the times where an
+        input may jump: a stretch starts at the solution the muscle goes to
+        (:func:`~musclelab.continuation.choose_root`); a corner, where the inputs are
+        continuous, does not end one (:func:`~musclelab.continuation.follow` checks every
+        time's solution against its predecessor's all the same). The run stops,
         with the samples so far, where the balance has no solution, the total length grows
         at ``b`` or faster, or the tendon force reaches the force limit."""
         uniform = np.linspace(t_start, t_end, self.MIN_GRID)
@@ -129,11 +130,12 @@ class PrescribedLength:
         rate = np.asarray(loading.total_length_rate(grid, grid), dtype=float)
         c = (activation(grid) * self.F0M
              * self.curves.force_velocity(np.minimum(rate, 0.999 * self.b)))
-        # each stretch starts at t_start or at a breakpoint (the value just after it); at a
-        # corner the inputs are continuous, and so is the balance's solution
-        starts = np.searchsorted(grid, [t_start, *breaks])
-        corners = set(np.searchsorted(grid, [b for b in activation.corners
-                                             if t_start < b < t_end]).tolist())
+        # each stretch starts at t_start or where an input may jump (the value just after
+        # it); across an activation's corner the inputs are continuous, and so is the
+        # balance's solution: the stretch goes on (follow's jump check still holds)
+        jumps = [b for b in (*activation.breakpoints, *loading.breakpoints)
+                 if t_start < b < t_end]
+        starts = np.unique(np.searchsorted(grid, [t_start, *jumps]))
         y = np.empty_like(grid)
         prev = LM0
         jump = 0.05 * self.parameters.resting_muscle_length
@@ -148,10 +150,7 @@ class PrescribedLength:
                     except NoBalance:
                         raise NoBalance(_i0 + i) from None
 
-                near = None
-                if i0 in corners:
-                    near = near_root(self.balance, float(L[i0]), float(c[i0]), prev, jump)
-                first = choose(0, prev) if near is None else near
+                first = choose(0, prev)
                 prev = follow(self.balance, L[i0:i1], c[i0:i1], first, jump, choose,
                               y[i0:i1])
         except NoBalance as stop:
