@@ -26,6 +26,8 @@ BALANCE_TOLERANCE = 1e-9
 #: A stretch of at most this many times starts Newton's method from its first solution at
 #: every time (one call; the coarse pass of :func:`coarse_start` would cost a second).
 DIRECT = 64
+#: Newton steps :func:`coarse_start` gives its coarse times (one that needs more is left out).
+COARSE_ITERATIONS = 8
 
 
 class NoBalance(Exception):
@@ -142,13 +144,15 @@ def newton(balance: Balance, L, c, x, iterations=15):
 def coarse_start(balance: Balance, L, c, first: float, stride: int = 8) -> np.ndarray:
     """Starting values for :func:`newton` on a stretch of times: the solution on every
     ``stride``-th time (and the last), each from ``first``, interpolated linearly in between
-    from the times where it converged (Newton's method then needs a few steps at the other
-    times, not a dozen)."""
+    from the times where it converged within COARSE_ITERATIONS steps (Newton's method then
+    needs a few steps at the other times, not a dozen; a coarse time slower than that is
+    left out of the interpolation, not waited for)."""
     n = L.size
     if n <= DIRECT:
         return np.full(n, first)
     coarse = np.unique(np.append(np.arange(0, n, stride), n - 1))
-    x, ok = newton(balance, L[coarse], c[coarse], np.full(coarse.size, first))
+    x, ok = newton(balance, L[coarse], c[coarse], np.full(coarse.size, first),
+                   iterations=COARSE_ITERATIONS)
     if not ok.any():
         return np.full(n, first)
     return np.interp(np.arange(n), coarse[ok], x[ok])  # from the times it solved
