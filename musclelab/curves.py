@@ -153,6 +153,8 @@ class ParallelElement:
         lam = np.asarray(length, dtype=float) / self.resting_length
         s = lam * lam - 1.0
         taut = s > 0.0
+        if not taut.any():  # all below the resting length (the common case): no force
+            return np.zeros_like(lam), np.zeros_like(lam)
         e = np.where(taut, np.exp(np.minimum(self.c2 * s * s, MAX_EXPONENT)), 0.0)
         bracket = s + 2.0 * lam * lam * (1.0 + 2.0 * self.c2 * s * s)
         return self._k * lam * s * e, self._k / self.resting_length * bracket * e
