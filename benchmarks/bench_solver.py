@@ -39,13 +39,13 @@ from scipy.integrate import solve_ivp
 import musclelab as ml
 from musclelab.curves import curves_for
 from musclelab.integrator import MAX_STEPS
-from musclelab.loading import phase_spans
 from musclelab.parameters import PARAMETER_NAMES, parameter_info
 from musclelab.ui import defaults as d
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 import independent as ind  # noqa: E402  (the second statement of the model)
 import results  # noqa: E402  (benchmarks/results.py: RESULTS.md)
+from phases import phase_samples  # noqa: E402  (tests/phases.py)
 
 DURATION, SAMPLES = 1.0, 1001
 ACCURACY_GOAL = 2e-6  # m
@@ -204,11 +204,10 @@ def rigid_residual(res, p):
     fL fV(dL/dt) from tests/independent.py's formulas, on the samples of the phases where the
     length is prescribed; None if no phase prescribes it (under a load it is the elastic
     model, checked as such)."""
-    spans = phase_spans(res.experiment.loading(p), float(res.t[-1])) if res.t.size else []
     held = np.zeros(res.t.size, dtype=bool)
-    for k, (start, end, loading) in enumerate(spans):
-        if loading.controls == "length":  # the samples strictly inside, and the run's ends
-            held |= ((res.t > start) | (k == 0)) & ((res.t < end) | (k == len(spans) - 1))
+    for inside, loading in phase_samples(res):
+        if loading.controls == "length":
+            held |= inside
     if not held.any() or res.t.size < 2:
         return None
     P = ind.numbers_of(p)

@@ -14,12 +14,12 @@ import independent as ind
 import numpy as np
 import pytest
 from hypothesis import assume, example, given, note
+from phases import phase_samples
 from strategies import settings
 
 import musclelab as ml
 from musclelab.formulations import get_formulation
 from musclelab.formulations.base import ATOL, RTOL
-from musclelab.loading import phase_spans
 from musclelab.response import integral
 
 #: The accuracy claim of simulate: every muscle length within 2e-6 m of a tight solve, where
@@ -118,9 +118,7 @@ def integrator_drift(res, p):
     law = get_formulation("evolution", p)
     experiment = res.experiment
     v_tight = np.empty(res.t.size)
-    spans = phase_spans(experiment.loading(p), float(res.t[-1]))
-    for k, (start, end, loading) in enumerate(spans):  # each phase's samples, its loading
-        inside = (res.t >= start) & ((res.t < end) | (k == len(spans) - 1))
+    for inside, loading in phase_samples(res, strict=False):  # each phase's own loading
         v_tight[inside] = law.outputs(res.t[inside], tight[inside], loading,
                                       experiment.activation_profile)["contraction_speed"]
     speed_gap = integral(np.abs(res.contraction_speed - v_tight), res.t)
@@ -271,11 +269,7 @@ def test_rigid_hill_is_finite_physical_and_in_balance(setting):
     P = ind.numbers_of(p)
     dt = res.t[1] - res.t[0]
     # each phase of the loading on its own samples (a quick release: held, then loaded)
-    spans = phase_spans(experiment.loading(p), float(res.t[-1]))
-    for k, (start, end, loading) in enumerate(spans):
-        # the samples strictly inside the phase, and the run's first and last (a sample at a
-        # phase's start may hold either side's state)
-        inside = ((res.t > start) | (k == 0)) & ((res.t < end) | (k == len(spans) - 1))
+    for inside, loading in phase_samples(res):
         if loading.controls == "length":  # the total length is prescribed
             t, L, LM = res.t[inside], res.total_length[inside], res.muscle_length[inside]
             speed, phi = res.contraction_speed[inside], res.activation[inside]
