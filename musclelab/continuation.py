@@ -44,19 +44,23 @@ class Balance:
     def __init__(self, curves):
         self.curves = curves
         self.F0M = curves.parameters.max_isometric_force
-        self.slack = curves.parameters.tendon_slack_length
+        self.resting = curves.parameters.resting_muscle_length
 
     def value(self, L, c, LM):
         cv = self.curves
         return cv.tendon(L - LM) - cv.parallel(LM) - c * cv.force_length(LM)
 
     def value_and_slope(self, L, c, LM):
-        """``(g, dg/dLM)``, each curve's value and slope from one exponential."""
+        """``(g, dg/dLM, dFT/dLT)``, each curve's value and slope from one exponential (the
+        tendon's stiffness apart too: :func:`newton` steps with it where ``dg/dLM >= 0``)."""
         cv = self.curves
-        (FT, dFT), (FPE, dFPE), (fL, dfL) = (cv.tendon.value_and_slope(L - LM),
-                                             cv.parallel.value_and_slope(LM),
-                                             cv.force_length.value_and_slope(LM))
-        return FT - FPE - c * fL, -dFT - dFPE - c * dfL
+        (FT, dFT), (fL, dfL) = (cv.tendon.value_and_slope(L - LM),
+                                cv.force_length.value_and_slope(LM))
+        g, slope = FT - c * fL, -dFT - c * dfL
+        if (LM > self.resting).any():  # the parallel element is slack below L0M
+            FPE, dFPE = cv.parallel.value_and_slope(LM)
+            g, slope = g - FPE, slope - dFPE
+        return g, slope, dFT
 
     def scalar(self, L: float, c: float):
         """``g`` at ``(L, c)`` as a function of one muscle length."""
@@ -110,34 +114,68 @@ def newton(balance: Balance, L, c, x, iterations=15):
     a zero within BALANCE_TOLERANCE F0M is a root, a flat zero (a rest interval) included.
     Only the times not converged yet are iterated on. A muscle length where the tendon is
     slack (beyond ``L - LsT``) and the balance negative holds no root (nothing but the
-    muscle's own forces, which do not vanish there): it moves to the tendon's kink, where
-    Newton's method on the flat side would only drift away. Fifteen steps reach a root from
+    muscle's own forces, which do not vanish there): it moves to where the tendon would take
+    the force the muscle pulls with there, ``L - LT(FPE + c fL)`` (the tendon's inverse),
+    not to the kink, where Newton's method on the tendon's flat toe would only drift away or
+    take a dozen steps up its exponential. Fifteen steps reach a root from
     any muscle length within a factor 2 of it; a time that needs more is left to the
     caller's bracket."""
     x = np.array(x, dtype=float)
-    L, c = np.broadcast_to(L, x.shape), np.broadcast_to(c, x.shape)
+    L, c = np.asarray(L, dtype=float), np.asarray(c, dtype=float)
+    if L.shape != x.shape:
+        L = np.broadcast_to(L, x.shape)
+    if c.shape != x.shape:
+        c = np.broadcast_to(c, x.shape)
     tol = BALANCE_TOLERANCE * balance.F0M
-    slack = balance.slack
+    tendon_length = balance.curves.tendon.length
     done = np.zeros(x.shape, dtype=bool)
-    active = np.arange(x.size)
-    for _ in range(iterations):
-        La, ca, xa = L[active], c[active], x[active]
-        with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
-            gx, slope = balance.value_and_slope(La, ca, xa)
-            close = np.abs(gx) <= tol
-            done[active[close]] = True
-            keep = ~close
-            active, La, xa, gx, slope = (active[keep], La[keep], xa[keep], gx[keep],
-                                         slope[keep])
-            if not active.size:
-                break
-            step = np.where(slope == 0.0, 0.0, -gx / slope)
-        cap = 0.1 * np.abs(xa) + 1e-6
-        step = np.minimum(np.maximum(step, -cap), cap)  # an infinite step too
-        step[np.isnan(step)] = 0.0
-        kink = La - slack
-        x[active] = np.where((xa >= kink) & (gx < 0.0), kink * (1.0 - 1e-12),
-                             np.clip(xa + step, 1e-9, La - 1e-9))
+    # the times still iterated on (their indices into x; their L, c and current x), and
+    # each one's latest iterates where the balance was positive and negative (a bracket)
+    active, La, ca, xa = np.arange(x.size), L.ravel(), c.ravel(), x.ravel().copy()
+    xp, xn = np.full(xa.size, np.nan), np.full(xa.size, np.nan)
+    last, stalls = np.full(xa.size, np.inf), np.zeros(xa.size, dtype=np.int8)
+    bracketed = np.zeros(xa.size, dtype=bool)
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+        for _ in range(iterations):
+            gx, slope, stiffness = balance.value_and_slope(La, ca, xa)
+            size = np.abs(gx)
+            close = size <= tol
+            # a time whose balance grew twice running, with no root bracketed yet, is
+            # left to the caller (Newton's method is on its way to no root near)
+            stalls = np.where((size >= last) & ~bracketed, stalls + 1, 0)
+            far = ~close & (stalls < 2)
+            if not far.all():
+                done.flat[active[close]] = True
+                x.flat[active[~far]] = xa[~far]
+                active = active[far]
+                if not active.size:
+                    break
+                La, ca, xa, gx, slope, stiffness, xp, xn, size, stalls = (
+                    La[far], ca[far], xa[far], gx[far], slope[far], stiffness[far], xp[far],
+                    xn[far], size[far], stalls[far])
+            last = size
+            # Newton's step; where the balance does not fall with the length, that step
+            # would go against the way it pushes: the tendon's stiffness alone gives it
+            step = gx / np.where(slope < 0.0, -slope, stiffness)
+            cap = 0.1 * xa + 1e-6
+            step = np.minimum(np.maximum(step, -cap), cap)  # an infinite step too
+            step[np.isnan(step)] = 0.0
+            new = np.minimum(np.maximum(xa + step, 1e-9), La - 1e-9)
+            # a root between the latest iterates of either sign: a Newton step that leaves
+            # that bracket bisects it instead (Newton's method alone can cycle there)
+            xp, xn = np.where(gx > 0.0, xa, xp), np.where(gx < 0.0, xa, xn)
+            lo, hi = np.fmin(xp, xn), np.fmax(xp, xn)
+            bracketed = lo < hi
+            outside = bracketed & ((new <= lo) | (new >= hi))
+            if outside.any():
+                new[outside] = 0.5 * (lo[outside] + hi[outside])
+            slack_side = (stiffness == 0.0) & (gx < 0.0)
+            if slack_side.any():
+                # the tendon takes the force the muscle pulls with here, -g
+                new[slack_side] = np.maximum(
+                    La[slack_side] - tendon_length(-gx[slack_side]) * (1.0 + 1e-12), 1e-9)
+            xa = new
+    x.flat[active] = xa
     return x, done
 
 
@@ -186,7 +224,32 @@ def follow(balance: Balance, L, c, first: float, jump: float, choose, out) -> fl
                                      coarse_start(balance, L[rest], c[rest], out[i]))
         steps = np.abs(np.diff(out[i:]))
         bad = i + 1 + np.flatnonzero(~ok[rest] | (steps > jump))
+    keep_tendon_length_at_rest(balance, L, c, out)
     return float(out[-1])
+
+
+def keep_tendon_length_at_rest(balance: Balance, L, c, out) -> None:
+    """Where every force of the balance is below BALANCE_TOLERANCE F0M (a rest interval: a
+    slack tendon, no active force), any muscle length there solves it; the model's own
+    assumption picks one, a tendon rigid in speed: its length stays what it was at the rest
+    interval's first time, ``LM = L - LT`` (the muscle moves with ``L``), wherever that is
+    still a solution. ``out`` (the solutions at the times ``L``, ``c``) is changed in place."""
+    cv, tol = balance.curves, BALANCE_TOLERANCE * balance.F0M
+    with np.errstate(over="ignore", invalid="ignore"):
+        rest = ((cv.tendon(L - out) <= tol) & (cv.parallel(out) <= tol)
+                & (np.abs(c * cv.force_length(out)) <= tol))
+    if not rest[1:].any():
+        return
+    # each rest time's anchor: the first time of its interval
+    n = out.size
+    starts = np.flatnonzero(rest & ~np.concatenate([[False], rest[:-1]]))
+    anchor = np.maximum.accumulate(np.where(np.isin(np.arange(n), starts), np.arange(n), 0))
+    idx = np.flatnonzero(rest)
+    LT = L[anchor[idx]] - out[anchor[idx]]
+    moved = L[idx] - LT
+    with np.errstate(over="ignore", invalid="ignore"):
+        solves = np.abs(balance.value(L[idx], c[idx], moved)) <= tol
+    out[idx[solves]] = moved[solves]
 
 
 def sign_crossings(t, values: dict) -> list[Crossing]:
