@@ -168,6 +168,9 @@ def test_build_all_builds_every_lab_at_once(monkeypatch):
     assert app.tabs.selected_index == 0
     for lab in app.labs:
         assert lab.status_line.level == "ok"
+        # a page without a kernel cannot build the folded parts later: they are there
+        assert lab.parameter_panel.built and lab.parameter_panel.body.children
+        assert lab._help_text.value == lab.view.help_html
 
 
 @pytest.mark.parametrize(("value", "built"), [("1", ("isometric", "isotonic", "generic",
@@ -513,6 +516,38 @@ def test_parameter_sliders_come_from_the_metadata(isometric):
         assert info["meaning"] in s.tooltip
     assert isinstance(isometric.parameter_panel.accordion, widgets.Accordion)
     assert isometric.parameter_panel.accordion.selected_index is None  # folded away
+
+
+def test_parameter_sliders_are_built_when_their_panel_first_opens():
+    """Folded away, the parameter sliders are not built (the page would create and draw them
+    unseen); opening the panel builds them with the preset's values, a preset chosen before
+    included, and moving one then reaches the run."""
+    lab = mui.IsotonicLab()
+    panel = lab.parameter_panel
+    assert not panel.built and panel.body.children == ()
+    lab.preset.value = "tibialis anterior"
+    panel.accordion.selected_index = 0  # the student opens it
+    assert panel.built and len(panel.body.children) == len(ml.parameters.PARAMETER_NAMES) + 1
+    p = ml.preset("tibialis anterior")
+    assert panel.sliders["max_isometric_force"].value == pytest.approx(p.max_isometric_force)
+    assert panel.parameters() == p
+    panel.sliders["max_isometric_force"].value = 1234.0
+    assert lab.snapshot.parameters.max_isometric_force == 1234.0
+
+
+def _descendants(widget):
+    yield widget
+    for child in getattr(widget, "children", ()):
+        yield from _descendants(child)
+
+
+def test_the_help_is_sent_when_first_opened(isometric):
+    help_box = next(w for w in _descendants(isometric) if isinstance(w, widgets.Accordion)
+                    and "ml-help" in w._dom_classes)
+    assert help_box.children[0].value == ""
+    help_box.selected_index = 0
+    assert "force" in help_box.children[0].value
+    assert help_box.children[0].value == isometric.view.help_html
 
 
 @pytest.mark.parametrize("name", list(ml.PRESETS))

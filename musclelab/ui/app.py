@@ -59,7 +59,9 @@ class App(widgets.VBox):
         if build_all is None:
             build_all = os.environ.get(BUILD_ALL_ENV, "") == "1"
         for name in self.names if build_all else self.names[:1]:
-            self.lab(name)
+            lab = self.lab(name)
+            if build_all:  # no kernel to build the folded parts later
+                lab.unfold()
         self.tabs.observe(self._on_tab, "selected_index")
         super().__init__(children=[self.tabs], layout=widgets.Layout(width="100%"))
         self.add_class("ml-app")

@@ -155,7 +155,14 @@ def parameter_slider(name: str) -> tuple[widgets.FloatSlider, float]:
 
 
 class ParameterPanel:
-    """Preset chooser and, folded away in an Accordion, one slider per muscle parameter."""
+    """Preset chooser and, folded away in an Accordion, one slider per muscle parameter.
+
+    The sliders are built when the accordion is first opened or Python first asks for them
+    (:attr:`sliders`): folded, they are a sixth of a lab's widgets that the page would create
+    and draw unseen. Until then the panel shows the preset's values unchanged, and
+    :meth:`parameters` is the preset. ``on_build(callback)`` calls ``callback(sliders)`` once
+    they exist (at once if they do).
+    """
 
     def __init__(self, preset: str = "soleus"):
         self.preset = widgets.Dropdown(options=list(ml.PRESETS), value=preset,
@@ -163,19 +170,56 @@ class ParameterPanel:
                                        style={"description_width": DESCRIPTION_WIDTH},
                                        layout=widgets.Layout(width=SLIDER_WIDTH))
         self.preset.add_class("ml-preset")
-        self.sliders: dict[str, widgets.FloatSlider] = {}
-        self.factors: dict[str, float] = {}
-        for name in PARAMETER_NAMES:
-            self.sliders[name], self.factors[name] = parameter_slider(name)
-        self.note = widgets.HTML(
-            "<small>Ranges come from the model's parameter table (model.md §3). A setting "
-            "the model rejects is explained in the status line.</small>")
-        self.accordion = widgets.Accordion(
-            children=[widgets.VBox([*self.sliders.values(), self.note])],
-            titles=("Muscle parameters",), selected_index=None)
+        self._sliders: dict[str, widgets.FloatSlider] | None = None
+        self._built_callbacks = []
+        self.factors = {name: display_unit(ml.parameter_info(name)["unit"])[1]
+                        for name in PARAMETER_NAMES}
+        self.body = widgets.VBox([])
+        self.accordion = widgets.Accordion(children=[self.body], titles=("Muscle parameters",),
+                                           selected_index=None)
         self.accordion.add_class("ml-parameters")
+        self.accordion.observe(self._on_open, "selected_index")
         self.base = ml.preset(preset)
         self.load(self.base)
+
+    @property
+    def sliders(self) -> dict[str, widgets.FloatSlider]:
+        """One slider per parameter (display units), by field name; built on first use."""
+        if self._sliders is None:
+            self._build()
+        return self._sliders
+
+    @property
+    def built(self) -> bool:
+        """Whether the sliders exist yet."""
+        return self._sliders is not None
+
+    def on_build(self, callback) -> None:
+        """Call ``callback(sliders)`` once the sliders are built (now, if they are)."""
+        if self.built:
+            callback(self._sliders)
+        else:
+            self._built_callbacks.append(callback)
+
+    def _on_open(self, change) -> None:
+        if change["new"] is not None:
+            self._build()
+
+    def _build(self) -> None:
+        if self._sliders is not None:
+            return
+        sliders = {}
+        for name in PARAMETER_NAMES:
+            sliders[name], _ = parameter_slider(name)
+        self._sliders = sliders
+        self.load(self.base)
+        note = widgets.HTML(
+            "<small>Ranges come from the model's parameter table (model.md §3). A setting "
+            "the model rejects is explained in the status line.</small>")
+        self.body.children = [*sliders.values(), note]
+        callbacks, self._built_callbacks = self._built_callbacks, []
+        for callback in callbacks:
+            callback(sliders)
 
     @property
     def controls(self):
@@ -184,7 +228,7 @@ class ParameterPanel:
     def load(self, p: ml.MuscleParameters) -> None:
         """Show the values of ``p`` (the range of a slider widens if a value lies outside)."""
         self.base = p
-        for name, s in self.sliders.items():
+        for name, s in (self._sliders or {}).items():
             value = getattr(p, name) * self.factors[name]
             if not s.min <= value <= s.max:
                 set_range(s, Range(min(s.min, value), max(s.max, value), s.step))
@@ -197,8 +241,10 @@ class ParameterPanel:
         reference results (model.md §8) come out to the digit. Raises ValueError for a set the
         model rejects (e.g. LM_min above LM_opt).
         """
+        if self._sliders is None:  # not built: nothing moved
+            return self.base
         changes = {}
-        for name, s in self.sliders.items():
+        for name, s in self._sliders.items():
             base = getattr(self.base, name)
             if not math.isclose(s.value, base * self.factors[name], rel_tol=1e-12, abs_tol=0.0):
                 changes[name] = s.value / self.factors[name]

@@ -60,7 +60,6 @@ class Lab(widgets.VBox):
         self.cache = SnapshotCache()
         self.parameter_panel = ParameterPanel(preset)
         self.preset = self.parameter_panel.preset
-        self.parameter_sliders = self.parameter_panel.sliders
         p = self.parameter_panel.base
         self.view = self.view_class(self.kind, self.title, flush=self.flush)
         #: the controls that change the experiment, in the order shown
@@ -162,8 +161,13 @@ class Lab(widgets.VBox):
     # --- layout and wiring --------------------------------------------------------------
     def _layout(self) -> None:
         header = widgets.HTML(f"<div style='font-size:13px;line-height:1.4'>{self.intro}</div>")
-        help_box = widgets.Accordion(children=[widgets.HTML(self.view.help_html)],
+        # the help's text is sent when it is first opened, not with the page
+        self._help_text = widgets.HTML("")
+        help_box = widgets.Accordion(children=[self._help_text],
                                      titles=("How to read the figures",), selected_index=None)
+        help_box.add_class("ml-help")
+        help_box.observe(lambda change: change["new"] is None or self._fill_help(),
+                         "selected_index")
         controls = widgets.VBox(
             [header, *self._control_rows(), self.activation_panel.box, self.duration,
              self.preset, self.parameter_panel.accordion,
@@ -175,15 +179,34 @@ class Lab(widgets.VBox):
         self.children = [widgets.HBox([controls, self.view.box],
                                       layout=widgets.Layout(width="100%", flex_flow="row wrap"))]
 
+    def _fill_help(self) -> None:
+        if not self._help_text.value:
+            self._help_text.value = self.view.help_html
+
+    def unfold(self) -> None:
+        """Build what waits until it is first opened (the parameter sliders, the help's
+        text): for a page without a kernel, where nothing can be built later (the HTML
+        export)."""
+        self.parameter_panel.sliders  # noqa: B018 - built on first use
+        self._fill_help()
+
+    @property
+    def parameter_sliders(self) -> dict:
+        """The muscle parameters' sliders by field name (built on first use: see
+        :class:`~musclelab.ui.controls.ParameterPanel`)."""
+        return self.parameter_panel.sliders
+
     @property
     def controls(self) -> tuple:
-        """Every control that changes the run."""
+        """Every control that changes the run (the parameter sliders built if need be)."""
         return (*self.experiment_controls, *self.activation_panel.controls, self.duration,
                 *self.parameter_sliders.values())
 
     def _connect(self) -> None:
-        for control in self.controls:
+        for control in (*self.experiment_controls, *self.activation_panel.controls,
+                        self.duration):
             control.observe(self._on_setting, "value")
+        self.parameter_panel.on_build(self._connect_parameters)
         self.preset.observe(self._on_preset, "value")
         self.reset_button.on_click(self._on_reset)
         self.time_index.observe(self._on_scrub, "value")
@@ -214,6 +237,10 @@ class Lab(widgets.VBox):
             control = change.get("owner")
             self.scheduler.prefetch_soon(
                 control if control in self.form.sliders.values() else None)
+
+    def _connect_parameters(self, sliders) -> None:
+        for control in sliders.values():
+            control.observe(self._on_setting, "value")
 
     def _on_preset(self, change) -> None:
         if self._quiet_depth == 0:
