@@ -22,6 +22,12 @@ batch message, without running the model). For each case it measures
                     figures), read from performance.now() in the page, i.e. from the start of
                     the navigation; median of N fresh loads (each one a new browser context,
                     so a cold HTTP cache, and a new kernel);
+  browser CPU      the CPU time all of Chromium's processes (browser, renderer, GPU, network)
+                    used from page.goto to that moment (CDP SystemInfo.getProcessInfo, 10 ms
+                    resolution), median over the same loads;
+  tab opens         (for the app) a click on each of the other tabs, the first time, to its
+                    lab's figures drawn (the lab is built in the kernel then), from the click
+                    in the page (performance.now()); median over the loads, per tab;
   key -> redraw     ArrowRight (or ArrowLeft, towards the farther end of the range: every
                     press brings a new value) on the slider's noUi-handle (for the app: the
                     isometric total length) to the redrawn force-length figure, measured in the
@@ -38,8 +44,9 @@ batch message, without running the model). For each case it measures
                     clock). It adds the driver's and the browser's input path to key -> F-L.
 
 Each press waits a random part of a display frame first (--no-jitter: it does not). Then it
-prints a table with the ratios to the floor (targets: first render and the redraw within
-1.5x the floor; every redraw column is compared with the same floor and target).
+prints a table with the ratios to the floor (targets: the app's first render within 1.15x the
+floor, the redraws within 1.5x, every redraw column compared with the same floor; a tab opens
+within 1 s).
 
     .venv/bin/python benchmarks/bench_ui.py           # full run, ~5 minutes
     .venv/bin/python benchmarks/bench_ui.py --quick   # fewer repetitions, ~2 minutes
@@ -95,8 +102,21 @@ SETTLE_S = 1.0
 # With --preheat, each load takes the pooled kernel and Voila refills the pool in the background
 # (start a kernel, execute the notebook: ~3 s for the app here); the next load must find it full.
 PREHEAT_REFILL_S = 8.0
-# Targets of the issue: the app within 1.5x the floor, for first render and for key -> redraw.
+# Targets: the app's redraws within 1.5x the floor, its first render within 1.15x, and a tab
+# opened for the first time drawn within 1 s.
 TARGET_RATIO = 1.5
+RENDER_TARGET_RATIO = 1.15
+TAB_TARGET_MS = 1000.0
+# The app's other tabs: (tab text, the lab's CSS scope, its figures), opened in this order.
+APP_TABS = (
+    ("Isotonic", ".ml-lab-isotonic", ("ml-fig-force-length", "ml-fig-time", "ml-fig-speed")),
+    ("Generic", ".ml-lab-generic", ("ml-fig-force-length", "ml-fig-time", "ml-fig-speed")),
+    ("Quick release", ".ml-lab-quick_release",
+     ("ml-fig-force-length", "ml-fig-time", "ml-fig-speed")),
+    ("Rigid vs elastic", ".ml-lab-comparison",
+     ("ml-fig-force-length", "ml-fig-time", "ml-fig-speed", "ml-fig-activation",
+      "ml-fig-energy")),
+)
 
 
 class BenchError(RuntimeError):
@@ -232,10 +252,51 @@ def load_and_wait(page, url: str, case: Case) -> float:
     return float(value)
 
 
-def first_render_ms(browser, url: str, case: Case, settle_s: float) -> float:
+def browser_cpu_s(cdp) -> float:
+    """The CPU time (s) all of Chromium's processes have used so far."""
+    info = cdp.send("SystemInfo.getProcessInfo")["processInfo"]
+    return sum(float(p.get("cpuTime", 0.0)) for p in info)
+
+
+# The moment of the next pointerdown anywhere in the page (the first page-side sight of a
+# click), as window.__mlClickAt.
+ARM_CLICK_JS = """() => {
+  window.__mlClickAt = null;
+  window.addEventListener('pointerdown', () => { window.__mlClickAt = performance.now(); },
+                          {capture: true, once: true});
+}"""
+
+
+def open_tabs_ms(page) -> dict[str, float]:
+    """Each of the app's other tabs clicked for the first time: the ms from the click (its
+    pointerdown in the page) to the lab's figures drawn."""
+    out = {}
+    for text, scope, figures in APP_TABS:
+        page.evaluate(ARM_CLICK_JS)
+        page.locator(".widget-tab .lm-TabBar-tab", has_text=text).click(
+            timeout=RENDER_TIMEOUT_MS)
+        handle = page.wait_for_function(DRAWN_JS, arg=[scope, list(figures)], polling="raf",
+                                        timeout=RENDER_TIMEOUT_MS)
+        value = handle.json_value()
+        if isinstance(value, str):
+            raise BenchError(f"the {text} tab failed: {value[:2000]}")
+        out[text] = float(value) - float(page.evaluate("() => window.__mlClickAt"))
+    return out
+
+
+def first_render_ms(browser, cdp, url: str, case: Case, settle_s: float, tabs: bool = False):
+    """(first render in ms, the browser's CPU time for it in s, and, with ``tabs``, the ms
+    each other tab of the app took to open the first time)."""
     context, page = fresh_page(browser)
     try:
-        return load_and_wait(page, url, case)
+        cpu0 = browser_cpu_s(cdp)
+        rendered = load_and_wait(page, url, case)
+        cpu = browser_cpu_s(cdp) - cpu0
+        opened = {}
+        if tabs:
+            time.sleep(SETTLE_S)
+            opened = open_tabs_ms(page)
+        return rendered, cpu, opened
     finally:
         close(context, page, settle_s)
 
@@ -347,20 +408,28 @@ def measure(cases, *, loads: int, presses: int, warmup: int, preheat: bool, jitt
         }
         playwright = stack.enter_context(sync_playwright())
         browser = harness.launch_chromium(playwright)
+        cdp = browser.new_browser_cdp_session()
         try:
             # Interleaved loads, so that a slow phase of the machine hits every case alike.
             renders: dict[str, list[float]] = {c.name: [] for c in cases}
+            cpus: dict[str, list[float]] = {c.name: [] for c in cases}
+            tabs: dict[str, list[float]] = {text: [] for text, _, _ in APP_TABS}
             for _ in range(loads):
                 for case in cases:
-                    renders[case.name].append(
-                        first_render_ms(browser, urls[case.name], case, settle_s)
-                    )
+                    rendered, cpu, opened = first_render_ms(
+                        browser, cdp, urls[case.name], case, settle_s,
+                        tabs=case is APP)
+                    renders[case.name].append(rendered)
+                    cpus[case.name].append(cpu)
+                    for text, ms in opened.items():
+                        tabs[text].append(ms)
             for case in cases:
                 first, last, whole, driver = key_to_redraw_ms(
                     browser, urls[case.name], case, presses, warmup, settle_s, jitter
                 )
                 results[case.name] = {
                     "render": statistics.median(renders[case.name]),
+                    "cpu": statistics.median(cpus[case.name]),
                     "first": statistics.median(first),
                     "last": statistics.median(last),
                     "last_min": min(last),
@@ -371,6 +440,7 @@ def measure(cases, *, loads: int, presses: int, warmup: int, preheat: bool, jitt
             version = browser.version
         finally:
             browser.close()
+    results["tabs"] = {text: statistics.median(ms) for text, ms in tabs.items() if ms}
     return results, version
 
 
@@ -384,35 +454,49 @@ def print_table(
     print(f"bench_ui: Chromium {version}, {os.cpu_count()} CPUs, {kernels}; medians of {loads} "
           f"fresh page loads and {presses} key presses (after warm-up), {moment}; quiet "
           f"window {QUIET_MS} ms")
-    header = (f"{'case':<28} {'first render':>13} {'key->1st change':>16} "
+    header = (f"{'case':<28} {'first render':>13} {'browser CPU':>12} {'key->1st change':>16} "
               f"{'key->F-L redraw':>16} {'(min..max)':>11} {'key->all figures':>17} "
               f"{'driver->F-L redraw':>19}")
-    print(header + "\n" + f"{'':<28} {'[ms]':>13} {'[ms]':>16} {'[ms]':>16} {'':>11} "
-          f"{'[ms]':>17} {'[ms]':>19}")
+    print(header + "\n" + f"{'':<28} {'[ms]':>13} {'[s]':>12} {'[ms]':>16} {'[ms]':>16} "
+          f"{'':>11} {'[ms]':>17} {'[ms]':>19}")
     print("-" * len(header))
-    keys = ("render", "first", "last", "all", "driver")
+    keys = ("render", "cpu", "first", "last", "all", "driver")
     for case in cases:
         r = results[case.name]
         spread = f"{r['last_min']:.0f}..{r['last_max']:.0f}"
-        print(f"{case.name:<28} {r['render']:>13.0f} {r['first']:>16.1f} {r['last']:>16.1f} "
-              f"{spread:>11} {r['all']:>17.1f} {r['driver']:>19.1f}")
+        print(f"{case.name:<28} {r['render']:>13.0f} {r['cpu']:>12.2f} {r['first']:>16.1f} "
+              f"{r['last']:>16.1f} {spread:>11} {r['all']:>17.1f} {r['driver']:>19.1f}")
     print("ratio to the floor:")
     for case in cases[1:]:
         ratios = {key: results[case.name][key] / floor[key] for key in keys}
-        print(f"  {case.name:<26} {ratios['render']:>13.2f} {ratios['first']:>16.2f} "
-              f"{ratios['last']:>16.2f} {'':>11} {ratios['all']:>17.2f} "
-              f"{ratios['driver']:>19.2f}")
+        print(f"  {case.name:<26} {ratios['render']:>13.2f} {ratios['cpu']:>12.2f} "
+              f"{ratios['first']:>16.2f} {ratios['last']:>16.2f} {'':>11} "
+              f"{ratios['all']:>17.2f} {ratios['driver']:>19.2f}")
     print("key->: from the keydown in the page; driver->: from the Playwright press() call in "
           "Python (end to end)\nF-L redraw: last change of the force-length figure; all "
-          "figures: last change of any of the case's figures (the floor has one)")
+          "figures: last change of any of the case's figures (the floor has one)\nbrowser "
+          "CPU: every Chromium process, from page.goto to the first render")
+    tabs = results.get("tabs", {})
+    if tabs:
+        print("the app's other tabs, opened for the first time (click to the lab's figures "
+              "drawn), median [ms]: " + ", ".join(f"{t} {ms:.0f}" for t, ms in tabs.items()))
     for case in [c for c in cases[1:] if c.target] or cases[1:2]:
         app = results[case.name]
         ratios = {key: app[key] / floor[key] for key in keys}
-        for what, key in (("first render", "render"), ("key->F-L redraw", "last"),
-                          ("key->all figures", "all"), ("driver->F-L redraw", "driver")):
-            verdict = "met" if ratios[key] <= TARGET_RATIO else "MISSED"
-            print(f"target {what} <= {TARGET_RATIO}x floor ({case.name}): {verdict} "
+        checks = [("key->F-L redraw", "last", TARGET_RATIO), ("key->all figures", "all",
+                                                              TARGET_RATIO),
+                  ("driver->F-L redraw", "driver", TARGET_RATIO)]
+        if not case.tab:  # the first page; a tab's first opening has its own target
+            checks.insert(0, ("first render", "render", RENDER_TARGET_RATIO))
+        for what, key, target in checks:
+            verdict = "met" if ratios[key] <= target else "MISSED"
+            print(f"target {what} <= {target}x floor ({case.name}): {verdict} "
                   f"({ratios[key]:.2f}x)")
+    if tabs:
+        slowest = max(tabs, key=tabs.get)
+        verdict = "met" if tabs[slowest] <= TAB_TARGET_MS else "MISSED"
+        print(f"target a tab opens within {TAB_TARGET_MS:.0f} ms: {verdict} (slowest: "
+              f"{slowest}, {tabs[slowest]:.0f} ms)")
     print(f"load average (1, 5, 15 min) at the end: {_load_average()}")
 
 
