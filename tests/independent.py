@@ -320,6 +320,20 @@ def _activation_of(act):
     return (lambda t, _level=float(act): _level), ()
 
 
+def total_length_rate(profile, t):
+    """dL/dt of a generic experiment's total length at the times ``t``, from its numbers:
+    the exponential's derivative, or the derivative of scipy's PCHIP through the samples
+    (zero beyond the first and last one, where the samples are held)."""
+    t = np.asarray(t, dtype=float)
+    if hasattr(profile, "rate"):  # L(t) = (L0 - Linf) exp(-C t) + Linf
+        return -profile.rate * (profile.initial - profile.final) * np.exp(-profile.rate * t)
+    from scipy.interpolate import PchipInterpolator
+
+    knots, y = np.asarray(profile.t, dtype=float), np.asarray(profile.y, dtype=float)
+    rate = PchipInterpolator(knots, y, extrapolate=False).derivative()(t)
+    return np.where((t < knots[0]) | (t > knots[-1]), 0.0, rate)
+
+
 def solve_experiment(experiment, parameters, t_end, samples, law="evolution"):
     """The muscle length at ``samples`` times over ``[0, t_end]`` for a musclelab experiment,
     read as numbers only (its length, load, exponential or sampled L(t), its activation: see

@@ -267,7 +267,6 @@ def test_rigid_hill_is_finite_physical_and_in_balance(setting):
     assert_physical(res)
     assume(res.t.size >= 2)
     P = ind.numbers_of(p)
-    dt = res.t[1] - res.t[0]
     # each phase of the loading on its own samples (a quick release: held, then loaded)
     for inside, loading in phase_samples(res):
         if loading.controls == "length":  # the total length is prescribed
@@ -279,17 +278,18 @@ def test_rigid_hill_is_finite_physical_and_in_balance(setting):
                        - phi * P.F0M * ind.fl(LM, P) * fv)
             assert np.max(np.abs(balance), initial=0.0) <= 1e-6 * P.F0M
             assert np.all(res.tendon_speed[inside] == 0.0)
-            if t.size < 5:
-                continue
-            # v = dL/dt: central differences, away from the phase's ends and L(t)'s corners
-            v = np.gradient(L, t)
-            corners = np.array([*getattr(experiment.total_length, "breakpoints", ()),
-                                *getattr(experiment.total_length, "corners", ())])
+            # v = dL/dt, from the profile's own numbers (away from L(t)'s corners, where
+            # the code may take either side's rate)
+            if isinstance(experiment.total_length, float):  # held (isometric, before t_r)
+                expected = np.zeros(t.size)
+            else:
+                expected = ind.total_length_rate(experiment.total_length, t)
+            corners = np.array([*getattr(experiment.total_length, "t", ())])
             smooth = np.ones(t.size, dtype=bool)
-            smooth[:2] = smooth[-2:] = False
             for corner in corners:
-                smooth &= np.abs(t - corner) > 1.5 * dt
-            np.testing.assert_allclose(speed[smooth], v[smooth], atol=0.05 * P.VMAX + 1e-9)
+                smooth &= np.abs(t - corner) > 1e-9
+            np.testing.assert_allclose(speed[smooth], expected[smooth],
+                                       atol=1e-6 * P.VMAX, rtol=1e-6)
         else:  # a constant load: the elastic model's speed, from independent formulas
             np.testing.assert_allclose(
                 res.contraction_speed[inside],
