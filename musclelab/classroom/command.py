@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import errno
 import ipaddress
+import os
 import re
 import socket
 from pathlib import Path
@@ -178,6 +179,12 @@ def check_port_free(ip: str, port: int) -> None:
                              f"{err.strerror or err}") from None
 
 
+def jupyterhub_service() -> bool:
+    """Whether this process is a JupyterHub service: the hub that starts one sets
+    JUPYTERHUB_SERVICE_NAME in its environment."""
+    return bool(os.environ.get("JUPYTERHUB_SERVICE_NAME"))
+
+
 def run_serve(args) -> int:
     notebook = args.notebook.resolve()
     if not notebook.is_file():
@@ -198,5 +205,6 @@ def run_serve(args) -> int:
                      class_size=args.class_size, grace_s=args.grace, timeout_s=args.timeout,
                      max_per_address=args.max_pages_per_address,
                      kernel_memory_mb=args.kernel_memory,
-                     trusted_proxies=args.trusted_proxy))
+                     trusted_proxies=args.trusted_proxy,
+                     jupyterhub_service=jupyterhub_service()))
     return 0

@@ -33,6 +33,8 @@ What it changes in Voila, and why:
   uploads (its PNG and SVG buttons save in the browser), the only request with a body Voila
   expects is the page's shutdown beacon, which has none, and a page's widget messages are a
   few hundred bytes; a larger message closes that page's connection;
+* as a JupyterHub service (``jupyterhub_service``), the hub's own checks that the service is
+  up, every minute, get a short answer instead of a kernel (``is_hub_check``);
 * ``/musclelab/status``: the pool's counts as JSON (ready, starting, in_use, waiting, size,
   kernel_cap, refused, kernels, started, stopped_for_memory, died), for the teacher, the tests
   and benchmarks/bench_class.py.
@@ -54,7 +56,7 @@ from pathlib import Path
 
 import tornado.web
 from jupyter_server.utils import url_path_join
-from traitlets import List, Unicode
+from traitlets import Bool, List, Unicode
 from voila.app import Voila
 from voila.tornado.handler import TornadoVoilaHandler
 from voila.tornado.kernel_websocket_handler import VoilaKernelWebsocketHandler
@@ -148,6 +150,16 @@ def client_address(peer: str, forwarded_for: str | None,
     return str(addr)
 
 
+def is_hub_check(peer: str, forwarded_for: str | None) -> bool:
+    """Whether a request for the page is JupyterHub's check that its service is up (when the
+    class server is a hub service): the hub asks from this machine, as a local process, and
+    not through its proxy, which names the browser in X-Forwarded-For. The hub asks when it
+    starts and every minute; a kernel for each would take one from the class for the minute a
+    page that never comes is waited for, and start another in its place."""
+    addr = _ip(peer)
+    return addr is not None and addr.is_loopback and not forwarded_for
+
+
 def too_many_pages_words(limit: int, grace_s: float) -> str:
     """The 429 answer's reason, in words for the student."""
     pages = "page" if limit == 1 else "pages"
@@ -181,6 +193,13 @@ class ClassroomPageHandler(TornadoVoilaHandler):
         return client_address(peer, forwarded, trusted)
 
     async def get(self, path=None):
+        if self.settings.get("musclelab_jupyterhub_service") and is_hub_check(
+                self.request.remote_ip or "", self.request.headers.get("X-Forwarded-For")):
+            self.set_header("Content-Type", "text/plain; charset=utf-8")
+            self.set_header("Cache-Control", "no-store")
+            self.finish("musclelab: the class server is up; students open it through the "
+                        "hub.\n")
+            return
         token = CLIENT.set(self.client())
         try:  # the rendering runs in a task of its own (with CLIENT), cancelled if the client goes
             self._rendering = asyncio.ensure_future(super().get(path))
@@ -389,6 +408,10 @@ class ClassroomVoila(Voila):
         Unicode(), config=True,
         help="Addresses or networks of proxies (e.g. JupyterHub's) whose X-Forwarded-For "
              "header names the client a page is counted for.")
+    jupyterhub_service = Bool(
+        False, config=True,
+        help="Whether the server is a JupyterHub service: the hub's own checks that it is up "
+             "(is_hub_check) get a short answer instead of a kernel.")
 
     def init_settings(self):
         # Voila builds its own pre-heated manager (pool size 0: it starts nothing); the
@@ -402,6 +425,7 @@ class ClassroomVoila(Voila):
         )
         settings["kernel_manager"] = self.kernel_manager
         settings["musclelab_trusted_proxies"] = parse_networks(self.trusted_proxies)
+        settings["musclelab_jupyterhub_service"] = self.jupyterhub_service
         return settings
 
     def listen(self):
@@ -424,7 +448,8 @@ class ClassroomVoila(Voila):
 
 def voila_argv(notebook: Path, *, port: int, ip: str, class_size: int, grace_s: float,
                timeout_s: float, base_url: str = "/", max_per_address: int = 4,
-               kernel_memory_mb: int = 512, trusted_proxies: Sequence[str] = ()) -> list[str]:
+               kernel_memory_mb: int = 512, trusted_proxies: Sequence[str] = (),
+               jupyterhub_service: bool = False) -> list[str]:
     """The command line of a class server for ``notebook``."""
     return [
         str(notebook),
@@ -447,6 +472,7 @@ def voila_argv(notebook: Path, *, port: int, ip: str, class_size: int, grace_s: 
         f"--ClassroomKernelManager.max_per_address={max_per_address}",
         f"--ClassroomKernelManager.kernel_memory={kernel_memory_mb}",
         *(f"--ClassroomVoila.trusted_proxies={proxy}" for proxy in trusted_proxies),
+        f"--ClassroomVoila.jupyterhub_service={jupyterhub_service}",
     ]
 
 
