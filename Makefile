@@ -21,6 +21,9 @@ IP         ?= 127.0.0.1
 # pinned by web/package-lock.json), installed with `npm ci` outside the source tree.
 NPM    ?= npm
 WEB     = build/web
+# JupyterHub's proxy (configurable-http-proxy, pinned by deploy/package-lock.json) for the
+# JupyterHub recipes' tests (tests/browser/test_jupyterhub.py), installed the same way.
+HUB     = build/hub
 SITE   ?= site
 
 .PHONY: app serve test lint bench html clean binder-lock
@@ -43,6 +46,12 @@ $(WEB)/.stamp: web/package.json web/package-lock.json
 	cd $(WEB) && $(NPM) ci --ignore-scripts --no-audit --no-fund --loglevel=error
 	touch $@
 
+$(HUB)/.stamp: deploy/package.json deploy/package-lock.json
+	mkdir -p $(HUB)
+	cp deploy/package.json deploy/package-lock.json $(HUB)/
+	cd $(HUB) && $(NPM) ci --ignore-scripts --no-audit --no-fund --loglevel=error
+	touch $@
+
 app: $(VENV)/.stamp-app
 	@echo "musclelab: starting the app at http://localhost:$(PORT)  (Ctrl-C stops it)"
 	JUPYTER_PATH="$(APP_JUPYTER_PATH)$${JUPYTER_PATH:+:$$JUPYTER_PATH}" \
@@ -55,10 +64,11 @@ lint: $(VENV)/.stamp-test
 	$(PY) -m ruff check musclelab tests benchmarks
 	$(VENV)/bin/lint-imports
 
-# Without npm the HTML export's tests skip (they fail when CI is set, as the browser tests do).
+# Without npm the HTML export's and the JupyterHub recipes' tests skip (they fail when CI is
+# set, as the browser tests do).
 test: lint
-	@if command -v $(NPM) >/dev/null; then $(MAKE) --no-print-directory $(WEB)/.stamp; \
-	else echo "musclelab: npm not found: the HTML export's tests will skip"; fi
+	@if command -v $(NPM) >/dev/null; then $(MAKE) --no-print-directory $(WEB)/.stamp $(HUB)/.stamp; \
+	else echo "musclelab: npm not found: the HTML export's and JupyterHub's tests will skip"; fi
 	$(PY) -m pytest
 
 html: $(VENV)/.stamp-app $(WEB)/.stamp
