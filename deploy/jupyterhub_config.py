@@ -34,8 +34,8 @@
 #   MUSCLELAB_CLASS_SIZE   ready kernels kept for the class (default 30; see musclelab serve).
 #   MUSCLELAB_SERVICE_USER the system account the class server runs as (default: the hub's own);
 #                          a hub that runs as root should name an unprivileged one.
-# The service asks for no login: whoever reaches the hub can open /services/musclelab/, as they
-# could open `musclelab serve` on a class network.
+# The class server gives the app to users logged in to the hub only (every user of the hub may;
+# a narrower c.JupyterHub.load_roles below limits it to some).
 #
 # The per-user recipe:
 #   MUSCLELAB_HUB_SPAWNER  how students' servers start (default "localprocess": one process per
@@ -106,7 +106,13 @@ if recipe in ("service", "both"):
     }
     if setting("MUSCLELAB_SERVICE_USER"):
         service["user"] = setting("MUSCLELAB_SERVICE_USER")
+    # the class server lets in the hub's logged-in users only (it finds out by OAuth with the
+    # hub); the hub does not ask them to authorize it, it is the course's own
+    service["oauth_no_confirm"] = True
     c.JupyterHub.services = [service]
+    # every user may use it (JupyterHub's "user" role, plus access to the service)
+    c.JupyterHub.load_roles = [{
+        "name": "user", "scopes": ["self", "access:services!service=musclelab"]}]
     if recipe == "service":
         # after the login, the app rather than the hub's home page
         c.JupyterHub.default_url = "/services/musclelab/"

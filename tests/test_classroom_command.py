@@ -140,28 +140,14 @@ def test_whom_a_page_counts_for(peer, forwarded, client):
     assert client_address(peer, forwarded, parse_networks(["127.0.0.1"])) == client
 
 
-@pytest.mark.parametrize(("peer", "forwarded", "check"), [
-    ("127.0.0.1", None, True),  # the hub, a process on this machine, asks itself
-    ("::1", "", True),
-    ("127.0.0.1", "192.0.2.7", False),  # a student's page through the hub's proxy
-    ("10.1.2.3", None, False),  # another machine: a page for it
-    ("not-an-address", None, False),
-])
-def test_the_hub_s_check_is_told_from_a_page(peer, forwarded, check):
-    from musclelab.classroom.server import is_hub_check
-
-    assert is_hub_check(peer, forwarded) is check
-
-
-def test_a_hub_service_knows_it_is_one(monkeypatch):
+def test_a_hub_service_knows_it_is_one():
     """JupyterHub names the service in the environment of the command it starts."""
-    from musclelab.classroom.command import jupyterhub_service
+    from musclelab.classroom.hub import is_hub_service
     from musclelab.classroom.server import voila_argv
 
-    monkeypatch.delenv("JUPYTERHUB_SERVICE_NAME", raising=False)
-    assert jupyterhub_service() is False
-    monkeypatch.setenv("JUPYTERHUB_SERVICE_NAME", "musclelab")
-    assert jupyterhub_service() is True
+    assert is_hub_service({}) is False
+    assert is_hub_service({"JUPYTERHUB_SERVICE_NAME": ""}) is False
+    assert is_hub_service({"JUPYTERHUB_SERVICE_NAME": "musclelab"}) is True
     argv = voila_argv(Path("app.ipynb"), port=1, ip="127.0.0.1", class_size=3, grace_s=1.0,
                       timeout_s=5.0, jupyterhub_service=True)
     assert "--ClassroomVoila.jupyterhub_service=True" in argv

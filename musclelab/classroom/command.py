@@ -5,13 +5,13 @@ from __future__ import annotations
 import argparse
 import errno
 import ipaddress
-import os
 import re
 import socket
 from pathlib import Path
 
 from .. import resources
 from ..validation import parse_number
+from .hub import is_hub_service
 
 #: A whole number as people type it (ASCII digits, an optional sign).
 WHOLE = re.compile(r"[+-]?[0-9]+")
@@ -179,12 +179,6 @@ def check_port_free(ip: str, port: int) -> None:
                              f"{err.strerror or err}") from None
 
 
-def jupyterhub_service() -> bool:
-    """Whether this process is a JupyterHub service: the hub that starts one sets
-    JUPYTERHUB_SERVICE_NAME in its environment."""
-    return bool(os.environ.get("JUPYTERHUB_SERVICE_NAME"))
-
-
 def run_serve(args) -> int:
     notebook = args.notebook.resolve()
     if not notebook.is_file():
@@ -206,5 +200,5 @@ def run_serve(args) -> int:
                      max_per_address=args.max_pages_per_address,
                      kernel_memory_mb=args.kernel_memory,
                      trusted_proxies=args.trusted_proxy,
-                     jupyterhub_service=jupyterhub_service()))
+                     jupyterhub_service=is_hub_service()))
     return 0

@@ -33,8 +33,9 @@ What it changes in Voila, and why:
   uploads (its PNG and SVG buttons save in the browser), the only request with a body Voila
   expects is the page's shutdown beacon, which has none, and a page's widget messages are a
   few hundred bytes; a larger message closes that page's connection;
-* as a JupyterHub service (``jupyterhub_service``), the hub's own checks that the service is
-  up, every minute, get a short answer instead of a kernel (``is_hub_check``);
+* as a JupyterHub service (``jupyterhub_service``): a page only for a user logged in to the hub
+  (``hub``); a request without the login is sent to the hub's, and gets no kernel (nor do the
+  hub's own checks that the service is up, every minute);
 * ``/musclelab/status``: the pool's counts as JSON (ready, starting, in_use, waiting, size,
   kernel_cap, refused, kernels, started, stopped_for_memory, died), for the teacher, the tests
   and benchmarks/bench_class.py.
@@ -61,7 +62,7 @@ from voila.app import Voila
 from voila.tornado.handler import TornadoVoilaHandler
 from voila.tornado.kernel_websocket_handler import VoilaKernelWebsocketHandler
 
-from . import JUPYTER_DATA, TEMPLATE
+from . import JUPYTER_DATA, TEMPLATE, hub
 from .kernels import CLIENT, ClassroomKernelManager
 from .pool import PoolBusy, TooManyPages
 
@@ -150,16 +151,6 @@ def client_address(peer: str, forwarded_for: str | None,
     return str(addr)
 
 
-def is_hub_check(peer: str, forwarded_for: str | None) -> bool:
-    """Whether a request for the page is JupyterHub's check that its service is up (when the
-    class server is a hub service): the hub asks from this machine, as a local process, and
-    not through its proxy, which names the browser in X-Forwarded-For. The hub asks when it
-    starts and every minute; a kernel for each would take one from the class for the minute a
-    page that never comes is waited for, and start another in its place."""
-    addr = _ip(peer)
-    return addr is not None and addr.is_loopback and not forwarded_for
-
-
 def too_many_pages_words(limit: int, grace_s: float) -> str:
     """The 429 answer's reason, in words for the student."""
     pages = "page" if limit == 1 else "pages"
@@ -193,12 +184,9 @@ class ClassroomPageHandler(TornadoVoilaHandler):
         return client_address(peer, forwarded, trusted)
 
     async def get(self, path=None):
-        if self.settings.get("musclelab_jupyterhub_service") and is_hub_check(
-                self.request.remote_ip or "", self.request.headers.get("X-Forwarded-For")):
-            self.set_header("Content-Type", "text/plain; charset=utf-8")
-            self.set_header("Cache-Control", "no-store")
-            self.finish("musclelab: the class server is up; students open it through the "
-                        "hub.\n")
+        auth = self.settings.get("musclelab_hub_auth")
+        if auth is not None and await hub.logged_in_user(auth, self) is None:
+            self.redirect(hub.login_url(auth, self))  # no kernel for it
             return
         token = CLIENT.set(self.client())
         try:  # the rendering runs in a task of its own (with CLIENT), cancelled if the client goes
@@ -410,8 +398,8 @@ class ClassroomVoila(Voila):
              "header names the client a page is counted for.")
     jupyterhub_service = Bool(
         False, config=True,
-        help="Whether the server is a JupyterHub service: the hub's own checks that it is up "
-             "(is_hub_check) get a short answer instead of a kernel.")
+        help="Whether the server is a JupyterHub service: a page is only for the hub's "
+             "logged-in users (musclelab.classroom.hub).")
 
     def init_settings(self):
         # Voila builds its own pre-heated manager (pool size 0: it starts nothing); the
@@ -425,7 +413,8 @@ class ClassroomVoila(Voila):
         )
         settings["kernel_manager"] = self.kernel_manager
         settings["musclelab_trusted_proxies"] = parse_networks(self.trusted_proxies)
-        settings["musclelab_jupyterhub_service"] = self.jupyterhub_service
+        self.hub_auth = hub.hub_oauth() if self.jupyterhub_service else None
+        settings["musclelab_hub_auth"] = self.hub_auth
         return settings
 
     def listen(self):
@@ -437,6 +426,8 @@ class ClassroomVoila(Voila):
 
     def init_handlers(self):
         handlers = [(url_path_join(self.server_url, STATUS_PATH), StatusHandler)]
+        if self.hub_auth is not None:  # where the hub sends a student back after the login
+            handlers.append(hub.callback_route(self.hub_auth))
         replace = {TornadoVoilaHandler: ClassroomPageHandler,
                    VoilaKernelWebsocketHandler: ClassroomKernelWebsocketHandler}
         for spec in super().init_handlers():

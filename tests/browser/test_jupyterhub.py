@@ -190,6 +190,16 @@ def test_the_hub_s_checks_of_the_service_take_no_kernel(hub):
     assert status["in_use"] == 0 and status["ready"] == CLASS_SIZE, status
 
 
+def test_the_service_is_for_logged_in_users_only(page, hub):
+    """Without a login, the service's page sends the browser to the hub's login form, and
+    takes no kernel from the class."""
+    page.goto(hub + "services/musclelab/")
+    expect(page.locator("#username_input")).to_be_visible()
+    assert page.url.startswith(hub + "hub/login")
+    assert page.locator(".ml-lab-isometric").count() == 0
+    assert _status(hub)["in_use"] == 0
+
+
 def test_the_service_through_the_hub(page, hub):
     """(a) A student logs in and opens /services/musclelab/: the app, from the hub's origin
     only; a slider move redraws the force-length plane."""
