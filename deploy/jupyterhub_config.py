@@ -47,10 +47,11 @@
 #   MUSCLELAB_NOTEBOOK_DIR the folder a student's server shows (default: the student's home);
 #   MUSCLELAB_APP          the app's notebook in that folder (default notebooks/app.ipynb): the
 #                          page a student's server opens at first.
-#   MUSCLELAB_JUPYTER_PATH a folder put on the servers' JUPYTER_PATH (default none); an install
-#                          from a checkout (pip install -e) needs <checkout>/musclelab/classroom/
-#                          jupyter-data there, for the app's Voila template ("musclelab", without
-#                          requests to a CDN); a regular install has it in share/jupyter.
+#   MUSCLELAB_JUPYTER_PATH a folder put on the JUPYTER_PATH of the users' servers (default
+#                          none); an install from a checkout (pip install -e) needs
+#                          <checkout>/musclelab/classroom/jupyter-data there, for the app's
+#                          Voila template ("musclelab", without requests to a CDN); a regular
+#                          install has it in share/jupyter.
 #
 # `c` is JupyterHub's configuration object; get_config() is defined while the hub loads this.
 

@@ -8,6 +8,8 @@ the student's login if it does not know them yet, and sends them back to the ser
 app if the user may access the service (the ``access:services!service=NAME`` scope). Such a
 redirect costs no kernel: the hub's own checks that the service is up (a GET of the page,
 without a cookie, at the hub's start and every minute) are answered that way too.
+The kernel's websocket asks for no login of its own: its address holds the kernel's id, which
+only the page of a logged-in user gets (the status page, counts only, needs none either).
 
 jupyterhub is imported only here, and only for a hub service (``musclelab[hub]``).
 """

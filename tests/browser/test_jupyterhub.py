@@ -5,7 +5,9 @@ and nothing else but environment variables it documents. One hub serves both rec
 (MUSCLELAB_HUB_RECIPE=both): the app as the hub service musclelab (`musclelab serve`), and
 per-user servers (SimpleLocalProcessSpawner: every user's server runs as the test's account,
 root in CI) that open the app at their default URL. Students log in with the login form
-(the dummy authenticator: any name, any password).
+(the dummy authenticator: any name, any password); the service lets in logged-in users only
+(OAuth with the hub). The module takes 40-80 s here: the hub, the service's pool of one kernel,
+and one user's server.
 
 The hub, its proxy, the service and the users' servers are stopped at the end of the module,
 also after a failure; their output is in test-artifacts/jupyterhub.log."""
@@ -184,8 +186,9 @@ def outside(requests: list[str], hub: str) -> list[str]:
 
 
 def test_the_hub_s_checks_of_the_service_take_no_kernel(hub):
-    """The hub asks the service's page whether it is up (at its start, then every minute): the
-    class server answers it without giving away a kernel of the class."""
+    """The hub asks the service's page whether it is up (at its start, then every minute),
+    without a login: the class server sends it to the login, without giving away a kernel of
+    the class."""
     status = _status(hub)
     assert status["in_use"] == 0 and status["ready"] == CLASS_SIZE, status
 
