@@ -153,6 +153,25 @@ def test_a_hub_service_knows_it_is_one():
     assert "--ClassroomVoila.jupyterhub_service=True" in argv
 
 
+def test_a_hub_service_without_jupyterhub_says_so(monkeypatch, capsys):
+    import importlib.util
+
+    real = importlib.util.find_spec
+    monkeypatch.setattr(importlib.util, "find_spec",
+                        lambda name, *a: None if name == "jupyterhub" else real(name, *a))
+    monkeypatch.setenv("JUPYTERHUB_SERVICE_NAME", "musclelab")
+
+    def serve(argv):
+        raise AssertionError("served without jupyterhub")
+
+    monkeypatch.setattr("musclelab.classroom.server.serve", serve)
+    with socket.socket() as probe:
+        probe.bind(("127.0.0.1", 0))
+        port = probe.getsockname()[1]
+    _fails(["serve", "--port", str(port)], capsys,
+           "needs the jupyterhub package in its environment: pip install 'musclelab[hub]'")
+
+
 def test_the_sentences_for_a_student_fit_where_they_go():
     from musclelab.classroom.kernels import ENDED
     from musclelab.classroom.server import too_many_pages_words

@@ -11,7 +11,7 @@ from pathlib import Path
 
 from .. import resources
 from ..validation import parse_number
-from .hub import is_hub_service
+from .hub import check_installed, is_hub_service
 
 #: A whole number as people type it (ASCII digits, an optional sign).
 WHOLE = re.compile(r"[+-]?[0-9]+")
@@ -38,6 +38,8 @@ DESCRIPTION = (
     "and one address holds at most --max-pages-per-address of them.")
 EPILOG = (
     "The pool's counts: http://IP:PORT/BASE_URL/musclelab/status (JSON). Stop with Ctrl-C.\n\n"
+    "Started by JupyterHub as a service (deploy/jupyterhub_config.py), the app is for the "
+    "hub's logged-in users only: a page without the login goes to the hub's first.\n\n"
     "Examples:\n"
     "  musclelab serve                                  # this machine only, port 8866\n"
     "  musclelab serve --ip 0.0.0.0 --class-size 30     # on every network interface (a "
@@ -186,6 +188,9 @@ def run_serve(args) -> int:
     if notebook.suffix != ".ipynb":
         raise ValueError(f"--notebook: Voila serves .ipynb notebooks, got {args.notebook}")
     check_port_free(args.ip, args.port)
+    hub_service = is_hub_service()
+    if hub_service:
+        check_installed()
     from .server import serve, voila_argv  # Voila and the widget stack: only now
 
     host = args.ip
@@ -200,5 +205,5 @@ def run_serve(args) -> int:
                      max_per_address=args.max_pages_per_address,
                      kernel_memory_mb=args.kernel_memory,
                      trusted_proxies=args.trusted_proxy,
-                     jupyterhub_service=is_hub_service()))
+                     jupyterhub_service=hub_service))
     return 0

@@ -40,6 +40,22 @@ def is_hub_service(environ=None) -> bool:
     return bool(environ.get(SERVICE_NAME))
 
 
+def check_installed() -> None:
+    """ValueError in words when jupyterhub, which a hub service needs, is not installed.
+
+    Raises
+    ------
+    ValueError
+        If the jupyterhub package cannot be imported here.
+    """
+    import importlib.util
+
+    if importlib.util.find_spec("jupyterhub") is None:
+        raise ValueError(
+            f"musclelab serve as a JupyterHub service ({SERVICE_NAME} is set) needs the "
+            "jupyterhub package in its environment: pip install 'musclelab[hub]'")
+
+
 def hub_oauth():
     """The service's OAuth client of the hub, configured from the environment.
 
