@@ -33,6 +33,9 @@ What it changes in Voila, and why:
   uploads (its PNG and SVG buttons save in the browser), the only request with a body Voila
   expects is the page's shutdown beacon, which has none, and a page's widget messages are a
   few hundred bytes; a larger message closes that page's connection;
+* as a JupyterHub service (``jupyterhub_service``): a page only for a user logged in to the hub
+  (``hub``); a request without the login is sent to the hub's, and gets no kernel (nor do the
+  hub's own checks that the service is up, every minute);
 * ``/musclelab/status``: the pool's counts as JSON (ready, starting, in_use, waiting, size,
   kernel_cap, refused, kernels, started, stopped_for_memory, died), for the teacher, the tests
   and benchmarks/bench_class.py.
@@ -54,12 +57,12 @@ from pathlib import Path
 
 import tornado.web
 from jupyter_server.utils import url_path_join
-from traitlets import List, Unicode
+from traitlets import Bool, List, Unicode
 from voila.app import Voila
 from voila.tornado.handler import TornadoVoilaHandler
 from voila.tornado.kernel_websocket_handler import VoilaKernelWebsocketHandler
 
-from . import JUPYTER_DATA, TEMPLATE
+from . import JUPYTER_DATA, TEMPLATE, hub
 from .kernels import CLIENT, ClassroomKernelManager
 from .pool import PoolBusy, TooManyPages
 
@@ -181,6 +184,10 @@ class ClassroomPageHandler(TornadoVoilaHandler):
         return client_address(peer, forwarded, trusted)
 
     async def get(self, path=None):
+        auth = self.settings.get("musclelab_hub_auth")
+        if auth is not None and await hub.logged_in_user(auth, self) is None:
+            self.redirect(hub.login_url(auth, self))  # no kernel for it
+            return
         token = CLIENT.set(self.client())
         try:  # the rendering runs in a task of its own (with CLIENT), cancelled if the client goes
             self._rendering = asyncio.ensure_future(super().get(path))
@@ -389,6 +396,10 @@ class ClassroomVoila(Voila):
         Unicode(), config=True,
         help="Addresses or networks of proxies (e.g. JupyterHub's) whose X-Forwarded-For "
              "header names the client a page is counted for.")
+    jupyterhub_service = Bool(
+        False, config=True,
+        help="Whether the server is a JupyterHub service: a page is only for the hub's "
+             "logged-in users (musclelab.classroom.hub).")
 
     def init_settings(self):
         # Voila builds its own pre-heated manager (pool size 0: it starts nothing); the
@@ -402,6 +413,8 @@ class ClassroomVoila(Voila):
         )
         settings["kernel_manager"] = self.kernel_manager
         settings["musclelab_trusted_proxies"] = parse_networks(self.trusted_proxies)
+        self.hub_auth = hub.hub_oauth() if self.jupyterhub_service else None
+        settings["musclelab_hub_auth"] = self.hub_auth
         return settings
 
     def listen(self):
@@ -413,6 +426,8 @@ class ClassroomVoila(Voila):
 
     def init_handlers(self):
         handlers = [(url_path_join(self.server_url, STATUS_PATH), StatusHandler)]
+        if self.hub_auth is not None:  # where the hub sends a student back after the login
+            handlers.append(hub.callback_route(self.hub_auth))
         replace = {TornadoVoilaHandler: ClassroomPageHandler,
                    VoilaKernelWebsocketHandler: ClassroomKernelWebsocketHandler}
         for spec in super().init_handlers():
@@ -424,7 +439,8 @@ class ClassroomVoila(Voila):
 
 def voila_argv(notebook: Path, *, port: int, ip: str, class_size: int, grace_s: float,
                timeout_s: float, base_url: str = "/", max_per_address: int = 4,
-               kernel_memory_mb: int = 512, trusted_proxies: Sequence[str] = ()) -> list[str]:
+               kernel_memory_mb: int = 512, trusted_proxies: Sequence[str] = (),
+               jupyterhub_service: bool = False) -> list[str]:
     """The command line of a class server for ``notebook``."""
     return [
         str(notebook),
@@ -447,6 +463,7 @@ def voila_argv(notebook: Path, *, port: int, ip: str, class_size: int, grace_s: 
         f"--ClassroomKernelManager.max_per_address={max_per_address}",
         f"--ClassroomKernelManager.kernel_memory={kernel_memory_mb}",
         *(f"--ClassroomVoila.trusted_proxies={proxy}" for proxy in trusted_proxies),
+        f"--ClassroomVoila.jupyterhub_service={jupyterhub_service}",
     ]
 
 
