@@ -224,6 +224,16 @@ class SampledProfile(Profile):
         self.clipped_samples = 0 if clip is None else int(np.count_nonzero(
             (self.y < clip[0]) | (self.y > clip[1])))
 
+    def __repr__(self):
+        def numbers(a):  # every sample in full up to a dozen (the repr rebuilds the profile)
+            if a.size <= 12:
+                return "[" + ", ".join(repr(float(v)) for v in a) + "]"
+            return (f"[{float(a[0])!r}, {float(a[1])!r}, ..., {float(a[-1])!r}] "
+                    f"({a.size} samples)")
+
+        clip = "" if self._clip is None else f", clip={tuple(map(float, self._clip))!r}"
+        return f"SampledProfile({numbers(self.t)}, {numbers(self.y)}{clip})"
+
     def _clip_crossings(self) -> tuple[float, ...]:
         """Times where the interpolant crosses a clip bound (one per interval at most: each
         interval's cubic is monotone between its samples)."""

@@ -137,3 +137,14 @@ def test_sampled_interpolant_stays_between_each_intervals_samples(values, gaps):
     low, high = np.minimum(y[i], y[i + 1]), np.maximum(y[i], y[i + 1])
     for values_at in (profile(times), np.array([profile.scalar(float(x)) for x in times])):
         assert np.all(values_at >= low) and np.all(values_at <= high)
+
+
+def test_a_sampled_profile_says_its_samples():
+    """Its repr (in a failing test's example, a Result's experiment) gives the samples in full,
+    so that the profile can be built again from it; a long one is summarised."""
+    profile = ml.sampled_activation([0.0, 0.5, 1.0], [0.2, 1.1, 0.3], clip=True)
+    assert repr(profile) == "SampledProfile([0.0, 0.5, 1.0], [0.2, 1.1, 0.3], clip=(0.0, 1.0))"
+    assert repr(ml.sampled_length([0.0, 1.0], [0.42, 0.1 + 0.2])) == (
+        "SampledProfile([0.0, 1.0], [0.42, 0.30000000000000004])")
+    long = repr(ml.sampled_activation(np.linspace(0.0, 1.0, 40), np.full(40, 0.5)))
+    assert "(40 samples)" in long and len(long) < 200
