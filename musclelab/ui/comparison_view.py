@@ -62,6 +62,9 @@ class ComparisonView(LabView):
     def secondary_figures(self) -> tuple:
         return (self.fig_time, self.fig_speed, self.fig_activation, self.fig_energy)
 
+    def answer_widgets(self) -> tuple:
+        return (self.readout.widget,)
+
     def named_figures(self) -> dict:
         return {**super().named_figures(), "activation": self.fig_activation,
                 "energy": self.fig_energy}

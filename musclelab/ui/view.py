@@ -20,9 +20,15 @@ from .batch import channel, widget_tree
 from .controls import Scrubber
 from .export import ExportPanel
 from .figures.force_length import ForceLengthFigure
+from .figures.marks import set_attrs
 from .figures.speed import SpeedFigure
 from .figures.time import TimeFigure
-from .status import StatusLine, describe
+from .status import Status, StatusLine, describe
+
+#: The status line while a prediction is asked (Predict first): the run's own words wait.
+ASK = Status("info", "Predict first: the run is hidden. Mark on the force–length plane where "
+             "the muscle will settle (click the plane, or type its length and force), say "
+             "whether and when it will reach −vmax, then press Show me.")
 
 HELP = """
 <div style="font-size:12.5px;line-height:1.4">
@@ -62,6 +68,8 @@ class LabView:
     """
 
     help_html = HELP
+    #: the status of the run on screen, shown or waiting while the run is hidden
+    hidden_status = None
 
     def __init__(self, kind: str, title: str, flush=None):
         self.kind = kind
@@ -72,6 +80,8 @@ class LabView:
         #: figure titles stay fixed: a title change costs the browser a relayout)
         self.settings_text = ""
         self._scrub_time = None  # None: the state point follows the end of the run
+        #: True while the run is hidden for a prediction (Predict first)
+        self.concealed = False
         self._make_figures()
         self.status_line = StatusLine()
         self.scrubber = Scrubber()
@@ -135,6 +145,8 @@ class LabView:
         self.scrubber.set_samples(len(snap.t), index)
         self.scrubber.label.value = f"t = {snap.t[index]:.3f} s"
         self.export.invalidate(snap)
+        if self.concealed:
+            self._hide(self.fig_force_length.answer_marks())
         return index
 
     def redraw(self, snap, index: int) -> None:
@@ -146,6 +158,8 @@ class LabView:
         for fig in self.secondary_figures():
             fig.draw(snap)
             fig.show_state(snap, index)
+        if self.concealed:
+            self._hide(self._secondary_answer_marks())
 
     def show_index(self, snap, index: int, *, secondary: bool = True) -> None:
         """Move the state point to sample ``index``: on the plane, and on the other figures
@@ -157,10 +171,53 @@ class LabView:
                 for fig in self.secondary_figures():
                     fig.show_state(snap, index)
             self.scrubber.label.value = f"t = {snap.t[index]:.3f} s"
+            if self.concealed:
+                self._hide(self.answer_marks())
 
     def follow_end(self) -> None:
         """From the next run on, the state point sits at its end."""
         self._scrub_time = None
+
+    # --- predict, then see (musclelab/ui/predict_panel.py) -----------------------------------
+    def show_status(self, status) -> None:
+        """Show ``status`` on the status line, or, while the run is hidden, the request for a
+        prediction (the run's status waits in ``hidden_status``)."""
+        self.hidden_status = status
+        self.status_line.show(ASK if self.concealed else status)
+
+    def _secondary_answer_marks(self) -> list:
+        return [m for fig in self.secondary_figures() for m in fig.answer_marks()]
+
+    def answer_marks(self) -> list:
+        """Every mark that shows the run rather than the setting (see ``conceal``)."""
+        return [*self.fig_force_length.answer_marks(), *self._secondary_answer_marks()]
+
+    def answer_widgets(self) -> tuple:
+        """Widgets besides the figures that give the run away (hidden with its marks)."""
+        return ()
+
+    def _hide(self, marks) -> None:
+        for mark in marks:
+            set_attrs(mark, visible=False)
+
+    def conceal(self, hidden: bool = True) -> None:
+        """Hide the run (``hidden``), keeping the setting: the answer marks of every figure,
+        the scrubber and the exports; or show them again (the figures need a redraw then,
+        which sets each mark's visibility as its run wants)."""
+        self.concealed = bool(hidden)
+        with self.held():
+            if hidden:
+                self._hide(self.answer_marks())
+            else:
+                for mark in self.answer_marks():
+                    set_attrs(mark, visible=True)
+            for widget in self.answer_widgets():
+                widget.layout.visibility = "hidden" if hidden else None
+            for control in (self.scrubber.index, self.scrubber.play, self.export.csv_button,
+                            self.export.png_button, self.export.svg_button):
+                control.disabled = bool(hidden)
+            if hidden:
+                self.scrubber.play.playing = False
 
     def _index_for(self, snap) -> int:
         n = len(snap.t)

@@ -22,6 +22,8 @@ class ActivationFigure(ComparisonAxes):
     make the same forces (its colour, solid) and the virtual activation FT/FM of the run
     (the evolution law's colour, dashed); shaded where phi3E leaves [0, 1]."""
 
+    CONTEXT_MARKS = ("bounds",)
+
     def __init__(self, height: str = HEIGHT,
                  title: str = "Activations: the run's, required (φ3E), virtual (FT/FM)"):
         st, sa = bq.LinearScale(), bq.LinearScale()

@@ -260,6 +260,8 @@ class ComparisonSpeedFigure(ComparisonAxes):
     with -vmax (the rigid-tendon model's vT is zero by assumption); the axis reaches at most
     SPEED_AXIS_CAP vmax either side."""
 
+    CONTEXT_MARKS = ("limit",)
+
     def __init__(self, height: str = HEIGHT, title: str = "Speeds of muscle and tendon"):
         st, sv = bq.LinearScale(), bq.LinearScale()
         self.scale_time, self.scale_speed = st, sv

@@ -23,6 +23,7 @@ from .style import (
     GREY,
     LIGHT_GREY,
     ORANGE,
+    PREDICTION,
     RED,
     STATE_SIZE,
 )
@@ -157,6 +158,34 @@ class ForceLengthFigure(bq.Figure):
                 return payload
             snap.prepared[key] = payload
         return snap.prepared[key]
+
+    # --- predict, then see (musclelab/ui/predict_panel.py) -----------------------------------
+    _prediction = None
+
+    def answer_marks(self) -> tuple:
+        """The marks that give the run away: the points (equilibria, state), the trajectory, the
+        rest interval; hidden while a prediction is asked."""
+        return (self.points, self.trajectory, self.rest_interval)
+
+    def prediction_marks(self) -> tuple:
+        """(marker, gap): the student's prediction, a named cross that a click on the plane
+        moves (while its ``interactions`` are ``{"click": "add"}``), and the dashed line from
+        it to the run's settling point. Made and added to the figure on first call (the labs
+        without a prediction never send them)."""
+        if self._prediction is None:
+            xy = {"x": self.scale_length, "y": self.scale_force}
+            gap = bq.Lines(x=[0.0, 1.0], y=[0.0, 0.0], scales=xy, colors=[PREDICTION],
+                           stroke_width=2, line_style="dashed", visible=False,
+                           enable_hover=False, labels=["your prediction to the answer"])
+            marker = bq.Scatter(x=np.zeros(0), y=np.zeros(0), scales=xy, marker="cross",
+                                colors=[PREDICTION], stroke="white", stroke_width=1,
+                                default_size=170, names=[], display_names=True,
+                                names_unique=False, label_display_horizontal_offset=10,
+                                label_display_vertical_offset=-8, enable_hover=False,
+                                labels=["your prediction"])
+            self._prediction = (marker, gap)
+            self.marks = [*self.marks, gap, marker]
+        return self._prediction
 
     def show_state(self, snap, index: int) -> None:
         """The load line, the trajectory and the points (equilibria, state at sample

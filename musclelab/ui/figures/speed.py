@@ -16,6 +16,8 @@ from .time import TimeAxes
 class SpeedFigure(TimeAxes):
     """Contraction speed and tendon speed [m/s] against time, with -vmax and FCE = 0 shaded."""
 
+    CONTEXT_MARKS = ("limit_band",)
+
     def __init__(self, height: str = "340px",
                  title: str = "Speeds (the muscle saturates at −vmax)"):
         st, sv = bq.LinearScale(), bq.LinearScale()

@@ -5,6 +5,8 @@ from __future__ import annotations
 BLUE, ORANGE, GREEN, RED = "#1f77b4", "#ff7f0e", "#2ca02c", "#d62728"
 BLACK, GREY, LIGHT_GREY, DARK = "#111111", "#9e9e9e", "#c8c8c8", "#333333"
 PURPLE = "#9467bd"
+#: The student's prediction (Predict first): a cross and dashed lines, named, not colour alone.
+PREDICTION = "#ad1457"
 #: One colour per formulation, the same in every figure of the rigid-versus-elastic lab
 #: (Okabe–Ito blue, orange and reddish purple: told apart with every kind of colour vision).
 FORMULATION_COLOURS = {"evolution": "#0072B2", "elastic_hill": "#E69F00",

@@ -22,6 +22,7 @@ from .style import (
     LEGEND_ROOM,
     ORANGE,
     PIN_SIZE,
+    PREDICTION,
     PURPLE,
     RED,
     TIME_DOT_SIZE,
@@ -65,6 +66,36 @@ class TimeAxes(bq.Figure):
         for i, (name, time, text, *_) in enumerate(self._events):
             points.add(time, to_y(PIN_HEIGHTS[i % len(PIN_HEIGHTS)]),
                        EVENT_COLOURS.get(name, RED), PIN_SIZE, f"{text} {time:.3f} s")
+
+    # --- predict, then see (musclelab/ui/predict_panel.py) -----------------------------------
+    _prediction = None
+    #: marks that stay while a prediction is asked (the setting, not the run): by attribute
+    CONTEXT_MARKS: tuple = ()
+
+    def answer_marks(self) -> tuple:
+        """The marks that show the run (every mark but CONTEXT_MARKS); hidden while a
+        prediction is asked."""
+        keep = [getattr(self, name) for name in self.CONTEXT_MARKS]
+        own = self._prediction or ()
+        return tuple(m for m in self.marks if not any(m is k for k in (*keep, *own)))
+
+    def prediction_marks(self) -> tuple:
+        """(marker, line): a time the student predicted, a named diamond (on the points' y
+        scale) and a dash-dotted vertical line. Made and added to the figure on first call."""
+        if self._prediction is None:
+            line = bq.Lines(x=[0.0, 0.0], y=[0.0, 1.0],
+                            scales={"x": self.scale_time, "y": self.scale_01},
+                            colors=[PREDICTION], stroke_width=2, line_style="dash_dotted",
+                            visible=False, enable_hover=False, labels=["the time you said"])
+            marker = bq.Scatter(x=[0.0], y=[0.0], scales={"x": self.scale_time,
+                                                          "y": self.points.scales["y"]},
+                                marker="diamond", colors=[PREDICTION], default_size=120,
+                                names=["you said"], display_names=True, names_unique=False,
+                                label_display_horizontal_offset=8, visible=False,
+                                enable_hover=False)
+            self._prediction = (marker, line)
+            self.marks = [*self.marks, line, marker]
+        return self._prediction
 
     # --- what is on screen, for tests ------------------------------------------------------
     def event_texts(self) -> list[str]:

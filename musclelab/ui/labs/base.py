@@ -71,6 +71,15 @@ class Lab(widgets.VBox):
         self.reset_button = widgets.Button(description="Reset lab", icon="undo",
                                            tooltip="back to the starting setting of this lab")
         self.reset_button.add_class("ml-reset")
+        #: Predict first (musclelab/ui/predict_panel.py): its panel is built when first turned on
+        self.predict_toggle = widgets.ToggleButton(
+            value=False, description="Predict first", icon="question",
+            tooltip="Predict first: hide each new run until you have marked where the muscle "
+                    "will settle, then see it beside your prediction")
+        self.predict_toggle.add_class("ml-predict-toggle")
+        self.predict_panel = None
+        self._predict_box = widgets.VBox([self.predict_toggle],
+                                         layout=widgets.Layout(width="100%"))
         self.scheduler = Scheduler(self._update_block, self._redraw_block, self.prefetch,
                                    self.view.status_line.show_error, defer=defer)
         view = self.view
@@ -169,7 +178,8 @@ class Lab(widgets.VBox):
         help_box.observe(lambda change: change["new"] is None or self._fill_help(),
                          "selected_index")
         controls = widgets.VBox(
-            [header, *self._control_rows(), self.activation_panel.box, self.duration,
+            [header, self._predict_box, *self._control_rows(), self.activation_panel.box,
+             self.duration,
              self.preset, self.parameter_panel.accordion,
              widgets.HBox([self.reset_button]), widgets.HTML("<b>Export</b>"),
              self.export.box, help_box],
@@ -209,6 +219,7 @@ class Lab(widgets.VBox):
         self.parameter_panel.on_build(self._connect_parameters)
         self.preset.observe(self._on_preset, "value")
         self.reset_button.on_click(self._on_reset)
+        self.predict_toggle.observe(self._on_predict_toggle, "value")
         self.time_index.observe(self._on_scrub, "value")
         self.export.csv_button.on_click(self._on_csv)
         self.export.png_button.on_click(self._on_png)
@@ -248,6 +259,9 @@ class Lab(widgets.VBox):
 
     def _on_reset(self, button=None) -> None:
         self._guarded(self.reset)
+
+    def _on_predict_toggle(self, change) -> None:
+        self._guarded(self._predict_first, bool(change["new"]))
 
     def _on_scrub(self, change) -> None:
         if self._quiet_depth == 0:
@@ -355,8 +369,10 @@ class Lab(widgets.VBox):
                 with self._quiet():
                     index = view.show(snap, self.settings_words())
                     self.form.show_used(snap.result)
+                    if self.predict_toggle.value and self.predict_panel is not None:
+                        self.predict_panel.new_run(snap)
                 self.scheduler.pending = (snap, index)
-                self.status_line.show(status)
+                view.show_status(status)
             except Exception as exc:  # noqa: BLE001
                 self.status_line.show_error(exc)
                 return False
@@ -411,3 +427,66 @@ class Lab(widgets.VBox):
         if pending is not None:  # the other figures are drawn with it soon: at this index
             self.scheduler.pending = (pending[0], index)
         self.view.show_index(snap, index, secondary=pending is None)
+
+    # --- predict, then see (musclelab/ui/predict_panel.py) -------------------------------
+    @property
+    def predict_first(self) -> bool:
+        """True while the lab hides each new run until a prediction is made (the toggle)."""
+        return bool(self.predict_toggle.value)
+
+    @predict_first.setter
+    def predict_first(self, on: bool) -> None:
+        self.predict_toggle.value = bool(on)  # its observer does the rest
+
+    def _predict_first(self, on: bool) -> None:
+        if on:
+            if self.predict_panel is None:
+                from ..predict_panel import PredictPanel
+
+                self.predict_panel = PredictPanel(self)
+            self._predict_box.children = [self.predict_toggle, self.predict_panel.box]
+            if self.snapshot is not None:
+                self.predict_panel.ask(self.snapshot)
+        elif self.predict_panel is not None:
+            self._predict_box.children = [self.predict_toggle]
+            self.predict_panel.stop()
+            if self.snapshot is not None:
+                self.reveal(self.snapshot)
+
+    def ask(self, **values) -> None:
+        """A tutorial's question: set the controls as :meth:`configure` does (none: keep the
+        setting) with Predict first on, so that the run waits for the student's prediction.
+
+        In a notebook run for a page without a kernel (the HTML export, whose kernels set
+        ``musclelab.ui.app.BUILD_ALL_ENV``), nobody could press Show me: nothing changes there.
+        """
+        import os
+
+        from ..app import BUILD_ALL_ENV
+
+        if os.environ.get(BUILD_ALL_ENV, "") == "1":
+            return
+        self.predict_first = True
+        if values:
+            self.configure(**values)  # a new setting: its run is asked about
+        panel = self.predict_panel
+        if panel is not None and not panel.asking and self.snapshot is not None:
+            panel.ask(self.snapshot)  # the same setting as before, shown already: ask again
+
+    def reveal(self, snap) -> None:
+        """Show the run ``snap`` that was hidden for a prediction: every figure redrawn, the
+        status line's own words."""
+        view = self.view
+        with view.held():
+            view.conceal(False)
+            with self._quiet():
+                index = view.show(snap, self.settings_words())
+            view.show_status(view.describe(snap))
+        self.scheduler.pending = (snap, index)
+        self.scheduler.flush()
+
+    def play_from_start(self) -> None:
+        """Put the state point at the run's start and play the run (in the browser)."""
+        self.time_index.value = 0
+        self.play.value = 0
+        self.play.playing = True
