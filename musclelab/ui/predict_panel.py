@@ -64,10 +64,10 @@ class PredictPanel:
         # the new marks leave with the rest of an update (musclelab/ui/batch.py)
         view.members.extend([self.gap, self.marker, self.time_line, self.time_marker])
         self.hint = widgets.HTML(f"<div style='font-size:12.5px;line-height:1.35'>{HINT}</div>")
-        self.length = _entry("predicted muscle length LM [mm]", "ml-predict-length",
+        self.length = _entry("settles at LM [mm]", "ml-predict-length",
                              "where the muscle will settle: its length in mm (or click the "
                              "force–length plane)", 0.1)
-        self.force = _entry("predicted force [N]", "ml-predict-force",
+        self.force = _entry("with a force of [N]", "ml-predict-force",
                             "where the muscle will settle: the tendon force there in N", 1.0)
         self.reaches = widgets.RadioButtons(
             options=list(VMAX_OPTIONS), value=None, description="−vmax?",
@@ -228,7 +228,7 @@ class PredictPanel:
                 set_xy(self.time_marker, [t], [-base.speed_limit],
                        names=np.array([f"you said {t:.3f} s"]), visible=True)
         self.show_button.disabled = True
-        self.feedback.value = ("<div style='padding:4px 0;font-weight:600'>"
+        self.feedback.value = ("<div style='padding:4px 0;line-height:1.35;font-weight:600'>"
                                + "<br>".join(html.escape(w) for w in self.verdict.words)
                                + "</div>")
         self.lab.play_from_start()
