@@ -246,7 +246,11 @@ def test_a_new_setting_hides_again_and_forgets_the_prediction(lab):
 def test_turned_off_the_lab_is_as_without_it(lab):
     plain = mui.IsometricLab()
     lab.predict_first = True
+    column = list(lab._controls_box.children)
+    assert column[column.index(lab.predict_toggle) + 1] is lab.predict_panel.box
     lab.predict_first = False
+    assert lab.predict_panel.box not in lab._controls_box.children
+    assert len(lab._controls_box.children) == len(plain._controls_box.children)
     assert not lab.view.concealed and lab.predict_panel.marker.visible is False
     assert visible(lab.view.answer_marks()) == visible(plain.view.answer_marks())
     assert lab.status_line.text == plain.status_line.text

@@ -78,8 +78,6 @@ class Lab(widgets.VBox):
                     "will settle, then see it beside your prediction")
         self.predict_toggle.add_class("ml-predict-toggle")
         self.predict_panel = None
-        self._predict_box = widgets.VBox([self.predict_toggle],
-                                         layout=widgets.Layout(width="100%"))
         self.scheduler = Scheduler(self._update_block, self._redraw_block, self.prefetch,
                                    self.view.status_line.show_error, defer=defer)
         view = self.view
@@ -178,7 +176,7 @@ class Lab(widgets.VBox):
         help_box.observe(lambda change: change["new"] is None or self._fill_help(),
                          "selected_index")
         controls = widgets.VBox(
-            [header, self._predict_box, *self._control_rows(), self.activation_panel.box,
+            [header, self.predict_toggle, *self._control_rows(), self.activation_panel.box,
              self.duration,
              self.preset, self.parameter_panel.accordion,
              widgets.HBox([self.reset_button]), widgets.HTML("<b>Export</b>"),
@@ -186,6 +184,7 @@ class Lab(widgets.VBox):
             layout=widgets.Layout(width="410px", min_width="340px", padding="0 12px 0 0"),
         )
         controls.add_class("ml-controls")
+        self._controls_box = controls  # the prediction's panel goes under its toggle
         self.children = [widgets.HBox([controls, self.view.box],
                                       layout=widgets.Layout(width="100%", flex_flow="row wrap"))]
 
@@ -444,14 +443,20 @@ class Lab(widgets.VBox):
                 from ..predict_panel import PredictPanel
 
                 self.predict_panel = PredictPanel(self)
-            self._predict_box.children = [self.predict_toggle, self.predict_panel.box]
+            self._show_predict_panel(True)
             if self.snapshot is not None:
                 self.predict_panel.ask(self.snapshot)
         elif self.predict_panel is not None:
-            self._predict_box.children = [self.predict_toggle]
+            self._show_predict_panel(False)
             self.predict_panel.stop()
             if self.snapshot is not None:
                 self.reveal(self.snapshot)
+
+    def _show_predict_panel(self, shown: bool) -> None:
+        children = [c for c in self._controls_box.children if c is not self.predict_panel.box]
+        if shown:
+            children.insert(children.index(self.predict_toggle) + 1, self.predict_panel.box)
+        self._controls_box.children = children
 
     def ask(self, **values) -> None:
         """A tutorial's question: set the controls as :meth:`configure` does (none: keep the
