@@ -195,6 +195,7 @@ def test_a_prediction_by_the_entries_then_show_me(lab):
     assert panel.verdict == expected
     assert all(w in panel.feedback.value for w in expected.words)
     assert "4.5 mm long" in panel.feedback.value  # A is at 25.5 mm
+    assert "role='status'" in panel.feedback.value  # said by a screen reader when it comes
     # the answer is back, the prediction stays beside it, dashed to the settling point
     assert not lab.view.concealed and lab.fig_force_length.points.visible
     assert lab.fig_time.traces.visible and lab.fig_speed.speeds.visible

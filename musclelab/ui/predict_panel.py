@@ -228,7 +228,9 @@ class PredictPanel:
                 set_xy(self.time_marker, [t], [-base.speed_limit],
                        names=np.array([f"you said {t:.3f} s"]), visible=True)
         self.show_button.disabled = True
-        self.feedback.value = ("<div style='padding:4px 0;line-height:1.35;font-weight:600'>"
+        # role=status: a screen reader says the verdict when it appears
+        self.feedback.value = ("<div role='status' style='padding:4px 0;line-height:1.35;"
+                               "font-weight:600'>"
                                + "<br>".join(html.escape(w) for w in self.verdict.words)
                                + "</div>")
         self.lab.play_from_start()

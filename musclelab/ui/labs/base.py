@@ -464,6 +464,12 @@ class Lab(widgets.VBox):
 
         In a notebook run for a page without a kernel (the HTML export, whose kernels set
         ``musclelab.ui.app.BUILD_ALL_ENV``), nobody could press Show me: nothing changes there.
+
+        Parameters
+        ----------
+        **values
+            Control name -> value in display units, as for :meth:`configure`
+            (``total_length=423``, ``activation=1``, ``activation_mode="step"``).
         """
         import os
 
@@ -480,7 +486,13 @@ class Lab(widgets.VBox):
 
     def reveal(self, snap) -> None:
         """Show the run ``snap`` that was hidden for a prediction: every figure redrawn, the
-        status line's own words."""
+        status line's own words.
+
+        Parameters
+        ----------
+        snap : Snapshot
+            The run on screen (``lab.snapshot``; a comparison's for the comparison lab).
+        """
         view = self.view
         with view.held():
             view.conceal(False)
