@@ -225,8 +225,8 @@ class SampledProfile(Profile):
             (self.y < clip[0]) | (self.y > clip[1])))
 
     def __repr__(self):
-        def numbers(a):  # every sample in full up to a dozen (the repr rebuilds the profile)
-            if a.size <= 12:
+        def numbers(a):  # every sample in full up to 40 (the repr rebuilds the profile)
+            if a.size <= 40:
                 return "[" + ", ".join(repr(float(v)) for v in a) + "]"
             return (f"[{float(a[0])!r}, {float(a[1])!r}, ..., {float(a[-1])!r}] "
                     f"({a.size} samples)")

@@ -146,5 +146,5 @@ def test_a_sampled_profile_says_its_samples():
     assert repr(profile) == "SampledProfile([0.0, 0.5, 1.0], [0.2, 1.1, 0.3], clip=(0.0, 1.0))"
     assert repr(ml.sampled_length([0.0, 1.0], [0.42, 0.1 + 0.2])) == (
         "SampledProfile([0.0, 1.0], [0.42, 0.30000000000000004])")
-    long = repr(ml.sampled_activation(np.linspace(0.0, 1.0, 40), np.full(40, 0.5)))
-    assert "(40 samples)" in long and len(long) < 200
+    long = repr(ml.sampled_activation(np.linspace(0.0, 1.0, 41), np.full(41, 0.5)))
+    assert "(41 samples)" in long and len(long) < 200
