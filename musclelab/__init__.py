@@ -18,6 +18,7 @@ from .energy import EnergyAudit, energy_audit
 from .equilibria import Equilibrium, equilibria, passive_equilibrium
 from .experiments import EXPERIMENTS, Generic, Isometric, Isotonic, QuickRelease
 from .formulations import ElasticHill, EvolutionLaw, Formulation, RigidHill
+from .inverse import RequiredActivation, required_activation
 from .parameters import (
     PRESETS,
     MuscleParameters,
@@ -53,9 +54,10 @@ __all__ = [
     "COLUMNS", "EXPERIMENTS", "PRESETS", "Comparison", "ComparisonSummary", "ElasticHill",
     "EnergyAudit", "Equilibrium", "Event", "EvolutionLaw", "Formulation", "Generic",
     "Isometric", "Isotonic", "Measure", "ModelDomainError", "MuscleParameters", "QuickRelease",
-    "Result", "RigidHill", "RigidTendonAnalysis", "io",
+    "RequiredActivation", "Result", "RigidHill", "RigidTendonAnalysis", "io",
     "compare", "constant_activation", "energy_audit", "equilibria", "exponential_length",
     "gastrocnemius_medialis", "parameter_info", "passive_equilibrium", "preset",
-    "ramp_activation", "rigid_tendon_analysis", "sampled_activation", "sampled_length",
-    "simulate", "soleus", "soleus_delp1990", "step_activation", "tibialis_anterior",
+    "ramp_activation", "required_activation", "rigid_tendon_analysis", "sampled_activation",
+    "sampled_length", "simulate", "soleus", "soleus_delp1990", "step_activation",
+    "tibialis_anterior",
 ]

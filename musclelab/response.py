@@ -9,7 +9,7 @@ is ``t_0.9 - t_0.1``; the *lag* of one response behind another is the difference
 half-way times, ``t_0.5(y) - t_0.5(y_ref)``: the delay at half response, positive when ``y``
 comes later. They are ``None`` where a response changes by less than ``MIN_RELATIVE_CHANGE``
 of its size (nothing to measure). :func:`integral` is the trapezoidal rule of the work
-figures.
+figures; :func:`spans` the time spans where a condition holds on the samples.
 """
 
 from __future__ import annotations
@@ -65,3 +65,13 @@ def integral(y, x) -> float:
     """``∫ y dx`` over the samples by the trapezoidal rule."""
     y, x = np.asarray(y, dtype=float), np.asarray(x, dtype=float)
     return float(np.sum(0.5 * (y[1:] + y[:-1]) * np.diff(x))) if x.size > 1 else 0.0
+
+
+def spans(t, mask) -> tuple:
+    """The ``(start, end)`` times of the runs of True in ``mask``."""
+    mask = np.asarray(mask, dtype=bool)
+    if not mask.any():
+        return ()
+    edges = np.diff(np.concatenate([[0], mask.astype(np.int8), [0]]))
+    starts, ends = np.flatnonzero(edges == 1), np.flatnonzero(edges == -1) - 1
+    return tuple((float(t[a]), float(t[b])) for a, b in zip(starts, ends))

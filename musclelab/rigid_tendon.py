@@ -32,7 +32,7 @@ from .comparison import external_work
 from .curves import curves_for
 from .domain import ModelDomainError
 from .profiles import SampledProfile
-from .response import integral, lag
+from .response import integral, lag, spans
 from .result import Measure, Result, run_parameters
 from .simulation import simulate
 
@@ -116,16 +116,6 @@ def required_activation(result: Result, parameters=None):
         phi = (FT - c.parallel(LM)) / (p.max_isometric_force * c.force_length(LM)
                                        * c.force_velocity(v))
     return phi, LM, v
-
-
-def spans(t, mask) -> tuple:
-    """The ``(start, end)`` times of the runs of True in ``mask``."""
-    mask = np.asarray(mask, dtype=bool)
-    if not mask.any():
-        return ()
-    edges = np.diff(np.concatenate([[0], mask.astype(np.int8), [0]]))
-    starts, ends = np.flatnonzero(edges == 1), np.flatnonzero(edges == -1) - 1
-    return tuple((float(t[a]), float(t[b])) for a, b in zip(starts, ends))
 
 
 def _words(t, phi, outside) -> str:
