@@ -313,8 +313,11 @@ def _evaluate(p, t, LM, FT, v, tolerance, speed_from, notes) -> RequiredActivati
 def _words(t, phi, found, ok, no_force, singular, p) -> str:
     finite = phi[np.isfinite(phi)]
     if ok:
+        low, high = float(finite.min()), float(finite.max())
+        held = f"{low:.3g} throughout" if f"{low:.3g}" == f"{high:.3g}" else (
+            f"{low:.3g} to {high:.3g}")
         text = ("The evolution law follows this history with an activation between 0 and 1 "
-                f"({finite.min():.3g} to {finite.max():.3g}).")
+                f"({held}).")
     else:
         parts = []
         for start, end in found["above_one"]:

@@ -155,6 +155,13 @@ def hill_speed(tendon_force, lm, phi, P=SOLEUS):
     return 0.25 * P.VMAX * (tau - tau0) / (tau + 0.25 * tau0)
 
 
+def required_activation(tendon_force, lm, v, P=SOLEUS):
+    """The activation the evolution law needs for the speed v at (FT, LM), model.md §11:
+    phi = (tau - v (tau + a) / b) / (F0M fL(LM)), tau = FT - FPE(LM)."""
+    tau = tendon_force - fpe(lm, P)
+    return (tau - v * (tau + P.A) / P.B) / (P.F0M * fl(lm, P))
+
+
 class _TooStiff(Exception):
     """DOP853 spent its evaluation budget: the stretch is stiff."""
 
