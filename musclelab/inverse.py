@@ -157,11 +157,11 @@ def required_activation(source, t=None, *, muscle_length=None, tendon_force=None
       takes the tendon just taut (a slack tendon could be shorter); the message says so.
 
     ``v`` from samples (arrays) is the derivative of the not-a-knot cubic spline through them
-    (``scipy.interpolate.CubicSpline``; third-order accurate on any grid of strictly
-    increasing times); from a length profile (:func:`musclelab.exponential_length`,
-    :func:`musclelab.sampled_length`) it is the profile's own derivative (exact for the
-    exponential). A corner of the history (a step of the activation makes one in LM) spoils a
-    spline's derivative on a few samples beside it.
+    (``scipy.interpolate.CubicSpline``; for a smooth history its error shrinks with the cube
+    of the spacing, which need not be uniform); from a length profile
+    (:func:`musclelab.exponential_length`, :func:`musclelab.sampled_length`) it is the
+    profile's own derivative (exact for the exponential). A corner of the history (a step of
+    the activation makes one in LM) spoils a spline's derivative on a few samples beside it.
 
     Parameters
     ----------
@@ -194,8 +194,9 @@ def required_activation(source, t=None, *, muscle_length=None, tendon_force=None
         For bad input, naming the parameter, its value and the allowed range: not exactly two
         of ``muscle_length``, ``tendon_force``, ``total_length``; times not strictly
         increasing; a length mismatch; NaN or infinite values; ``muscle_length`` not shorter
-        than ``total_length``; a negative tendon force or one beyond the force limit; a
-        parameter set other than a Result's.
+        than ``total_length`` (or a total length not longer than the tendon's at the force
+        given); a negative tendon force or one beyond the force limit; a source that is
+        neither a Result nor a MuscleParameters.
 
     Examples
     --------

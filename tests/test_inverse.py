@@ -80,6 +80,8 @@ def test_round_trip_from_a_run_recovers_its_activation_to_rounding(preset, kind)
         assert np.all(np.abs(q.activation - res.activation) <= _rounding(p, q)), experiment
         assert q.ok and q.below_zero == q.above_one == q.undefined == ()
         assert q.tolerance == 1e-6 and "own speed" in q.speed_from
+        if kind == "constant":
+            assert q.message.endswith("an activation between 0 and 1 (0.7 throughout).")
         np.testing.assert_array_equal(q.t, res.t)
         np.testing.assert_array_equal(q.muscle_length, res.muscle_length)
         # the formula as tests/independent.py writes it from model.md §11
