@@ -304,14 +304,14 @@ def _evaluate(p, t, LM, FT, v, tolerance, speed_from, notes) -> RequiredActivati
     result = dict(below_zero=spans(t, below), above_one=spans(t, above),
                   undefined=spans(t, undefined), beyond_vmax=spans(t, fast))
     ok = not (result["below_zero"] or result["above_one"] or result["undefined"])
-    message = _words(t, phi, result, ok, no_force, singular, p) + "".join(
+    message = _words(t, phi, result, ok, singular, p) + "".join(
         " " + n for n in notes)
     return RequiredActivation(t=t, activation=phi, muscle_length=LM, contraction_speed=v,
                               tendon_force=FT, ok=ok, message=message, speed_from=speed_from,
                               tolerance=tolerance, **result)
 
 
-def _words(t, phi, found, ok, no_force, singular, p) -> str:
+def _words(t, phi, found, ok, singular, p) -> str:
     finite = phi[np.isfinite(phi)]
     if ok:
         low, high = float(finite.min()), float(finite.max())
@@ -345,7 +345,8 @@ def _words(t, phi, found, ok, no_force, singular, p) -> str:
         text = ("The evolution law cannot follow this history with an activation in [0, 1]: "
                 + "; ".join(shown) + ". Nothing is clipped.")
     if found["beyond_vmax"]:
-        text += (f" {_list_spans(found['beyond_vmax']).capitalize()} the muscle shortens faster "
+        where = _list_spans(found["beyond_vmax"])
+        text += (f" {where[0].upper() + where[1:]} the muscle shortens faster "
                  f"than vmax = {p.max_contraction_speed * 1e3:.0f} mm/s: its contractile element "
                  "makes no force there (eq. 2.9, FCE = 0) and the activation acts on the speed "
                  "only through tau0 = phi F0M fL, the damper carrying the force.")
@@ -357,7 +358,10 @@ def _span(start: float, end: float) -> str:
 
 
 def _list_spans(found) -> str:
-    return ", ".join(_span(start, end) for start, end in found)
+    words = [_span(start, end) for start, end in found[:MAX_LISTED]]
+    if len(found) > MAX_LISTED:
+        words.append(f"and {len(found) - MAX_LISTED} more spans")
+    return ", ".join(words)
 
 
 # --- inputs ---------------------------------------------------------------------------------
@@ -378,8 +382,12 @@ def _enough(times, name: str) -> None:
 
 
 def _no_booleans(name: str, values) -> None:
-    array = np.asarray(values, dtype=object)
-    if any(isinstance(x, (bool, np.bool_)) for x in array.ravel()):
+    if isinstance(values, np.ndarray) and values.dtype != object:
+        booleans = values.dtype == bool
+    else:
+        booleans = any(isinstance(x, (bool, np.bool_))
+                       for x in np.asarray(values, dtype=object).ravel())
+    if booleans:
         raise ValueError(f"{name} must be numbers, got booleans: {values!r:.60}")
 
 

@@ -245,6 +245,18 @@ def test_a_partial_span_is_where_the_closed_form_exceeds_one(p):
     assert q.beyond_vmax == () and f"from {first:.3f} to 0.040 s" in q.message
 
 
+def test_the_message_lists_the_first_spans_and_counts_the_rest(p):
+    # the slack muscle oscillating at 50 Hz, 2 mm: |v| up to 0.63 m/s, both ways
+    t = np.linspace(0.0, 0.1, 2001)
+    q = ml.required_activation(p, t, muscle_length=0.04 + 0.002 * np.sin(100 * np.pi * t),
+                               total_length=0.40)
+    found = len(q.above_one) + len(q.below_zero)
+    assert len(q.above_one) >= 5 and len(q.below_zero) >= 5
+    assert q.message.count(" it needs ") == 4 and f"and {found - 4} more spans" in q.message
+    first_above = q.above_one[0][0]
+    assert t[np.argmax(q.activation > 1.0 + q.tolerance)] == first_above
+
+
 def test_a_stretch_faster_than_b_needs_a_muscle_that_pushes(p):
     # lengthening at 0.2 m/s > b = 0.1 m/s: tau - v (tau + a) / b = (tau + a)(1 - v/b) - a < 0
     t = np.linspace(0.0, 0.04, 41)
@@ -320,6 +332,8 @@ REFUSALS = [
      r"t needs at least 3 samples where v = dLM/dt comes from the samples"),
     (dict(t=T3, muscle_length=[True, False, True], total_length=0.42),
      r"muscle_length must be numbers, got booleans"),
+    (dict(t=T3, muscle_length=0.04, tendon_force=np.array([True, False, True])),
+     r"tendon_force must be numbers, got booleans"),
     (dict(t=T3, muscle_length=ml.constant_activation(0.5), total_length=0.42),
      r"muscle_length must be a length .* got an activation profile"),
     (dict(t=T3, muscle_length=0.04, total_length=0.42, tolerance=0.5),
