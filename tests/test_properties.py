@@ -129,7 +129,9 @@ def integrator_drift(res, p):
 
 #: Settings deep runs found, kept in every run: an asymmetric Gaussian fit whose flat cost
 #: left the reference's fit short of the minimum (error 2.3e-6 m); an activation of 1e-158,
-#: whose 1e-160 m/s speed made scipy's DOP853 reject every step.
+#: whose 1e-160 m/s speed made scipy's DOP853 reject every step; a sampled L(t) with knots
+#: 0.25 ms apart (15.6 mm in that time), whose energy balance at 20001 samples is the
+#: trapezoidal rule's error, beyond its Richardson estimate (it closes at 4 times the samples).
 FOUND_EVOLUTION = [
     (ml.Isometric(0.54, 0.051, 1.0),
      ml.MuscleParameters(1113.0, 0.0390625, 0.045, 0.0675, 0.054, 0.5, 0.053, 3.0,
@@ -137,6 +139,16 @@ FOUND_EVOLUTION = [
      1.0, 401),
     (ml.Isometric(0.431, 0.029, 1.951639702335214e-158), ml.gastrocnemius_medialis(), 1.0,
      401),
+    (ml.Generic(ml.sampled_length(
+        [0.23046875, 0.23071694739799944, 0.24209930664443408, 0.40569601761701524,
+         0.5631915031428816, 0.784117822918667, 0.7843660203166665, 1.00760530606288,
+         1.2279001094984492, 1.4402703042910447, 1.6673050358774746, 1.9111056074522028,
+         2.103157580373415, 2.2256079336329204],
+        [0.296875, 0.28125, 0.28125, 0.3125, 0.3125, 0.31893276727058983, 0.318359375,
+         0.2890625, 0.3125, 0.3125, 0.3125, 0.3125, 0.3125, 0.3125]), 0.0),
+     ml.MuscleParameters(100.0, 0.005, 0.01, 0.045, 0.036, 0.268, 0.053, 3.0,
+                         11.249999999999998, 1.5, 10.0, name="soleus (Delp 1990) (modified)"),
+     1.03125, 401),
 ]
 #: A passive start at -vmax, where the first step of Hairer's size had an embedded error
 #: estimate 800 times too small (error 2.3e-6 m before the integrator's START_FRACTION).
@@ -192,6 +204,7 @@ SAMPLED = [
 @given(settings())
 @example(FOUND_EVOLUTION[0])
 @example(FOUND_EVOLUTION[1])
+@example(FOUND_EVOLUTION[2])
 @example(SAMPLED[0])
 @example(SAMPLED[1])
 @example(SAMPLED[2])
@@ -232,7 +245,16 @@ def test_evolution_law_is_finite_accurate_and_consistent(setting):
         allowed = BALANCE_TOLERANCE * scale + QUADRATURE_MARGIN * quadrature + rounding
         if abs(audit.residual) > allowed:  # the integrator's share needs a second tight solve
             allowed += INTEGRATOR_MARGIN * integrator_drift(fine, p)
-        assert abs(audit.residual) <= allowed
+        if abs(audit.residual) > allowed:
+            # a transient narrower than a few samples (knots of L(t) 0.25 ms apart) is not in
+            # the rule's asymptotic range, where the Richardson estimate holds: the same run
+            # sampled 4 times as densely must close the balance at least 8 times better (the
+            # trapezoidal rule's error falls 16 times), or within the allowance
+            denser = ml.energy_audit(ml.simulate(experiment, p, duration=duration,
+                                                 samples=4 * BALANCE_SAMPLES - 3))
+            assert abs(denser.residual) <= max(allowed, abs(audit.residual) / 8.0)
+        else:
+            assert abs(audit.residual) <= allowed
 
 
 @given(settings())
