@@ -241,6 +241,18 @@ def test_the_print_stylesheet_swaps_the_live_widgets_for_the_static_figures(expo
         assert "<!--ml-print-figures" not in text  # every place got its figures
 
 
+def test_every_notebook_page_loads_the_accessibility_script(exported_site):
+    """The labs of a page without a kernel get their controls' names from the script a kernel
+    would run (musclelab/ui/access.py); the browser tests check what it does there."""
+    from musclelab.ui.access import page_script
+
+    script = exported_site.out / "static" / "musclelab-access.js"
+    assert script.read_text(encoding="utf-8") == page_script()
+    for page in _notebook_pages(exported_site):
+        text = page.read_text(encoding="utf-8")
+        assert len(re.findall(r'<script [^>]*src="static/musclelab-access\.js"', text)) == 1
+
+
 def test_model_page_is_the_markdown_with_its_math_for_mathjax(exported_site):
     text = _page(exported_site, "model.html")
     assert '<script id="MathJax-script" src="static/mathjax/tex-svg-full.js">' in text
@@ -262,9 +274,10 @@ def test_the_export_takes_one_kernel_per_notebook_and_reports_it(exported_site):
             expected = 5 if nb.stem == "04-rigid-vs-elastic" else 3
             assert pages[f"{nb.stem}.html"].figures == expected
     assert exported_site.size_bytes > 5e6  # the JavaScript alone is ~7 MB
-    # every notebook page shows a lab, whose batch channel (an anywidget) is left out
+    # every notebook page shows a lab, whose batch channel and accessible names (two
+    # anywidgets without a view, musclelab/ui/batch.py and access.py) are left out
     (channel,) = [n for n in exported_site.notes if "anywidget" in n]
-    assert exported_site.notes[channel] == len(NOTEBOOKS)
+    assert exported_site.notes[channel] == 2 * len(NOTEBOOKS)
 
 
 # --- the pieces ---------------------------------------------------------------------------

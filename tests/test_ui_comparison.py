@@ -127,7 +127,9 @@ def test_one_colour_per_formulation_in_every_figure(lab):
         labels = " ".join(fig.legend.labels())
         assert all(t in labels for t in ("evolution law", "Hill, elastic tendon",
                                          "Hill, rigid tendon"))
-    assert all(f"color:{c}" in lab.readout.widget.value for c in order)
+    # the readout's heads: dark text over a bar of the formulation's colour
+    assert all(f"border-bottom:3px solid {c}" in lab.readout.widget.value for c in order)
+    assert not any(f"color:{c}" in lab.readout.widget.value for c in order)
 
 
 def test_the_lags_in_words_and_numbers_are_the_core_s(lab):

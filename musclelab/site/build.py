@@ -19,7 +19,17 @@ from . import api_page, model_page, notebook_page
 from .assets import STATIC, all_assets, copy_assets
 from .errors import InputError
 from .execute import JOBS, execute_all
-from .pages import API_PAGE, INDEX, MODEL_PAGE, SITE_CSS, Link, index_page, site_css
+from .pages import (
+    ACCESS_JS,
+    API_PAGE,
+    INDEX,
+    MODEL_PAGE,
+    SITE_CSS,
+    Link,
+    access_js,
+    index_page,
+    site_css,
+)
 
 #: A file that says a folder is a site this exporter wrote (and may replace).
 MARKER = ".musclelab-site"
@@ -105,6 +115,7 @@ def export_site(out: Path = DEFAULT_OUT, *, notebooks: Path = DEFAULT_NOTEBOOKS,
         static = work / STATIC
         copy_assets(assets, static)
         (static / SITE_CSS).write_text(site_css(), encoding="utf-8")
+        (static / ACCESS_JS).write_text(access_js(), encoding="utf-8")
         links = []
         for path, nb in zip(paths, executed):
             href = f"{path.stem}.html"

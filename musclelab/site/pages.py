@@ -13,6 +13,9 @@ from .assets import MATHJAX, STATIC
 
 INDEX, MODEL_PAGE, API_PAGE = "index.html", "model.html", "api.html"
 SITE_CSS = "site.css"
+#: The script that names the widgets' controls and announces the status line
+#: (:mod:`musclelab.ui.access`), loaded by every notebook page.
+ACCESS_JS = "musclelab-access.js"
 #: What the equations of the pages are written in: TeX between $...$ or \(...\) inline, $$...$$
 #: or \[...\] displayed (as in Jupyter's markdown cells). MathJax draws them as SVG (no fonts to
 #: load, sharp in print).
@@ -83,6 +86,14 @@ def site_links() -> list[Link]:
 def site_css() -> str:
     """The site's stylesheet (``static/site.css``): page frame, navigation, print rules."""
     return resources.files(__package__).joinpath("static", SITE_CSS).read_text(encoding="utf-8")
+
+
+def access_js() -> str:
+    """The script ``static/musclelab-access.js`` (:func:`musclelab.ui.access.page_script`):
+    the labs of a page without a kernel get the accessible names and styles they get in one."""
+    from ..ui.access import page_script
+
+    return page_script()
 
 
 def standalone_page(title: str, body: str, current: str, *, math: bool = True,

@@ -152,7 +152,10 @@ class ComparisonReadout:
         without the clamp of eq. 2.9."""
         self.rows = _rows(snap)
         head = "".join(
-            f"<th style='text-align:right;padding:1px 8px;color:{FORMULATION_COLOURS[n]}'>"
+            # the formulation's colour as a bar under its name (text in that colour would fall
+            # below WCAG AA's contrast)
+            f"<th style='text-align:right;padding:1px 8px;color:#1a1a1a;"
+            f"border-bottom:3px solid {FORMULATION_COLOURS[n]}'>"
             f"{html.escape(TITLES[n])}</th>" for n in FORMULATIONS)
         body = "".join(
             f"<tr><td style='padding:1px 8px 1px 0'>{html.escape(label)}</td>"

@@ -2,7 +2,8 @@
 
 :func:`describe` turns a snapshot into a sentence such as "Steady state at A: muscle length
 32.3 mm, tendon force 1434 N."; :func:`explain_error` turns an exception into one a student can
-act on. :class:`StatusLine` is the HTML widget (CSS class ``ml-status``) that shows them.
+act on. :class:`StatusLine` is the HTML widget (CSS classes ``ml-status`` and ``ml-live``: a live
+region, announced by screen readers, see :mod:`.access`) that shows them.
 """
 
 from __future__ import annotations
@@ -13,6 +14,8 @@ from dataclasses import dataclass
 import ipywidgets as widgets
 
 import musclelab as ml
+
+from .access import LIVE
 
 #: A run ends "at" an equilibrium when its final muscle length is this close to it [mm].
 AT_EQUILIBRIUM_MM = 0.5
@@ -117,6 +120,7 @@ class StatusLine:
         self.widget = widgets.HTML(value="", layout=widgets.Layout(width="100%",
                                                                     min_height="4.8em"))
         self.widget.add_class("ml-status")
+        self.widget.add_class(LIVE)  # announced by screen readers (see .access)
         self.status = Status("info", "")
         #: first line, e.g. "Isometric: L = 407.0 mm, LM0 = 52.0 mm, φ = 1.00": the setting the
         #: plots show (the lab sets it with each valid run; it shows with the next message)

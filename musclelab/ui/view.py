@@ -16,6 +16,7 @@ from contextlib import contextmanager
 
 import ipywidgets as widgets
 
+from .access import front_end
 from .batch import channel, widget_tree
 from .controls import Scrubber
 from .export import ExportPanel
@@ -82,6 +83,8 @@ class LabView:
         self.box.add_class("ml-figures")
         #: the widgets whose changes leave together, as one message per block (see .batch)
         self.batch = channel()
+        #: names every control and announces the status line in the page (see .access)
+        self.access = front_end()
         self.members = widget_tree(self.box)
 
     # --- what the figures are ---------------------------------------------------------------
