@@ -1,9 +1,17 @@
 """The tutorial route: a notebook of notebooks/ opened in a real JupyterLab, all cells run from
-the Run menu, and the dashboard figure renders in the notebook without any error output."""
+the Run menu, and the dashboard figure renders in the notebook without any error output.
+
+axe-core (WCAG 2 A/AA, axe_check.py) then checks what the project puts on the page: the
+tutorial's rendered text (its markdown cells) and every cell's outputs (the lab's widgets and
+figures). JupyterLab's own chrome is left out of the check: JupyterLab 4 has violations of its
+own there (toolbar buttons with ``aria-pressed`` on a role that does not allow it, the code
+editors and the heading-collapse buttons without a name, the notebook's windowed list with
+children of the wrong role), which this project cannot change."""
 
 import re
 
 import pytest
+from axe_check import expect_no_violations
 from browser_harness import NOTEBOOKS
 from playwright.sync_api import expect
 
@@ -14,6 +22,8 @@ KERNEL_READY_TIMEOUT_MS = 90_000
 RUN_ALL_TIMEOUT_MS = 90_000
 # Error outputs of a cell (tracebacks, and anything on stderr) use this MIME type.
 STDERR_MIME = "application/vnd.jupyter.stderr"
+# What of the page axe-core checks: the notebook's rendered markdown and its cells' outputs.
+PROJECT_CONTENT = (".jp-NotebookPanel .jp-RenderedMarkdown", ".jp-NotebookPanel .jp-OutputArea")
 
 
 def test_tutorial_runs_in_jupyterlab(page, page_log, jupyterlab_url):
@@ -51,3 +61,8 @@ def test_tutorial_runs_in_jupyterlab(page, page_log, jupyterlab_url):
     assert not [t for t in errors.all_inner_texts() if "Error" in t]
     assert page_log.page_errors == []
     assert path.read_bytes() == on_disk, "JupyterLab wrote to the notebook"
+
+    for selector in PROJECT_CONTENT:
+        assert page.locator(selector).count() > 0, f"nothing to check: no {selector}"
+    expect_no_violations(page, f"{NOTEBOOK} in JupyterLab (its text and outputs)",
+                         {"include": list(PROJECT_CONTENT)})

@@ -5,7 +5,8 @@ Each page must load without a console error, a page error, a refused or a failed
 figure the page's stored widget state holds must be drawn (a bqplot SVG with a plot area of
 positive size and lines with data), each tab of the app in turn; the equations must be
 typeset by MathJax (and none left as TeX); printing must swap the live widgets for the static
-figures, one per figure.
+figures, one per figure; axe-core (WCAG 2 A/AA, axe_check.py) must find no violation, on every
+tab of a page with tabs.
 """
 
 from __future__ import annotations
@@ -14,6 +15,7 @@ import re
 
 import nbformat
 import pytest
+from axe_check import expect_no_violations
 from browser_harness import expect_plot_area, line_paths
 from site_pages import REPO, figure_ids, site_model_source, widget_state
 
@@ -78,6 +80,20 @@ def _check_figures(page, count: int) -> None:
     assert seen == count, f"{seen} figures shown of the {count} the page holds"
 
 
+def _check_accessible(page, name: str) -> None:
+    """No axe-core violation on the page, nor on any other tab of it."""
+    from playwright.sync_api import expect
+
+    expect_no_violations(page, f"{name}.html")
+    tabs = page.locator(".lm-TabBar-tab")
+    for i in range(tabs.count()):
+        if "lm-mod-current" in (tabs.nth(i).get_attribute("class") or ""):
+            continue
+        tabs.nth(i).click()
+        expect(tabs.nth(i)).to_have_class(re.compile("lm-mod-current"))
+        expect_no_violations(page, f"{name}.html, tab {tabs.nth(i).inner_text()!r}")
+
+
 def _has_math(name: str) -> bool:
     """Whether the page's source writes equations ($...$)."""
     if name in NOTEBOOKS:
@@ -132,6 +148,7 @@ def test_the_page_works_from_disk_without_a_network(exported_site, page, page_lo
         assert "MathJax-script" in text
         _check_math(page)
     assert (name in ("model", "index", "api")) == (state is None)
+    _check_accessible(page, name)
     page.wait_for_timeout(300)  # late console messages (fonts, deferred redraws)
     assert not refused, f"requests to the network: {refused}"
     assert not failed, f"failed requests: {failed}"

@@ -2,10 +2,12 @@
 driven with the keyboard in Chromium. Selectors are the CSS-class contract of docs/api.md:
 lab roots ``ml-lab-<experiment>``; sliders ``ml-total-length``, ``ml-initial-length``,
 ``ml-load``; figures ``ml-fig-force-length``, ``ml-fig-time``, ``ml-fig-speed``; status line
-``ml-status``."""
+``ml-status``. Each tab a test opens is also checked by axe-core (WCAG 2 A/AA, axe_check.py):
+no violation on the whole page."""
 
 import re
 
+from axe_check import expect_no_violations
 from browser_harness import (
     ARTIFACTS,
     MAX_PRESSES,
@@ -44,6 +46,7 @@ def test_renders_without_errors(page, page_log, voila_app_url):
     assert page_log.page_errors == []
     assert page_log.errors == [], "console errors (the ignored ones are listed in the artifact)"
     expect(page.locator("body")).not_to_contain_text("Traceback")
+    expect_no_violations(page, "the app's isometric tab")
 
 
 def test_total_length_moves_tendon_curve_and_labels(page, page_log, voila_app_url):
@@ -119,6 +122,7 @@ def test_isotonic_tab_load_moves_labels(page, page_log, voila_app_url):
                                         what="the isotonic equilibrium labels")
     assert labels or after, "no equilibrium labels on the isotonic force-length figure"
     assert page_log.page_errors == []
+    expect_no_violations(page, "the app's isotonic tab")
 
 
 def test_quick_release_tab_shows_the_step_and_follows_its_slider(page, page_log, voila_app_url):
@@ -139,3 +143,4 @@ def test_quick_release_tab_shows_the_step_and_follows_its_slider(page, page_log,
                                 timeout_s=LABEL_TIMEOUT_S, what="the quick release's run")
     page.screenshot(path=str(ARTIFACTS / "quick-release-lab.png"), full_page=True)
     assert page_log.page_errors == []
+    expect_no_violations(page, "the app's quick release tab")

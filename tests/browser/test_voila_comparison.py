@@ -3,10 +3,12 @@ and Chromium: it is built when chosen, draws its five figures without console er
 its force-length plane on a key press, and says in words why a formulation did not run.
 Selectors: lab root ``ml-lab-comparison``; figures ``ml-fig-force-length``, ``ml-fig-time``,
 ``ml-fig-speed``, ``ml-fig-activation``, ``ml-fig-energy``; ``ml-status``; the activation
-mode buttons ``ml-activation-mode``."""
+mode buttons ``ml-activation-mode``. axe-core (WCAG 2 A/AA) finds no violation on the page with
+this tab open."""
 
 import re
 
+from axe_check import expect_no_violations
 from browser_harness import (
     expect_plot_area,
     keep_pressing_until_changed,
@@ -46,6 +48,7 @@ def test_the_fourth_tab_renders_its_figures_without_errors(page, page_log, voila
     assert page_log.page_errors == []
     assert page_log.errors == [], "console errors (the ignored ones are listed in the artifact)"
     expect(page.locator("body")).not_to_contain_text("Traceback")
+    expect_no_violations(page, "the app's rigid-vs-elastic tab")
 
 
 def test_a_key_press_on_its_total_length_redraws_its_force_length_plane(page, page_log,
