@@ -17,6 +17,7 @@ from musclelab.ui import batch as batch_module
 from musclelab.ui.batch import widget_tree
 from musclelab.ui.comparison import FORMULATIONS, shown_activation
 from musclelab.ui.figures.style import FORMULATION_COLOURS as COLOURS
+from musclelab.ui.figures.style import RED
 from musclelab.ui.readout import describe_comparison
 
 MM = 1e3
@@ -262,7 +263,7 @@ def test_without_the_clamp_the_energy_figure_shows_the_broken_second_law(lab, mo
                  free.dissipation, ef.scale_power.max - ef.scale_power.min)
     assert (np.asarray(ef.unclamped.y) < 0).any()
     assert "D of the evolution law without the clamp of eq. 2.9" in ef.legend.labels()
-    band = ef.verticals.fill_opacities[0] > 0 and ef.verticals.colors[0] == "#d62728"
+    band = ef.verticals.fill_opacities[0] > 0 and ef.verticals.colors[0] == RED
     assert band, "the stretch where D < 0 is shaded red"
     assert "the second law is broken there" in lab.readout.widget.value
     lab.no_clamp.value = False

@@ -13,15 +13,22 @@ from .comparison import analyse
 from .figures.activation import ActivationFigure
 from .figures.comparison import ComparisonPlane, ComparisonSpeedFigure, ComparisonTimeFigure
 from .figures.energy import EnergyFigure
+from .figures.style import FORMULATION_COLOURS
 from .readout import ComparisonReadout, describe_comparison
 from .view import LabView, pair, with_legend
 
+#: A formulation's name in the help, underlined in its colour (text in that colour would fall
+#: below WCAG AA's contrast).
+_NAMED = "<span style='border-bottom:3px solid {}'>{}</span>"
+
 HELP = """
 <div style="font-size:12.5px;line-height:1.4">
-<b>Colours</b> are formulations, the same in every figure: <span style="color:#0072B2">
-evolution law</span> (the tendon elastic, the muscle speed from the state),
-<span style="color:#E69F00">classic Hill with an elastic tendon</span> (the speed from Hill's
-force–velocity relation), <span style="color:#CC79A7">classic Hill with a rigid tendon</span>
+<b>Colours</b> are formulations, the same in every figure: """ + _NAMED.format(
+    FORMULATION_COLOURS["evolution"], "evolution law") + """ (the tendon elastic, the muscle
+speed from the state), """ + _NAMED.format(
+    FORMULATION_COLOURS["elastic_hill"], "classic Hill with an elastic tendon") + """ (the
+speed from Hill's force–velocity relation), """ + _NAMED.format(
+    FORMULATION_COLOURS["rigid_hill"], "classic Hill with a rigid tendon") + """
 (dLT/dt = 0: all of dL/dt goes to the muscle; AnyBody's 3-element muscle).<br>
 <b>Force–length plane.</b> The curves and the points A, B, C as in the other labs, in grey;
 each formulation's path (LM(t), FT(t)) and its state at the scrubber's time.<br>

@@ -27,11 +27,12 @@ from .status import StatusLine, describe
 
 HELP = """
 <div style="font-size:12.5px;line-height:1.4">
-<b>Force–length plane.</b> Black: what the muscle can hold at zero speed, the passive parallel
-element (blue) plus the active element at the current activation (orange). Red: the load the
-tendon puts on the muscle. Where they cross the muscle can rest: the points A, B, C.
-A <b>filled</b> point is stable (a small push dies out), a <b>hollow</b> one unstable (the muscle
-runs away from it), a <b>grey</b> one lies outside [LM_min, LM_max], where the contractile
+<b>Force–length plane.</b> Black, thick: what the muscle can hold at zero speed, the passive
+parallel element (blue, dashed) plus the active element at the current activation (orange,
+dash-dotted). Red: the load the tendon puts on the muscle. Where they cross the muscle can
+rest: the points A, B, C. A <b>filled</b> point is stable (a small push dies out), a
+<b>hollow</b> one unstable (the muscle runs away from it), a <b>grey</b> one (its label says
+"beyond LM_max" or "below LM_min") lies outside [LM_min, LM_max], where the contractile
 element makes almost no force. The dotted line is the run (LM(t), FT(t)), the dark dot the
 state at the time of the scrubber.<br>
 <b>Time plot.</b> Tendon force and the force the muscle can deliver (left axis), muscle length

@@ -33,7 +33,6 @@ from .style import (
     EQ_SIZE,
     FORMULATION_COLOURS,
     GREY,
-    LIGHT_GREY,
     RED,
     STATE_SIZE,
     TIME_DOT_SIZE,
@@ -88,7 +87,7 @@ class ComparisonPlane(ForceLengthFigure):
 
     def __init__(self, height: str = "470px",
                  title: str = "Force–length plane: the three formulations"):
-        super().__init__(height, title, passive_colour=GREY, active_colour=LIGHT_GREY)
+        super().__init__(height, title, passive_colour=GREY, active_colour=GREY)
         set_attrs(self.trajectory, line_style="solid", stroke_width=2.0,
                   colors=[FORMULATION_COLOURS[n] for n in FORMULATIONS],
                   labels=[f"path of the {TITLES[n]}" for n in FORMULATIONS])

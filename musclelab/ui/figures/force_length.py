@@ -70,15 +70,17 @@ class ForceLengthFigure(bq.Figure):
                                         colors=["#555555"], default_size=11, align="middle",
                                         font_weight="normal", enable_hover=False,
                                         y_offset=-12, apply_clip=False)
+        # each curve its own dash or width as well as its colour: none is told by colour alone
         self.passive = bq.Lines(x=[0, 1], y=[0, 0], scales=xy, colors=[passive_colour],
-                                stroke_width=1.5, labels=["passive FPE(LM)"])
+                                stroke_width=1.5, line_style="dashed", labels=["passive FPE(LM)"])
         self.active = bq.Lines(x=[0, 1], y=[0, 0], scales=xy, colors=[active_colour],
-                               stroke_width=1.5, labels=["active φ·F0M·fL(LM)"])
-        self.muscle = bq.Lines(x=[0, 1], y=[0, 0], scales=xy, colors=[BLACK], stroke_width=2.5,
+                               stroke_width=1.5, line_style="dash_dotted",
+                               labels=["active φ·F0M·fL(LM)"])
+        self.muscle = bq.Lines(x=[0, 1], y=[0, 0], scales=xy, colors=[BLACK], stroke_width=3,
                                labels=["muscle at v = 0: FPE + φ·F0M·fL"])
         self.load = bq.Lines(x=[0, 1], y=[0, 0], scales=xy, colors=[RED], stroke_width=2,
                              labels=["load line"])
-        self.final_load = bq.Lines(x=[0, 1], y=[0, 0], scales=xy, colors=[RED], stroke_width=1.5,
+        self.final_load = bq.Lines(x=[0, 1], y=[0, 0], scales=xy, colors=[RED], stroke_width=2.5,
                                    line_style="dashed", labels=["long-run load line"],
                                    visible=False)
         self.trajectory = bq.Lines(x=[0, 1], y=[0, 0], scales=xy, colors=[DARK],

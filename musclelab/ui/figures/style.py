@@ -2,14 +2,17 @@
 
 from __future__ import annotations
 
-BLUE, ORANGE, GREEN, RED = "#1f77b4", "#ff7f0e", "#2ca02c", "#d62728"
-BLACK, GREY, LIGHT_GREY, DARK = "#111111", "#9e9e9e", "#c8c8c8", "#333333"
-PURPLE = "#9467bd"
+# The palette: colours that the common colour-vision deficiencies (protanopia, deuteranopia,
+# tritanopia) still tell apart wherever a figure shows them together, each at 3:1 or more
+# against white (WCAG 1.4.11); tests/test_colour_vision.py checks both. Okabe & Ito's blue,
+# bluish green and reddish purple, their orange darkened to reach 3:1, a crimson red.
+BLUE, ORANGE, GREEN, RED = "#0072B2", "#B86E00", "#009E73", "#C0002B"
+BLACK, GREY, LIGHT_GREY, DARK = "#111111", "#767676", "#c8c8c8", "#333333"
+PURPLE = "#CC79A7"
 #: One colour per formulation, the same in every figure of the rigid-versus-elastic lab
-#: (Okabe–Ito blue, orange and reddish purple: told apart with every kind of colour vision).
-FORMULATION_COLOURS = {"evolution": "#0072B2", "elastic_hill": "#E69F00",
-                       "rigid_hill": "#CC79A7"}
-EVENT_COLOURS = {"tendon_taut": RED, "tendon_slack": "#8c564b",
+#: (the palette's blue, orange and reddish purple).
+FORMULATION_COLOURS = {"evolution": BLUE, "elastic_hill": ORANGE, "rigid_hill": PURPLE}
+EVENT_COLOURS = {"tendon_taut": RED, "tendon_slack": "#5E3C99",
                  "speed_limit_reached": PURPLE, "domain_reached": BLACK}
 MARGIN = {"top": 40, "bottom": 56, "left": 64, "right": 24}
 #: Fraction of the data's span left empty above it in the time and speed plots (the event
