@@ -7,9 +7,9 @@ comparison's) at a setting with an equilibrium outside [LM_min, LM_max]. Every t
 one legend must stay :data:`MIN_DISTANCE` apart (CIEDE2000) with normal vision and simulated
 protanopia, deuteranopia and tritanopia (tests/colour_vision.py: Machado, Oliveira & Fernandes
 2009), as must the formulations' and the events' colours; each colour must stand at 3:1 against
-white (WCAG 1.4.11, non-text contrast); two entries that colour does not tell apart must differ
-in dash, width, marker or fill, and in the force–length plane (the muscle's curves, the load,
-the equilibria) every curve has a dash or width of its own.
+white (WCAG 1.4.11, non-text contrast); and no two marks of a figure may differ by colour
+alone: each line has its own dash or width, each dot its own fill or size (the exceptions,
+each with its reason, are :data:`BY_COLOUR`).
 """
 
 from __future__ import annotations
@@ -18,6 +18,7 @@ import itertools
 import re
 from dataclasses import dataclass
 
+import bqplot as bq
 import numpy as np
 import pytest
 from colour_vision import (
@@ -32,7 +33,7 @@ from colour_vision import (
 
 import musclelab.ui as mui
 from musclelab.ui.figures.style import EVENT_COLOURS, FORMULATION_COLOURS
-from musclelab.ui.legend import entries
+from musclelab.ui.legend import DASHES, entries
 
 #: Two colours of one figure at least this far apart (CIEDE2000) with every kind of vision:
 #: well above the 1 to 2 of a just-noticeable difference, about the distance of Okabe & Ito's
@@ -80,11 +81,33 @@ def parse(swatch: str, label: str) -> Entry:
                  opacity=float(_attr(swatch, "stroke-opacity", "1")))
 
 
+def mark_entries(marks) -> list[Entry]:
+    """The legend entries of ``marks``, read off the marks (in the order of
+    :func:`musclelab.ui.legend.entries`); a dot's ``width`` is its diameter (√size)."""
+    out = []
+    for mark in marks:
+        if not mark.visible or not mark.labels:
+            continue
+        colours = [c.lower() for c in (mark.colors or ["#333333"])]
+        if isinstance(mark, bq.Scatter):
+            out.append(Entry(mark.labels[0], "dot", colours[0],
+                             width=float(mark.default_size) ** 0.5, filled=bool(mark.fill)))
+            continue
+        opacities = list(mark.opacities or [1.0])
+        dash = DASHES.get(mark.line_style, "")
+        out += [Entry(label, "line", colours[i % len(colours)], dash, float(mark.stroke_width),
+                      opacity=float(opacities[i % len(opacities)]))
+                for i, label in enumerate(mark.labels)]
+    return out
+
+
 def legend_entries(fig) -> list[Entry]:
     """What the figure's HTML legend shows (the marks' entries and the extra ones)."""
     legend = fig.legend
-    items = (entries(legend.marks) if legend.from_marks else []) + legend.extra
-    return [parse(swatch, label) for swatch, label in items]
+    shown = [label for _, label in entries(legend.marks)] if legend.from_marks else []
+    marks = [e for e in mark_entries(legend.marks) if e.label in shown]
+    assert [e.label for e in marks] == shown
+    return marks + [parse(swatch, label) for swatch, label in legend.extra]
 
 
 @pytest.fixture(scope="module")
@@ -201,20 +224,30 @@ def test_entries_that_colour_does_not_tell_apart_differ_in_their_style(figures):
 def _differ_by_more_than_colour(a: Entry, b: Entry) -> bool:
     if a.kind != b.kind or a.filled != b.filled or a.dash != b.dash:
         return True
+    if a.kind == "dot":  # a dot a fifth smaller in diameter, or more
+        return min(a.width, b.width) <= 0.8 * max(a.width, b.width)
     return abs(a.width - b.width) >= MIN_WIDTH_STEP
 
 
-@pytest.mark.parametrize("lab", ["isotonic", "comparison"])
-def test_every_curve_of_the_force_length_plane_has_its_own_dash_or_width(figures, lab):
-    """The muscle's curves (passive, active, at zero speed), the load line and the run's path:
-    no two drawn alike but for their colour. (The comparison's three paths are the
-    formulations, told apart by their colours, checked above.)"""
-    lines = [e for e in legend_entries(figures[f"{lab} force-length"]) if e.kind == "line"]
-    curves = [e for e in lines if not e.label.startswith(
-        tuple(f"{t}" for t in ("evolution law", "Hill, elastic", "Hill, rigid")))]
-    assert len(curves) >= 4, curves
-    for a, b in itertools.combinations(curves, 2):
-        assert _differ_by_more_than_colour(a, b), f"{a.label!r} and {b.label!r}"
+#: Legend entries left out of the style check: the formulations' key (colour is what a
+#: formulation is, checked above; what a line shows, its style); the grey equilibria, drawn
+#: as the others are, whose labels on the plane say that they lie outside
+#: (test_an_equilibrium_says_what_it_is_by_its_fill_and_its_label); and φ3E, the rigid
+#: model's activation, drawn as the run's input φ is (one mark) but in the rigid model's
+#: colour, not the input's black: told apart by colour (and lightness) only, a known gap.
+BY_COLOUR = ("evolution law", "Hill, elastic tendon", "Hill, rigid tendon", "path of the",
+             "outside [LM_min, LM_max]", "φ3E: what the rigid-tendon model needs")
+
+
+def test_no_two_marks_of_a_figure_differ_by_colour_alone(figures):
+    """Curves, lines and dots of one figure: each with its own dash, width, marker or fill."""
+    checked = 0
+    for name, fig in figures.items():
+        items = [e for e in legend_entries(fig) if not e.label.startswith(BY_COLOUR)]
+        for a, b in itertools.combinations(items, 2):
+            assert _differ_by_more_than_colour(a, b), f"{name}: {a} and {b}"
+            checked += 1
+    assert checked >= 60
 
 
 def test_an_equilibrium_says_what_it_is_by_its_fill_and_its_label(figures):

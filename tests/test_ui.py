@@ -317,16 +317,16 @@ def test_trajectory_and_time_series_are_the_simulation(isometric):
     span_x, span_y = np.ptp(isometric.snapshot.x_range), np.ptp(isometric.snapshot.force_range)
     gap = [np.min(np.hypot((dx - x) / span_x, (dy - y) / span_y)) for x, y in zip(lm, ft)]
     assert max(gap) <= figures_module.PATH_SPACING
-    # time figure: one Lines mark of four lines (FT, FM, LM, LT - LsT), read back in N and mm;
-    # speeds: one row per line (v, vT)
-    assert np.allclose(tf.traces.x[0], res.t)
+    # time figure: four Lines marks (FT, FM, LM, LT - LsT), read back in N and mm; speeds: one
+    # mark each (v, vT)
+    assert np.allclose(tf.traces[0].x, res.t)
     assert np.allclose(tf.series("tendon force FT"), res.tendon_force, rtol=1e-9)
     assert np.allclose(tf.series("available FM = FPE + FCE"), res.available_force, rtol=1e-9)
     assert np.allclose(tf.series("muscle length LM"), res.muscle_length * MM, atol=1e-9)
     stretch = (res.tendon_length - ml.soleus().tendon_slack_length) * MM
     assert np.allclose(tf.series("tendon stretch LT − LsT"), stretch, atol=1e-9)
-    assert np.allclose(sf.speeds.y[0], res.contraction_speed, rtol=1e-12)
-    assert np.allclose(sf.speeds.y[1], res.tendon_speed, rtol=1e-12, atol=1e-15)
+    assert np.allclose(sf.speeds.y, res.contraction_speed, rtol=1e-12)
+    assert np.allclose(sf.tendon_speeds.y, res.tendon_speed, rtol=1e-12, atol=1e-15)
     assert label_texts(isometric) == expected_labels(exp)
     assert "2830 N" in isometric.status_line.text
 
@@ -670,11 +670,14 @@ def test_a_change_touches_few_marks(isometric, sent):
     isometric.total_length.value = 410.0
     fl, tf, sf = touched(isometric, sent)
     # the load line, the trajectory and one Scatter for the equilibria, their labels and the
-    # state point; per time / speed figure the lines, the vertical lines and the points; never
-    # a title or a legend. (With a front end these leave as two batches: test_ui_batch.py.)
+    # state point; per time / speed figure the lines (a mark each: each its own dash), the
+    # vertical lines and the points; never a title or a legend. (With a front end these leave
+    # as two batches: test_ui_batch.py.)
     f = isometric.fig_force_length
     assert fl == {id(f.load), id(f.trajectory), id(f.points)}
-    assert len(tf) <= 3 and len(sf) <= 3
+    tfig, sfig = isometric.fig_time, isometric.fig_speed
+    assert tf <= {id(m) for m in (*tfig.traces, tfig.verticals, tfig.points)}
+    assert sf <= {id(m) for m in (sfig.speeds, sfig.tendon_speeds, sfig.verticals, sfig.points)}
     assert id(isometric.fig_time) not in tf and id(isometric.fig_speed) not in sf
     status = [msg for w, msg, _ in sent if w is isometric.status]
     assert len(status) == 1  # the status line and the setting it names: one message
@@ -700,17 +703,17 @@ def test_time_and_speed_figures_follow_the_force_length_plane():
         draws = []
         draw = lab.fig_time.draw
         lab.fig_time.draw = lambda snap: draws.append(snap) or draw(snap)
-        before = np.array(lab.fig_time.traces.y)
+        before = np.array(lab.fig_time.traces[0].y)
         lab.total_length.value = 423.0
         # the force-length plane answered at once; the time figure waits
         assert label_texts(lab) == expected_labels(ml.Isometric(0.423, 0.052))
-        assert lab.redraw_pending and np.array_equal(lab.fig_time.traces.y, before)
+        assert lab.redraw_pending and np.array_equal(lab.fig_time.traces[0].y, before)
         lab.total_length.value = 424.0  # before the redraw: it will show this run only
         await asyncio.sleep(5 * delay)
         assert not lab.redraw_pending and len(draws) == 1
         res = ml.simulate(ml.Isometric(0.424, 0.052), ml.soleus(), samples=lab.samples)
         assert np.allclose(lab.fig_time.series("tendon force FT"), res.tendon_force, rtol=1e-9)
-        assert np.allclose(lab.fig_speed.speeds.y[0], res.contraction_speed, rtol=1e-12)
+        assert np.allclose(lab.fig_speed.speeds.y, res.contraction_speed, rtol=1e-12)
         assert_figures_finite(lab)
 
     run_in_event_loop(scenario)

@@ -136,7 +136,7 @@ def test_a_slider_move_is_two_messages_for_the_three_figures(ready, sent):
     # the force-length plane and the status line first, then the time and speed figures
     assert {fl.load.model_id, fl.trajectory.model_id, fl.points.model_id,
             lab.status.model_id} <= ids[0]
-    assert {lab.fig_time.traces.model_id, lab.fig_speed.speeds.model_id} <= ids[1]
+    assert {lab.fig_time.traces[0].model_id, lab.fig_speed.speeds.model_id} <= ids[1]
     assert not ids[0] & ids[1]
     # and the kernel's marks hold what the batches carried
     state = next(u["state"] for u in first["updates"] if u["id"] == fl.points.model_id)
@@ -154,8 +154,8 @@ def test_deferred_time_and_speed_figures_come_in_a_second_message(ready, sent):
         second = batches(sent)[1]
         ids = [{u["id"] for u in b["updates"]} for b in (first, second)]
         assert lab.fig_force_length.points.model_id in ids[0]
-        assert lab.fig_time.traces.model_id in ids[1]
-        assert lab.fig_time.traces.model_id not in ids[0]
+        assert lab.fig_time.traces[0].model_id in ids[1]
+        assert lab.fig_time.traces[0].model_id not in ids[0]
 
     run_in_event_loop(scenario)
 

@@ -35,10 +35,11 @@ rest: the points A, B, C. A <b>filled</b> point is stable (a small push dies out
 "beyond LM_max" or "below LM_min") lies outside [LM_min, LM_max], where the contractile
 element makes almost no force. The dotted line is the run (LM(t), FT(t)), the dark dot the
 state at the time of the scrubber.<br>
-<b>Time plot.</b> Tendon force and the force the muscle can deliver (left axis), muscle length
-and tendon stretch (right axis). Dashed lines mark events.<br>
-<b>Speeds.</b> The muscle cannot shorten faster than vmax: at −vmax the contractile element
-gives no force at all (shaded).
+<b>Time plot.</b> Tendon force (solid) and the force the muscle can deliver (dash-dotted) on
+the left axis, muscle length (dashed) and tendon stretch (dotted) on the right axis. Vertical
+lines mark events, each named at its top.<br>
+<b>Speeds.</b> Contraction speed solid, tendon speed dotted. The muscle cannot shorten faster
+than vmax (dashed): at −vmax the contractile element gives no force at all (shaded).
 </div>
 """
 

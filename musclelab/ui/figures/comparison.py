@@ -264,8 +264,9 @@ class ComparisonSpeedFigure(ComparisonAxes):
         self.scale_time, self.scale_speed = st, sv
         tv = {"x": st, "y": sv}
         verticals = self._time_marks(st, sv)
+        # dash-dotted: the tendon speeds are dashed
         self.limit = bq.Lines(x=[0, 1], y=[-1, -1], scales=tv, colors=[RED],
-                              line_style="dashed", stroke_width=1.25, labels=["−vmax"],
+                              line_style="dash_dotted", stroke_width=1.25, labels=["−vmax"],
                               enable_hover=False)
         self.speeds = lines_mark(tv, "solid", 1.75)
         self.tendon_speeds = lines_mark(tv, "dashed", 1.5)
@@ -279,7 +280,7 @@ class ComparisonSpeedFigure(ComparisonAxes):
     @staticmethod
     def _styles(vmax: float) -> list:
         return [*style_key(("solid", "contraction speed v"), ("dashed", "tendon speed vT")),
-                (line_swatch(RED, "dashed", 1.25), f"−vmax = −{vmax:.2f} m/s")]
+                (line_swatch(RED, "dash_dotted", 1.25), f"−vmax = −{vmax:.2f} m/s")]
 
     def draw(self, snap) -> None:
         runs = snap.ran()

@@ -25,22 +25,25 @@ class SpeedFigure(TimeAxes):
                                    line_style="dashed", stroke_width=1.5, fill="bottom",
                                    fill_colors=[RED], fill_opacities=[0.08],
                                    labels=["−vmax"])
-        # row 0: contraction speed v, row 1: tendon speed vT
-        self.speeds = bq.Lines(x=[[0, 1], [0, 1]], y=[[0, 0], [0, 0]], scales=tv,
-                               colors=[BLUE, ORANGE], stroke_width=1.75,
-                               labels=["contraction speed v", "tendon speed vT"])
+        # the contraction speed solid, the tendon speed dotted (-vmax is dashed): each told
+        # from the others by its dash as well as its colour
+        self.speeds = bq.Lines(x=[0, 1], y=[0, 0], scales=tv, colors=[BLUE], stroke_width=1.75,
+                               labels=["contraction speed v"])
+        self.tendon_speeds = bq.Lines(x=[0, 1], y=[0, 0], scales=tv, colors=[ORANGE],
+                                      stroke_width=2.25, line_style="dotted",
+                                      labels=["tendon speed vT"])
         verticals = self._time_marks(st, sv)
         self.band_legend = legend_line(tv, PURPLE, "FCE ≈ 0 (v at −vmax), shaded",
                                         stroke_width=6, opacities=[0.35])
         self.limit_legend = legend_dot(tv, PURPLE, "v reaches −vmax", size=LIMIT_SIZE * EQ_SIZE)
-        marks = [*verticals, self.limit_band, self.band_legend, self.speeds, self.limit_legend,
-                 self.points]
+        marks = [*verticals, self.limit_band, self.band_legend, self.speeds,
+                 self.tendon_speeds, self.limit_legend, self.points]
         axes = [bq.Axis(scale=st, label="time t [s]", grid_lines="none", label_offset="36px"),
                 bq.Axis(scale=sv, label="speed [m/s]", side="left",
                         grid_lines="dashed", tick_format=".2f")]
         figure_init(self, "ml-fig-speed", title, marks, axes, height, legend_location="top")
         self.legend = Legend([self.limit_band, self.band_legend, self.speeds,
-                              self.limit_legend])
+                              self.tendon_speeds, self.limit_legend])
         self._band = None
         self._hits = []
 
@@ -56,8 +59,8 @@ class SpeedFigure(TimeAxes):
                    labels=[f"−vmax = −{vmax:.2f} m/s"])
             self._band = band_outline(snap.t, snap.at_speed_limit)
             set_attrs(self.band_legend, visible=bool(self._band[0].size))
-            set_xy(self.speeds, np.vstack([snap.t, snap.t]),
-                   np.vstack([snap.contraction_speed, snap.tendon_speed]))
+            set_xy(self.speeds, snap.t, snap.contraction_speed)
+            set_xy(self.tendon_speeds, snap.t, snap.tendon_speed)
             self._hits = [(e[1], -vmax) for e in snap.events if e[0] == "speed_limit_reached"]
             set_attrs(self.limit_legend, visible=bool(self._hits))
             self._set_events(snap, names=("speed_limit_reached", "domain_reached"))

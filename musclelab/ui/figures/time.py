@@ -84,25 +84,30 @@ class TimeAxes(bq.Figure):
 class TimeFigure(TimeAxes):
     """Forces [N] on the left axis and lengths [mm] on the right axis, against time [s].
 
-    ``traces`` is one Lines mark of four lines (FT, FM, LM, LT − LsT) on a [0, 1] y scale:
-    each is drawn as fractions of its own axis (force or length), whose pixels it spans, so
-    one mark serves both axes. ``points`` holds the four state dots and the event pins.
+    ``traces`` are four Lines marks (FT, FM, LM, LT − LsT) on a [0, 1] y scale: each is drawn
+    as fractions of its own axis (force or length), whose pixels it spans, so one scale serves
+    both axes. Each has its own dash and width as well as its colour (:data:`STYLES`), so that
+    none is told from another by colour alone. ``points`` holds the four state dots and the
+    event pins.
     """
 
     LABELS = ("tendon force FT", "available FM = FPE + FCE", "muscle length LM",
               "tendon stretch LT − LsT")
     COLOURS = (RED, BLACK, BLUE, ORANGE)
+    #: (line style, width) of each line
+    STYLES = (("solid", 2.0), ("dash_dotted", 1.5), ("dashed", 2.0), ("dotted", 2.5))
 
     def __init__(self, height: str = "340px", title: str = "Lengths and forces against time"):
         st, sf, sl = bq.LinearScale(), bq.LinearScale(), bq.LinearScale()
         self.scale_time, self.scale_force, self.scale_length = st, sf, sl
         # no mark on sf or sl: their pixel range is not padded, like that of the [0, 1] scale
         marks = self._time_marks(st)
-        self.traces = bq.Lines(x=[[0, 1]] * 4, y=[[0, 0]] * 4,
-                               scales={"x": st, "y": self.scale_01},
-                               colors=list(self.COLOURS), labels=list(self.LABELS),
-                               enable_hover=False)
-        marks = [*marks, self.traces, self.points]
+        self.traces = [bq.Lines(x=[0, 1], y=[0, 0], scales={"x": st, "y": self.scale_01},
+                                colors=[colour], labels=[label], line_style=style,
+                                stroke_width=width, enable_hover=False)
+                       for label, colour, (style, width) in zip(self.LABELS, self.COLOURS,
+                                                                self.STYLES)]
+        marks = [*marks, *self.traces, self.points]
         axes = [bq.Axis(scale=st, label="time t [s]", grid_lines="none", label_offset="36px"),
                 bq.Axis(scale=sf, label="force [N]: FT, FM", side="left",
                         grid_lines="dashed", tick_format=".0f"),
@@ -110,7 +115,7 @@ class TimeFigure(TimeAxes):
                         grid_lines="none", label_offset="40px")]
         figure_init(self, "ml-fig-time", title, marks, axes, height,
                      margin={"right": 60}, legend_location="top")
-        self.legend = Legend([self.traces])
+        self.legend = Legend(self.traces)
         self._series = None
 
     def draw(self, snap) -> None:
@@ -126,7 +131,8 @@ class TimeFigure(TimeAxes):
                 fraction_of(self.scale_force, snap.available_force),
                 fraction_of(self.scale_length, snap.muscle_length),
                 fraction_of(self.scale_length, snap.tendon_stretch)])
-            set_xy(self.traces, np.vstack([snap.t] * 4), self._series)
+            for mark, row in zip(self.traces, self._series):
+                set_xy(mark, snap.t, row)
             self._set_events(snap)
         self.legend.show_in_figure(False)
 
@@ -143,6 +149,6 @@ class TimeFigure(TimeAxes):
         """The plotted values of the line ``label`` (one of LABELS), in N or mm."""
         row = self.LABELS.index(label)
         scale = self.scale_force if row < 2 else self.scale_length
-        return value_of(scale, np.asarray(self.traces.y)[row])
+        return value_of(scale, np.asarray(self.traces[row].y))
 
 
