@@ -16,6 +16,7 @@ from contextlib import contextmanager
 
 import ipywidgets as widgets
 
+from .access import front_end
 from .batch import channel, widget_tree
 from .controls import Scrubber
 from .export import ExportPanel
@@ -32,17 +33,19 @@ ASK = Status("info", "Predict first: the run is hidden. Mark on the force–leng
 
 HELP = """
 <div style="font-size:12.5px;line-height:1.4">
-<b>Force–length plane.</b> Black: what the muscle can hold at zero speed, the passive parallel
-element (blue) plus the active element at the current activation (orange). Red: the load the
-tendon puts on the muscle. Where they cross the muscle can rest: the points A, B, C.
-A <b>filled</b> point is stable (a small push dies out), a <b>hollow</b> one unstable (the muscle
-runs away from it), a <b>grey</b> one lies outside [LM_min, LM_max], where the contractile
+<b>Force–length plane.</b> Black, thick: what the muscle can hold at zero speed, the passive
+parallel element (blue, dashed) plus the active element at the current activation (orange,
+dash-dotted). Red: the load the tendon puts on the muscle. Where they cross the muscle can
+rest: the points A, B, C. A <b>filled</b> point is stable (a small push dies out), a
+<b>hollow</b> one unstable (the muscle runs away from it), a <b>grey</b> one (its label says
+"beyond LM_max" or "below LM_min") lies outside [LM_min, LM_max], where the contractile
 element makes almost no force. The dotted line is the run (LM(t), FT(t)), the dark dot the
 state at the time of the scrubber.<br>
-<b>Time plot.</b> Tendon force and the force the muscle can deliver (left axis), muscle length
-and tendon stretch (right axis). Dashed lines mark events.<br>
-<b>Speeds.</b> The muscle cannot shorten faster than vmax: at −vmax the contractile element
-gives no force at all (shaded).
+<b>Time plot.</b> Tendon force (solid) and the force the muscle can deliver (dash-dotted) on
+the left axis, muscle length (dashed) and tendon stretch (dotted) on the right axis. Vertical
+lines mark events, each named at its top.<br>
+<b>Speeds.</b> Contraction speed solid, tendon speed dotted. The muscle cannot shorten faster
+than vmax (dashed): at −vmax the contractile element gives no force at all (shaded).
 </div>
 """
 
@@ -92,6 +95,8 @@ class LabView:
         self.box.add_class("ml-figures")
         #: the widgets whose changes leave together, as one message per block (see .batch)
         self.batch = channel()
+        #: names every control and announces the status line in the page (see .access)
+        self.access = front_end()
         self.members = widget_tree(self.box)
 
     # --- what the figures are ---------------------------------------------------------------
