@@ -198,7 +198,7 @@ def test_a_prediction_by_the_entries_then_show_me(lab):
     assert "role='status'" in panel.feedback.value  # said by a screen reader when it comes
     # the answer is back, the prediction stays beside it, dashed to the settling point
     assert not lab.view.concealed and lab.fig_force_length.points.visible
-    assert lab.fig_time.traces.visible and lab.fig_speed.speeds.visible
+    assert all(m.visible for m in lab.fig_time.traces) and lab.fig_speed.speeds.visible
     assert "Steady state at A" in lab.status_line.text
     assert list(marker.x) == [30.0] and marker.visible and marker.interactions == {}
     assert gap.visible and gap.line_style == "dashed"
@@ -238,7 +238,7 @@ def test_a_new_setting_hides_again_and_forgets_the_prediction(lab):
     assert not panel.gap.visible and lab.status_line.status is ASK
     assert lab.fig_force_length.points.visible is False
     lab.flush()
-    assert lab.fig_time.traces.visible is False  # the later redraw hides too
+    assert not any(m.visible for m in lab.fig_time.traces)  # the later redraw hides too
     panel.mark(31.0, 1000.0)
     panel.show()
     assert "settles at 30.9 mm" in panel.feedback.value
