@@ -19,7 +19,8 @@ the slider handles have no focus outline. No trait of ipywidgets reaches those e
   box, which made the box scroll, a region a keyboard cannot reach).
 
 It runs again (at most every :data:`DEBOUNCE_MS`) after widgets are added to the page, so a
-tab built when first chosen, a regenerated slider or a new lab are covered too. Where it runs:
+tab built when first chosen, a regenerated slider or a new lab are covered too (not after the
+SVG elements a figure's redraw adds: a slider move costs it nothing). Where it runs:
 in a kernel, :class:`AccessibleNames` (an anywidget without a view, one per kernel, created by
 every lab's view: :func:`front_end`) runs it when its model reaches the page (Voila,
 JupyterLab); the offline site, which has no anywidget, loads it as a script of its own
@@ -130,10 +131,12 @@ function musclelabAccess(doc) {
     if (timer === null) { timer = win.setTimeout(() => { timer = null; run(); }, """
           + str(DEBOUNCE_MS) + r"""); }
   }
+  // only elements a widget adds count: a figure's redraw, which adds SVG elements on every
+  // slider move, does not run the script again (nothing there to name)
   function added(records) {
     for (const record of records) {
       for (const node of record.addedNodes) {
-        if (node.nodeType === 1) { soon(); return; }
+        if (node.nodeType === 1 && !(node instanceof win.SVGElement)) { soon(); return; }
       }
     }
   }
