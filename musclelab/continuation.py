@@ -241,9 +241,8 @@ def keep_tendon_length_at_rest(balance: Balance, L, c, out) -> None:
     if not rest[1:].any():
         return
     # each rest time's anchor: the first time of its interval
-    n = out.size
-    starts = np.flatnonzero(rest & ~np.concatenate([[False], rest[:-1]]))
-    anchor = np.maximum.accumulate(np.where(np.isin(np.arange(n), starts), np.arange(n), 0))
+    first = rest & ~np.concatenate([[False], rest[:-1]])
+    anchor = np.maximum.accumulate(np.where(first, np.arange(out.size), 0))
     idx = np.flatnonzero(rest)
     LT = L[anchor[idx]] - out[anchor[idx]]
     moved = L[idx] - LT
