@@ -21,6 +21,7 @@ import musclelab as ml
 from .. import defaults as d
 from ..cache import SnapshotCache, neighbours, snapshot_key
 from ..controls import ActivationControls, ParameterPanel, slider
+from ..predict_panel import PredictPanel
 from ..schedule import Scheduler
 from ..view import LabView
 
@@ -440,8 +441,6 @@ class Lab(widgets.VBox):
     def _predict_first(self, on: bool) -> None:
         if on:
             if self.predict_panel is None:
-                from ..predict_panel import PredictPanel
-
                 self.predict_panel = PredictPanel(self)
             self._show_predict_panel(True)
             if self.snapshot is not None:
