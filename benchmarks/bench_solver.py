@@ -200,10 +200,13 @@ def growth(res, p, law):
 
 
 def rigid_residual(res, p):
-    """The rigid-tendon run's largest balance residual over F0M, FT(L - LM) - FPE - phi F0M
-    fL fV(dL/dt) from tests/independent.py's formulas, on the samples of the phases where the
-    length is prescribed; None if no phase prescribes it (under a load it is the elastic
-    model, checked as such)."""
+    """The rigid-tendon run's largest balance residual FT(L - LM) - FPE - phi F0M fL fV(dL/dt)
+    from tests/independent.py's formulas, on the samples of the phases where the length is
+    prescribed: (over F0M, over the larger of F0M and the contractile force there); None if no
+    phase prescribes it (under a load it is the elastic model, checked as such). The second
+    is the one to read where fV is large: the reference's Gaussian fL (scipy's curve_fit)
+    meets the code's to about 1e-5 for asymmetric fit points (tests/test_properties.py's
+    FIT_PRECISION), and fV, up to ~25 near b, multiplies that difference."""
     held = np.zeros(res.t.size, dtype=bool)
     for inside, loading in phase_samples(res):
         if loading.controls == "length":
@@ -213,9 +216,10 @@ def rigid_residual(res, p):
     P = ind.numbers_of(p)
     v, LM = res.contraction_speed[held], res.muscle_length[held]
     fv = np.where(v < -P.VMAX, 0.0, 0.25 * (P.VMAX + v) / (0.25 * P.VMAX - v))
-    balance = (ind.ft(res.total_length[held] - LM, P) - ind.fpe(LM, P)
-               - res.activation[held] * P.F0M * ind.fl(LM, P) * fv)
-    return float(np.max(np.abs(balance))) / P.F0M
+    active = res.activation[held] * P.F0M * ind.fl(LM, P) * fv
+    balance = np.abs(ind.ft(res.total_length[held] - LM, P) - ind.fpe(LM, P) - active)
+    return (float(np.max(balance)) / P.F0M,
+            float(np.max(balance / np.maximum(P.F0M, np.abs(active)))))
 
 
 class Tally:
@@ -226,6 +230,7 @@ class Tally:
         self.slowest = (0.0, None)
         self.worst, self.ill, self.unchecked = (0.0, None), 0, 0
         self.residual = (0.0, None)
+        self.relative_residual = 0.0
 
     def count(self, key):
         self.outcomes[key] = self.outcomes.get(key, 0) + 1
@@ -265,8 +270,10 @@ def sweep(n, seed=20261215, check_accuracy=True):
                 continue
             law = "elastic_hill" if model == "rigid_hill" else model
             if model == "rigid_hill":
-                residual = rigid_residual(res, p)
-                if residual is not None:
+                residuals = rigid_residual(res, p)
+                if residuals is not None:
+                    residual, relative = residuals
+                    tally.relative_residual = max(tally.relative_residual, relative)
                     if residual > tally.residual[0]:
                         tally.residual = (residual, (setting, model))
                     continue
@@ -309,7 +316,9 @@ def report(model, tally):
     if model == "rigid_hill":
         res_max, res_where = tally.residual
         print(f"  prescribed length: no ODE, the largest balance residual {res_max:.2e} F0M "
-              f"(tests/test_properties.py allows 1e-6 F0M); under a load it is the elastic model:")
+              f"(tests/test_properties.py allows 1e-6 F0M), {tally.relative_residual:.1e} of "
+              f"the larger of F0M and the contractile force (the reference's fL fit meets the "
+              f"code's to ~1e-5, times fV); under a load it is the elastic model:")
     print(f"  worst muscle-length error against a tight solve (well-conditioned runs that ran "
           f"to the end; {tally.ill} ill conditioned, {tally.unchecked} not solved by the "
           f"reference): {err:.2e} m (goal <= {ACCURACY_GOAL:g} m): "
