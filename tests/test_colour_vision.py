@@ -232,11 +232,9 @@ def _differ_by_more_than_colour(a: Entry, b: Entry) -> bool:
 #: Legend entries left out of the style check: the formulations' key (colour is what a
 #: formulation is, checked above; what a line shows, its style); the grey equilibria, drawn
 #: as the others are, whose labels on the plane say that they lie outside
-#: (test_an_equilibrium_says_what_it_is_by_its_fill_and_its_label); and φ3E, the rigid
-#: model's activation, drawn as the run's input φ is (one mark) but in the rigid model's
-#: colour, not the input's black: told apart by colour (and lightness) only, a known gap.
+#: (test_an_equilibrium_says_what_it_is_by_its_fill_and_its_label).
 BY_COLOUR = ("evolution law", "Hill, elastic tendon", "Hill, rigid tendon", "path of the",
-             "outside [LM_min, LM_max]", "φ3E: what the rigid-tendon model needs")
+             "outside [LM_min, LM_max]")
 
 
 def test_no_two_marks_of_a_figure_differ_by_colour_alone(figures):

@@ -96,13 +96,15 @@ def test_the_figures_show_the_three_runs_of_the_core(lab):
     for name, res in c.results.items():
         assert np.allclose(dots[COLOURS[name]], [res.muscle_length[-1] * MM,
                                                  res.tendon_force[-1]])
-    # the activations: the run's, phi3E (rigid model's colour), FT/FM (evolution's, dashed)
+    # the activations: the run's (solid), phi3E (rigid model's colour, dash-dotted), FT/FM
+    # (evolution's, dashed)
     acts = lines_by_colour(af.activations)
     a_span = af.scale_activation.max - af.scale_activation.min
     t = c.results["evolution"].t
     phi3 = shown_activation(analysis.required_activation)
     assert np.all(np.isfinite(phi3))  # no gap here: drawn from its samples like the others
-    assert_drawn(*acts[COLOURS["rigid_hill"]], t, phi3, a_span)
+    assert_drawn(*lines_by_colour(af.required)[COLOURS["rigid_hill"]], t, phi3, a_span)
+    assert af.required.line_style == "dash_dotted" and af.activations.line_style == "solid"
     assert_drawn(*acts["#111111"], t, c.results["evolution"].activation, a_span)
     assert_drawn(*lines_by_colour(af.virtual)[COLOURS["evolution"]], t,
                  shown_activation(analysis.virtual_activation), a_span)
@@ -309,7 +311,7 @@ def test_a_slider_move_is_two_messages_the_plane_first(sent):
     assert {fl.load.model_id, fl.trajectory.model_id, fl.points.model_id,
             lab.status.model_id} <= ids[0]
     assert {lab.fig_time.forces.model_id, lab.fig_energy.dissipation.model_id,
-            lab.fig_activation.activations.model_id, lab.readout.widget.model_id} <= ids[1]
+            lab.fig_activation.required.model_id, lab.readout.widget.model_id} <= ids[1]
     # the status line again in the second (the re-run's lag, computed with those figures)
     assert ids[0] & ids[1] == {lab.status.model_id}
     assert "Re-run with the rigid model's activation" in lab.status_line.text

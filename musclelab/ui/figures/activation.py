@@ -1,8 +1,9 @@
 """The activation figure of the rigid-versus-elastic lab (``ml-fig-activation``).
 
-The run's activation phi (black), the activation phi3E the rigid-tendon model needs to make the
-same forces (in its colour) and the virtual activation FT/FM of the run (the evolution law's
-colour, dashed), with the spans where phi3E leaves [0, 1] shaded.
+The run's activation phi (black, solid), the activation phi3E the rigid-tendon model needs to
+make the same forces (in its colour, dash-dotted) and the virtual activation FT/FM of the run
+(the evolution law's colour, dashed), with the spans where phi3E leaves [0, 1] shaded: each
+line told apart by its dash as well as its colour.
 """
 
 from __future__ import annotations
@@ -18,9 +19,10 @@ from .style import BLACK, FORMULATION_COLOURS, LIGHT_GREY
 
 
 class ActivationFigure(ComparisonAxes):
-    """The run's activation phi (black), the activation phi3E the rigid-tendon model needs to
-    make the same forces (its colour, solid) and the virtual activation FT/FM of the run
-    (the evolution law's colour, dashed); shaded where phi3E leaves [0, 1]."""
+    """The run's activation phi (black, solid), the activation phi3E the rigid-tendon model
+    needs to make the same forces (its colour, dash-dotted: ``required``) and the virtual
+    activation FT/FM of the run (the evolution law's colour, dashed); shaded where phi3E
+    leaves [0, 1]."""
 
     CONTEXT_MARKS = ("bounds",)
 
@@ -33,13 +35,16 @@ class ActivationFigure(ComparisonAxes):
         self.bounds = bq.Lines(x=[[0, 1], [0, 1]], y=[[0, 0], [1, 1]], scales=ta,
                                colors=[LIGHT_GREY], stroke_width=1, enable_hover=False)
         self.activations = lines_mark(ta, "solid", 2.0)
+        self.required = lines_mark(ta, "dash_dotted", 2.0,
+                                   colors=[FORMULATION_COLOURS["rigid_hill"]])
         self.virtual = lines_mark(ta, "dashed", 1.5, colors=[FORMULATION_COLOURS["evolution"]],
                               labels=["virtual activation FT/FM"])
-        marks = [*verticals, self.bounds, self.activations, self.virtual, self.points]
+        marks = [*verticals, self.bounds, self.activations, self.required, self.virtual,
+                 self.points]
         axes = [time_axis(st), bq.Axis(scale=sa, label="activation", side="left",
                                         grid_lines="dashed", tick_format=".1f")]
         self._init("ml-fig-activation", title, marks, axes, height)
-        self.legend = Legend([self.activations, self.virtual], from_marks=False,
+        self.legend = Legend([self.activations, self.required, self.virtual], from_marks=False,
                              extra=self._styles())
         self._shade = None
 
@@ -47,7 +52,8 @@ class ActivationFigure(ComparisonAxes):
     def _styles() -> list:
         rigid, evolution = FORMULATION_COLOURS["rigid_hill"], FORMULATION_COLOURS["evolution"]
         return [(line_swatch(BLACK, "solid", 2.0), "activation φ of the run (input)"),
-                (line_swatch(rigid, "solid", 2.0), "φ3E: what the rigid-tendon model needs"),
+                (line_swatch(rigid, "dash_dotted", 2.0),
+                 "φ3E: what the rigid-tendon model needs"),
                 (line_swatch(evolution, "dashed", 1.5), "virtual activation FT/FM"),
                 (f"<rect x='1' y='1' width='24' height='10' fill='{rigid}' fill-opacity='0.25'/>",
                  "φ3E outside [0, 1] (shaded)")]
@@ -65,10 +71,13 @@ class ActivationFigure(ComparisonAxes):
             lines = LineSet()
             lines.add(t, snap.activation, BLACK, label="activation φ of the run")
             self._dots.append((t, snap.activation, BLACK))
-            self._line(lines, t, snap.required_activation, "rigid_hill",
-                       "φ3E, required by the rigid-tendon model")
-            lines.thin(hi - lo)  # where phi3E has a gap, its x differs: drawn in full
+            lines.thin(hi - lo)
             lines.send(self.activations)
+            required = LineSet()
+            self._line(required, t, snap.required_activation, "rigid_hill",
+                       "φ3E, required by the rigid-tendon model")
+            required.thin(hi - lo)
+            required.send(self.required)
             virtual = LineSet()
             virtual.add(t, snap.virtual_activation, FORMULATION_COLOURS["evolution"],
                         label="virtual activation FT/FM")
