@@ -35,9 +35,10 @@ each formulation's path (LM(t), FT(t)) and its state at the scrubber's time.<br>
 <b>Time plot.</b> Tendon force (solid, left axis) and muscle length (dashed, right axis);
 dotted: the evolution law re-run with φ3E, the activation the rigid model needs (the thesis's
 comparison).<br>
-<b>Activations.</b> φ is the input of the run; φ3E = (FT − FPE)/(F0M·fL·fV(dL/dt)) is the
-activation the rigid-tendon model needs to make the same force at the same total length;
-FT/FM is the virtual activation (force needed over force available). Shaded: φ3E outside
+<b>Activations.</b> φ (solid) is the input of the run; φ3E = (FT − FPE)/(F0M·fL·fV(dL/dt))
+(dash-dotted) is the activation the rigid-tendon model needs to make the same force at the same
+total length; FT/FM (dashed) is the virtual activation (force needed over force available).
+Shaded: φ3E outside
 [0, 1], where the rigid model cannot follow the run.<br>
 <b>Energy.</b> D = P_int − dΨ/dt, the power dissipated (the second law asks D ≥ 0), and
 dΨ/dt, the power stored in tendon and parallel element. Tick <i>without the clamp</i> to see
