@@ -40,6 +40,7 @@ from .profiles import (
 from .result import COLUMNS, Event, Measure, Result
 from .rigid_tendon import RigidTendonAnalysis, rigid_tendon_analysis
 from .simulation import simulate
+from .sweeps import Sweep, sweep
 
 __version__ = "0.1.0"
 
@@ -54,10 +55,10 @@ __all__ = [
     "COLUMNS", "EXPERIMENTS", "PRESETS", "Comparison", "ComparisonSummary", "ElasticHill",
     "EnergyAudit", "Equilibrium", "Event", "EvolutionLaw", "Formulation", "Generic",
     "Isometric", "Isotonic", "Measure", "ModelDomainError", "MuscleParameters", "QuickRelease",
-    "RequiredActivation", "Result", "RigidHill", "RigidTendonAnalysis", "io",
+    "RequiredActivation", "Result", "RigidHill", "RigidTendonAnalysis", "Sweep", "io",
     "compare", "constant_activation", "energy_audit", "equilibria", "exponential_length",
     "gastrocnemius_medialis", "parameter_info", "passive_equilibrium", "preset",
     "ramp_activation", "required_activation", "rigid_tendon_analysis", "sampled_activation",
-    "sampled_length", "simulate", "soleus", "soleus_delp1990", "step_activation",
+    "sampled_length", "simulate", "soleus", "soleus_delp1990", "step_activation", "sweep",
     "tibialis_anterior",
 ]

@@ -1,0 +1,221 @@
+"""``Sweep``: the outcomes of many scenarios run together, one entry per lane.
+
+A sweep keeps what a parameter study or an outcome map reads of each lane (how it ended, its
+final state, when the speed first reached -vmax), not the lanes' sampled columns: 10,000 lanes
+of 1001 samples and 13 columns would be a gigabyte. :meth:`Sweep.result` gives the full
+:class:`~musclelab.result.Result` of one lane, by running it again through
+:func:`musclelab.simulate` (the same numbers, model.md §5).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..equilibria import equilibria
+from ..files import writing
+from ..simulation import simulate
+
+#: The outcome of a lane that did not settle: still moving at the end, stopped before it (the
+#: message says why: the singular region, the force limit, ...), or refused at its start.
+MOVING, STOPPED, REFUSED = "moving", "stopped", "refused"
+
+#: The per-lane arrays of a sweep, with their units (the CSV's and the data frame's columns).
+OUTCOME_COLUMNS = {
+    "ok": "", "steady": "", "final_time": "s", "final_muscle_length": "m",
+    "final_tendon_force": "N", "time_at_vmax": "s", "outcome": "", "message": "",
+}
+
+
+@dataclass(frozen=True)
+class Lane:
+    """What one lane runs: the experiment, the parameter set and the formulation's name."""
+
+    experiment: object
+    parameters: object
+    model: object
+
+
+@dataclass(eq=False)
+class Sweep:
+    """The outcomes of ``len(sweep)`` scenarios (lanes), arrays indexed by lane.
+
+    Parameters
+    ----------
+    lanes : tuple of Lane
+        What each lane ran.
+    duration : float
+        The run's length [s].
+    samples : int
+        The sample times each lane's :meth:`result` has.
+    ok : numpy.ndarray of bool
+        The lane reached the end of the run (False: refused or stopped early).
+    message : numpy.ndarray of str
+        How the lane ended, in the words :func:`musclelab.simulate` gives (a refused lane's
+        starts with its index).
+    refused : numpy.ndarray of bool
+        The lane could not start (an input out of range, a start outside the domain).
+    steady : numpy.ndarray of bool
+        The lane reached its end in a steady state (speed below 1e-3 vmax).
+    final_time, final_muscle_length, final_tendon_force : numpy.ndarray
+        Where the lane ended [s, m, N] (NaN for a refused lane).
+    time_at_vmax : numpy.ndarray
+        The first time the contraction speed reached -vmax [s]; NaN where it never did.
+    """
+
+    lanes: tuple
+    duration: float
+    samples: int
+    ok: np.ndarray
+    message: np.ndarray
+    refused: np.ndarray
+    steady: np.ndarray
+    final_time: np.ndarray
+    final_muscle_length: np.ndarray
+    final_tendon_force: np.ndarray
+    time_at_vmax: np.ndarray
+    _equilibrium: np.ndarray | None = field(default=None, repr=False)
+
+    def __len__(self) -> int:
+        return len(self.lanes)
+
+    def __repr__(self) -> str:
+        n = len(self)
+        return (f"<Sweep of {n} lane{'s' * (n != 1)} over {self.duration:g} s: "
+                f"{int(self.ok.sum())} reached the end, {int(self.refused.sum())} refused>")
+
+    @property
+    def equilibrium(self) -> np.ndarray:
+        """The label ("A", "B", "C", ...) of the equilibrium each steady lane settles at
+        (model.md §7: the nearest of :func:`musclelab.equilibria` at the run's end); "" for
+        a lane that did not settle. Computed on first use (about 0.3 ms a steady lane)."""
+        if self._equilibrium is None:
+            labels = np.full(len(self), "", dtype=object)
+            for i in np.flatnonzero(self.steady):
+                lane = self.lanes[i]
+                found = [e for e in equilibria(lane.experiment, lane.parameters,
+                                               time=self.duration)
+                         if e.kind != "unstable"]
+                if found:
+                    LM = self.final_muscle_length[i]
+                    labels[i] = min(found, key=lambda e: _distance(e, LM)).label
+            self._equilibrium = labels
+        return self._equilibrium
+
+    @property
+    def outcome(self) -> np.ndarray:
+        """Per lane: the label of the equilibrium it settles at, or "moving" (still moving
+        at the end), "stopped" (it left its domain before the end: the message says where)
+        or "refused" (it could not start)."""
+        labels = self.equilibrium
+        out = np.where(self.refused, REFUSED, np.where(~self.ok, STOPPED, MOVING)).astype(object)
+        settled = self.steady & (labels != "")
+        out[settled] = labels[settled]
+        return out
+
+    def result(self, i: int):
+        """The full :class:`~musclelab.result.Result` of lane ``i`` (run again by
+        :func:`musclelab.simulate`: the same numbers).
+
+        Raises
+        ------
+        IndexError
+            ``i`` is not a lane.
+        ValueError
+            The lane was refused (its message says why).
+        """
+        if isinstance(i, bool) or not isinstance(i, (int, np.integer)):
+            raise TypeError(f"a lane is chosen by an integer, got {i!r}")
+        n = len(self)
+        if not -n <= i < n:
+            raise IndexError(f"lane {i} is out of range: the sweep has {n} lanes (0 to {n - 1})")
+        i = int(i) % n
+        if self.refused[i]:
+            raise ValueError(self.message[i])
+        lane = self.lanes[i]
+        return simulate(lane.experiment, lane.parameters, self.duration, self.samples,
+                        model=lane.model)
+
+    def as_dict(self) -> dict:
+        """The per-lane arrays by name (:data:`OUTCOME_COLUMNS`), and each lane's experiment
+        kind and model."""
+        out = {"experiment": np.array([type(lane.experiment).__name__ for lane in self.lanes],
+                                      dtype=object),
+               "model": np.array([_model_name(lane.model) for lane in self.lanes], dtype=object)}
+        out.update({name: getattr(self, name) for name in OUTCOME_COLUMNS})
+        return out
+
+    def to_dataframe(self):
+        """The per-lane arrays as a :class:`pandas.DataFrame`, one row per lane.
+
+        Raises
+        ------
+        ImportError
+            pandas is not installed (``pip install pandas``).
+        """
+        try:
+            import pandas
+        except ImportError as err:  # pragma: no cover - pandas is in the test environment
+            raise ImportError("Sweep.to_dataframe needs pandas: pip install pandas") from err
+        return pandas.DataFrame(self.as_dict())
+
+    def to_csv(self, path) -> None:
+        """Write one row per lane: its experiment kind, model and every per-lane array.
+
+        Parameters
+        ----------
+        path : str, os.PathLike or text file
+            The file (replaced), or a text file open for writing.
+        """
+        columns = self.as_dict()
+        header = ",".join(f"{name} [{OUTCOME_COLUMNS[name]}]" if OUTCOME_COLUMNS.get(name)
+                          else name for name in columns)
+        with writing(path, "CSV file") as fh:
+            fh.write(header + "\n")
+            for row in zip(*columns.values()):
+                fh.write(",".join(_cell(v) for v in row) + "\n")
+
+
+def concatenate(parts) -> Sweep:
+    """One :class:`Sweep` of the lanes of ``parts`` in order (all of one duration and
+    sample count): the chunks of a sweep run apart (a Dask cluster) merged."""
+    parts = list(parts)
+    if not parts:
+        raise ValueError("concatenate needs at least one sweep")
+    first = parts[0]
+    for part in parts[1:]:
+        if (part.duration, part.samples) != (first.duration, first.samples):
+            raise ValueError("the sweeps concatenated must share duration and samples, got "
+                             f"{first.duration:g} s/{first.samples} and "
+                             f"{part.duration:g} s/{part.samples}")
+    arrays = {name: np.concatenate([getattr(p, name) for p in parts])
+              for name in ARRAY_FIELDS}
+    lanes = tuple(lane for p in parts for lane in p.lanes)
+    return Sweep(lanes, first.duration, first.samples, **arrays)
+
+
+#: The per-lane array fields of :class:`Sweep`, in order.
+ARRAY_FIELDS = ("ok", "message", "refused", "steady", "final_time", "final_muscle_length",
+                "final_tendon_force", "time_at_vmax")
+
+
+def _distance(equilibrium, LM: float) -> float:
+    if equilibrium.interval is not None:
+        low, high = equilibrium.interval
+        return 0.0 if low <= LM <= high else min(abs(LM - low), abs(LM - high))
+    return abs(equilibrium.muscle_length - LM)
+
+
+def _model_name(model) -> str:
+    return model if isinstance(model, str) else getattr(model, "name", type(model).__name__)
+
+
+def _cell(value) -> str:
+    if isinstance(value, (bool, np.bool_)):
+        return "true" if value else "false"
+    if isinstance(value, str):
+        return '"' + value.replace('"', '""') + '"'
+    value = float(value)
+    return "" if math.isnan(value) else f"{value:.10g}"

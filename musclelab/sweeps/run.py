@@ -1,0 +1,195 @@
+"""``sweep``: many scenarios (lanes) run at once, each refused or run on its own.
+
+The inputs are broadcast to lanes (a single experiment, parameter set or model shared by all).
+Each lane is checked on its own: a bad entry refuses that lane, in words that name it, and
+the others run. The lanes the vectorised kernel covers (:mod:`.lanes`: the ODE formulations on
+the built-in experiments) are integrated together; any other lane (a formulation class of
+one's own, a total length given as an arbitrary function) runs through
+:func:`musclelab.simulate`. With a Dask ``client`` the lanes are split into chunks run on
+the cluster (:mod:`.cluster`).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from numbers import Integral
+
+import numpy as np
+
+from ..domain import ModelDomainError
+from ..experiments import Experiment, check_experiment
+from ..formulations import formulation_class
+from ..parameters import MuscleParameters, check_parameters
+from ..simulation import MAX_DURATION, MAX_SAMPLES, simulate
+from ..validation import check_range
+from .outcomes import Lane, Sweep
+
+#: Most lanes one call takes in one process (a cluster takes more, chunk by chunk).
+MAX_LANES = 10_000_000
+
+
+def sweep(experiments, parameters, duration: float = 1.0, samples: int = 1001, *,
+          model="evolution", client=None, chunk_size: int | None = None) -> Sweep:
+    """Run many scenarios together: lane ``i`` is ``experiments[i]`` on ``parameters[i]``
+    with ``model[i]``, as :func:`musclelab.simulate` would run it.
+
+    Parameters
+    ----------
+    experiments : experiment or sequence of experiments
+        One experiment per lane, or one for all.
+    parameters : MuscleParameters or sequence of MuscleParameters
+        One parameter set per lane, or one for all.
+    duration : float
+        Simulated time in s, ``0 < duration <= 1e4``, the same for every lane.
+    samples : int
+        The sample times of a lane's :meth:`Sweep.result` (``2 <= samples <= 1e6``); the
+        speed limit counts as reached where :func:`musclelab.simulate` on these samples finds
+        it.
+    model : str, class or sequence of them, optional
+        The formulation of each lane, or one for all (default ``"evolution"``).
+    client : dask.distributed.Client, optional
+        Run the lanes in chunks on this Dask cluster (needs ``musclelab[cluster]``).
+    chunk_size : int, optional
+        Lanes per chunk on a cluster (default: about four chunks per worker thread).
+
+    Returns
+    -------
+    Sweep
+        Per lane: ``ok``, ``message``, the final state, ``time_at_vmax``, the outcome, and
+        ``result(i)``.
+
+    Raises
+    ------
+    ValueError
+        ``duration`` or ``samples`` out of range, or sequences of different lengths. A bad
+        entry of a sequence refuses its lane only (``Sweep.refused``, ``Sweep.message``).
+
+    Examples
+    --------
+    >>> import musclelab as ml
+    >>> runs = ml.sweep([ml.Isometric(L, 0.048) for L in (0.41, 0.423)], ml.soleus())
+    >>> [round(float(F)) for F in runs.final_tendon_force]
+    [370, 1434]
+    """
+    duration = check_range("duration", duration, 0.0, MAX_DURATION, unit="s",
+                           low_inclusive=False)
+    if isinstance(samples, bool) or not isinstance(samples, Integral):
+        raise ValueError(f"samples must be an integer >= 2, got {samples!r}")
+    if not 2 <= samples <= MAX_SAMPLES:
+        raise ValueError(f"samples = {samples} is out of range: allowed 2 <= samples <= "
+                         f"{MAX_SAMPLES}")
+    lanes = broadcast_lanes(experiments, parameters, model)
+    if client is not None:
+        from .cluster import sweep_on_cluster
+
+        return sweep_on_cluster(client, lanes, duration, int(samples), chunk_size)
+    return run_lanes(lanes, duration, int(samples))
+
+
+def broadcast_lanes(experiments, parameters, model) -> tuple:
+    """The lanes of :func:`sweep`'s inputs: each a sequence of one length n, or one value."""
+    columns = {"experiments": _as_column(experiments, Experiment),
+               "parameters": _as_column(parameters, MuscleParameters),
+               "model": _as_column(model, (str, type))}
+    lengths = {name: len(c) for name, c in columns.items() if c is not None}
+    n = max(lengths.values(), default=1)
+    if any(length not in (1, n) for length in lengths.values()):
+        others = ", ".join(f"{k} has {v}" for k, v in lengths.items())
+        raise ValueError(f"the sequences given to sweep must have one length (or one "
+                         f"entry each): {others}")
+    if n > MAX_LANES:
+        raise ValueError(f"{n} lanes are too many for one process (at most {MAX_LANES}); "
+                         "run them on a cluster (client=) or in parts")
+    if n == 0:
+        raise ValueError("sweep needs at least one lane: the sequences given are empty")
+
+    def at(name, single, i):
+        column = columns[name]
+        if column is None:
+            return single
+        return column[0] if len(column) == 1 else column[i]
+
+    return tuple(Lane(at("experiments", experiments, i), at("parameters", parameters, i),
+                      at("model", model, i)) for i in range(n))
+
+
+def _as_column(value, single_types):
+    """``value`` as a list of lane entries, or None where it is one value for all lanes."""
+    if isinstance(value, single_types) or isinstance(value, (str, bytes)):
+        return None
+    if isinstance(value, np.ndarray):
+        return list(value.ravel())
+    if isinstance(value, Sequence) or hasattr(value, "__iter__") and \
+            not hasattr(value, "__dataclass_fields__"):
+        return list(value)
+    return None
+
+
+def check_lane(i: int, lane: Lane) -> str | None:
+    """None if lane ``i`` can start; else why not, in words that name the lane (the
+    experiment against the parameter set's limits, the model, the start's domain)."""
+    try:
+        check_experiment(lane.experiment)
+        check_parameters(lane.parameters)
+        formulation_class(lane.model)
+    except ValueError as err:
+        return f"Lane {i} refused: {err}"
+    return None
+
+
+def run_lanes(lanes, duration: float, samples: int) -> Sweep:
+    """The :class:`Sweep` of ``lanes`` in this process: the kernel's lanes together, the
+    others through :func:`musclelab.simulate`."""
+    from .lanes import covered, run_kernel
+
+    n = len(lanes)
+    out = empty_outcomes(n)
+    in_kernel = []
+    for i, lane in enumerate(lanes):
+        why = check_lane(i, lane)
+        if why is not None:
+            _refuse(out, i, why)
+        elif covered(lane):
+            in_kernel.append(i)
+        else:
+            run_one(out, i, lane, duration, samples)
+    if in_kernel:
+        run_kernel(out, in_kernel, [lanes[i] for i in in_kernel], duration, samples)
+    return Sweep(tuple(lanes), duration, samples, **out)
+
+
+def empty_outcomes(n: int) -> dict:
+    """The per-lane arrays of :class:`Sweep`, for ``n`` lanes not yet run."""
+    nan = np.full(n, np.nan)
+    return {"ok": np.zeros(n, bool), "message": np.full(n, "", dtype=object),
+            "refused": np.zeros(n, bool), "steady": np.zeros(n, bool),
+            "final_time": nan.copy(), "final_muscle_length": nan.copy(),
+            "final_tendon_force": nan.copy(), "time_at_vmax": nan.copy()}
+
+
+def _refuse(out: dict, i: int, why: str) -> None:
+    out["refused"][i] = True
+    out["message"][i] = why
+
+
+def run_one(out: dict, i: int, lane: Lane, duration: float, samples: int) -> None:
+    """Lane ``i`` run by :func:`musclelab.simulate`, its outcomes written into ``out``."""
+    try:
+        res = simulate(lane.experiment, lane.parameters, duration, samples, model=lane.model)
+    except (ModelDomainError, ValueError) as err:
+        _refuse(out, i, f"Lane {i} refused: {err}")
+        return
+    write_result(out, i, res)
+
+
+def write_result(out: dict, i: int, res) -> None:
+    """The outcomes of lane ``i`` from its :class:`~musclelab.result.Result`."""
+    out["ok"][i] = res.ok
+    out["message"][i] = res.message
+    out["steady"][i] = res.ok and bool(res.event_times("steady_state"))
+    out["final_time"][i] = res.t[-1]
+    out["final_muscle_length"][i] = res.muscle_length[-1]
+    out["final_tendon_force"][i] = res.tendon_force[-1]
+    reached = res.event_times("speed_limit_reached")
+    out["time_at_vmax"][i] = reached[0] if len(reached) else np.nan
+
