@@ -313,8 +313,14 @@ def _golden_minimum(fun, lo, hi, xtol=1e-8):
 
 def _summary(out, events) -> str:
     """One plain-words sentence about how a run that reached its end ended."""
-    LM, FT, v = out["muscle_length"][-1], out["tendon_force"][-1], out["contraction_speed"][-1]
-    steady = any(e.name == "steady_state" for e in events)
+    return summary_message(out["muscle_length"][-1], out["tendon_force"][-1],
+                           out["contraction_speed"][-1],
+                           any(e.name == "steady_state" for e in events))
+
+
+def summary_message(LM: float, FT: float, v: float, steady: bool) -> str:
+    """How a run that reached its end ended, in words: its last muscle length ``LM`` [m],
+    tendon force ``FT`` [N] and speed ``v`` [m/s], steady or still moving."""
     if steady:
         return (f"Steady state: muscle length {LM * 1e3:.1f} mm, tendon force {FT:.0f} N.")
     return (f"Still moving at the end: muscle length {LM * 1e3:.1f} mm, tendon force {FT:.0f} N, "

@@ -1,12 +1,407 @@
-"""The vectorised kernel (placeholder while it is written: every lane runs through simulate)."""
+"""The lanes the vectorised kernel runs, from their experiments to their outcomes.
 
+Covered: the evolution law and the elastic-tendon Hill model (model.md §5, §9) under a
+constant activation in the isometric and isotonic experiments and the quick release (its two
+phases run as two sets of jobs, the second from where the first ended). Each lane goes through
+what :func:`musclelab.simulate` does with it: the experiment's checks against the parameter
+set's input limits, the start checked against the formulation's domain (a lane the lanes' test
+flags is checked by the formulation itself, in its words), the phases integrated
+(:func:`.kernel.integrate_lanes`), the message, the steady state and the first time the speed
+reaches -vmax on the run's samples. Where the speed comes near -vmax, or a run stops early, the
+lane's steps become a :class:`~musclelab.trajectory.DenseTrajectory` and its events and last
+sample are found by :mod:`musclelab.simulation`'s own code. A lane whose second phase cannot
+start runs through :func:`musclelab.simulate` (what it keeps then depends on the samples).
+"""
+
+from __future__ import annotations
+
+from numbers import Real
+
+import numpy as np
+
+from ..curves import MAX_EXPONENT, curves_for
+from ..domain import MIN_ACTIVE_FRACTION, ModelDomainError, force_limit, input_limits
+from ..experiments import Isometric, Isotonic, QuickRelease
+from ..formulations import ElasticHill, EvolutionLaw, get_formulation
+from ..loading import phase_spans
+from ..profiles import ConstantActivation
+from ..simulation import (
+    STEADY_SPEED_FRACTION,
+    TOUCH_FRACTION,
+    SolvedPhase,
+    _speed_at,
+    _speed_events,
+    summary_message,
+)
+from ..trajectory import DenseTrajectory, StopReason
+from .kernel import COMPLETED, integrate_lanes
+from .model import LaneModel
+from .outcomes import Deferred
 from .run import run_one
+
+#: The formulations the kernel integrates, and whether Hill's ``a`` is scaled (elastic Hill).
+SCALED = {"evolution": False, "elastic_hill": True}
+_CLASSES = {EvolutionLaw: "evolution", ElasticHill: "elastic_hill"}
+#: The experiments it covers (their exact classes), by code.
+ISOMETRIC, ISOTONIC, QUICK_RELEASE = 0, 1, 2
+KINDS = {Isometric: ISOMETRIC, Isotonic: ISOTONIC, QuickRelease: QUICK_RELEASE}
+#: The stops of a lane, in the order of the model's ``stops`` columns.
+STOP_REASONS = (StopReason.ZERO_MUSCLE_LENGTH, StopReason.FORCE_LIMIT)
+#: A lane's speed events are looked for on its samples where a stage of one of its steps
+#: comes this close to -vmax, in vmax (the samples' own test is TOUCH_FRACTION).
+NEAR_VMAX = 2.0 * TOUCH_FRACTION
+#: The columns of a formulation's row of constants (:func:`_formulation_row`).
+ROW = ("slack", "ft_scale", "ft_rate", "L0M", "inv_L0M", "k_pe", "c2", "mu", "inv_two_var",
+       "a", "b", "A", "least", "F0M", "scaled", "stretched", "limit", "vmax", "max_L",
+       "max_load", "max_LM0")
+
+
+def model_name(model) -> str | None:
+    """The kernel's name of ``model`` (None where the kernel does not integrate it)."""
+    if isinstance(model, str):
+        return model if model in SCALED else None
+    return _CLASSES.get(model)
+
+
+def _level(activation) -> float | None:
+    """The level of a constant activation (a number or a ConstantActivation), else None."""
+    if isinstance(activation, ConstantActivation):
+        return activation.level
+    if isinstance(activation, Real) and not isinstance(activation, bool):
+        return float(activation)
+    return None
 
 
 def covered(lane) -> bool:
-    return False
+    """True if the kernel runs ``lane`` (else :func:`musclelab.simulate` does)."""
+    return (model_name(lane.model) is not None and type(lane.experiment) in KINDS
+            and _level(lane.experiment.activation) is not None)
 
 
-def run_kernel(out, indices, lanes, duration, samples):
-    for i, lane in zip(indices, lanes):
-        run_one(out, i, lane, duration, samples)
+def _formulation_row(f) -> list:
+    """The constants of formulation ``f`` and its parameter set, in the order of :data:`ROW`."""
+    p = f.parameters
+    c = curves_for(p)
+    pe, fl, tendon = c.parallel, c.force_length, c.tendon
+    limit = force_limit(p)
+    limits = input_limits(p)
+    return [tendon.slack_length, tendon._scale, tendon._rate, pe.resting_length,
+            1.0 / pe.resting_length, pe._k, pe.c2, fl.mu, fl._inv_two_var, f.a, f.b,
+            f.a / f.F0M, MIN_ACTIVE_FRACTION * f.F0M, f.F0M, float(SCALED[f.name]),
+            float(tendon.length(limit)), limit, f.vmax, limits["total_length"],
+            limits["load"], limits["initial_muscle_length"]]
+
+
+class _Lanes:
+    """The covered lanes' inputs as arrays (one entry per lane) and their formulations."""
+
+    def __init__(self, lanes):
+        n = len(lanes)
+        self.kind = np.empty(n, dtype=np.int8)
+        self.L, self.load, self.LM0 = np.zeros(n), np.zeros(n), np.zeros(n)
+        self.release, self.level = np.zeros(n), np.zeros(n)
+        self.group = np.empty(n, dtype=np.int64)
+        self.formulations, keys = [], {}
+        for k, lane in enumerate(lanes):
+            e, p = lane.experiment, lane.parameters
+            key = (id(p), model_name(lane.model))
+            g = keys.get(key)
+            if g is None:
+                g = keys[key] = len(self.formulations)
+                self.formulations.append(get_formulation(key[1], p))
+            self.group[k] = g
+            kind = self.kind[k] = KINDS[type(e)]
+            if kind != ISOTONIC:
+                self.L[k] = e.total_length
+            if kind != ISOMETRIC:
+                self.load[k] = e.load
+            if kind == QUICK_RELEASE:
+                self.release[k] = e.release_time
+            self.LM0[k] = e.initial_muscle_length
+            self.level[k] = _level(e.activation)
+        table = np.array([_formulation_row(f) for f in self.formulations])
+        self.row = {name: table[self.group, col] for col, name in enumerate(ROW)}
+
+
+def run_kernel(out: dict, indices, lanes, duration: float, samples: int) -> None:
+    """Run the covered ``lanes`` (sweep positions ``indices``) together; their outcomes
+    written into ``out`` (:func:`.run.empty_outcomes`)."""
+    indices = np.asarray(indices)
+    x = _Lanes(lanes)
+    row = x.row
+    # the experiments' checks against the parameter sets' input limits
+    over = ((x.kind != ISOTONIC) & (x.L > row["max_L"])) | \
+        ((x.kind != ISOMETRIC) & (x.load > row["max_load"])) | (x.LM0 > row["max_LM0"]) | \
+        ((x.kind == QUICK_RELEASE) & ~(x.release < duration))
+    valid = ~over
+    for k in np.flatnonzero(over):
+        lane = lanes[k]
+        try:
+            lane.experiment.loading(lane.parameters)
+            lane.experiment.initial_muscle_length_for(lane.parameters)
+            lane.experiment.check_duration(duration)
+        except ValueError as err:
+            out["refused"][indices[k]] = True
+            out["message"][indices[k]] = f"Lane {indices[k]} refused: {err}"
+        else:  # the limits tested here and the experiment's disagree by rounding
+            run_one(out, indices[k], lane, duration, samples)
+    held_first = (x.kind == ISOMETRIC) | ((x.kind == QUICK_RELEASE) & (x.release > 0.0))
+    two = (x.kind == QUICK_RELEASE) & (x.release > 0.0)
+    end_first = np.where(two, x.release, duration)
+    first = np.flatnonzero(valid)
+    jobs1 = _Jobs(x, first, held_first[first], np.zeros(first.size), end_first[first],
+                  x.LM0[first], phase=0)
+    run1 = _run_jobs(jobs1, lanes, duration)
+    for k, (LM0, start) in run1.refused.items():
+        i = int(indices[k])
+        out["refused"][i] = True
+        out["message"][i] = Deferred(start_refusal, i, lanes[k], 0, duration, LM0, start)
+    done1 = run1.lane_reason == COMPLETED
+    second = jobs1.lane[run1.started & done1 & two[jobs1.lane]]
+    # the second phase: the load from the release on, from where the first ended
+    y_release = np.empty(len(lanes))
+    y_release[jobs1.lane[run1.started]] = run1.end.y
+    jobs2 = _Jobs(x, second, np.zeros(second.size, bool), x.release[second],
+                  np.full(second.size, duration), y_release[second], phase=1)
+    run2 = _run_jobs(jobs2, lanes, duration) if second.size else None
+    if run2 is not None:  # a second phase that cannot start: simulate says what it keeps
+        for k in run2.refused:
+            run_one(out, indices[k], lanes[k], duration, samples)
+    t = np.linspace(0.0, duration, samples)
+    _write(out, indices, lanes, x, jobs1, run1, jobs2, run2, t, duration)
+
+
+class _Jobs:
+    """One phase of some lanes: the lanes (``lane``: positions among the covered lanes), their
+    loading (a held length or the load), start, end and initial muscle length."""
+
+    def __init__(self, x, lane, held, start, end, LM0, phase):
+        self.lane, self.held, self.start, self.end, self.LM0 = lane, held, start, end, LM0
+        self.phase = phase
+        self.model = _lane_model(x, lane, held)
+
+    def __len__(self):
+        return len(self.lane)
+
+
+class _Run:
+    """What :func:`_run_jobs` found: ``started`` per job, the jobs refused at their start
+    (lane -> its ``(LM0, start)``), and for the started ones the kernel's
+    :class:`~.kernel.LaneEnd` (``end``, in the order of the started jobs) and
+    ``lane_reason`` (per job; -1 where it did not start)."""
+
+    def __init__(self, started, refused, end, lane_reason, order):
+        self.started, self.refused, self.end = started, refused, end
+        self.lane_reason, self.order = lane_reason, order
+        self.sorted_log = None
+
+
+def _run_jobs(jobs, lanes, duration) -> _Run:
+    """Check the jobs' starts (those the lanes' test flags, by the formulation itself) and
+    integrate the others together."""
+    m = jobs.model
+    n = len(jobs)
+    with np.errstate(all="ignore"):
+        _, bad = m.rhs(jobs.start, jobs.LM0)
+        FT0 = _tendon_force(m, jobs.LM0)
+    # a start the lanes' test refuses is the formulation's check_start refusing it (the
+    # same formulas): its words are put together only when read
+    suspect = np.flatnonzero(bad | (FT0 > m.limit))
+    started = np.ones(n, bool)
+    started[suspect] = False
+    refused = {int(jobs.lane[j]): (float(jobs.LM0[j]), float(jobs.start[j])) for j in suspect}
+    go = np.flatnonzero(started)
+    end = None
+    lane_reason = np.full(n, -1)
+    if go.size:
+        end = integrate_lanes(m.take(go), jobs.start[go], jobs.LM0[go], jobs.end[go],
+                              keep_log=True, near_speed=NEAR_VMAX)
+        lane_reason[go] = end.reason
+    order = np.full(n, -1)
+    order[go] = np.arange(go.size)
+    return _Run(started, refused, end, lane_reason, order)
+
+
+def _tendon_force(m, LM):
+    """The tendon force of each lane of ``m`` at ``LM``: ``FT(L - LM)`` or the load."""
+    stretch = m.L - LM - m.slack
+    taut = stretch > 0.0
+    grown = m.ft_scale * np.expm1(np.minimum(m.ft_rate * np.where(taut, stretch, 0.0),
+                                             MAX_EXPONENT))
+    return np.where(m.held, np.where(taut, grown, 0.0), m.load)
+
+
+def _lane_model(x, lane, held) -> LaneModel:
+    """The :class:`~.model.LaneModel` of the covered lanes ``lane`` under a held length
+    (``held``) or their load."""
+    row = {name: value[lane] for name, value in x.row.items()}
+    L = x.L[lane]
+    n = lane.size
+    constants = {name: row[name] for name in ROW[:13]}
+    constants.update(held=held, L=L, load=x.load[lane], steady=x.level[lane] * row["F0M"],
+                     scaled=row["scaled"] > 0.5, vmax=row["vmax"])
+    ones = np.ones(n)
+    kinks = (np.column_stack([np.where(held, L - row["slack"], 1.0), -row["L0M"]]),
+             np.column_stack([np.where(held, -1.0, 0.0), ones]))
+    stops = (np.column_stack([np.zeros(n), np.where(held, L - row["stretched"], -1.0)]),
+             np.column_stack([-ones, np.where(held, -1.0, 0.0)]))
+    model = LaneModel(constants, kinks, stops)
+    model.limit = row["limit"]  # the tendon force limit (the start's check)
+    return model
+
+
+def start_refusal(i: int, lane, phase: int, duration: float, LM0: float, start: float) -> str:
+    """Why lane ``i`` cannot start its phase ``phase`` at ``(start, LM0)``: the words of the
+    formulation's own check."""
+    formulation, loading, activation = _objects(lane, phase, duration)
+    try:
+        formulation.check_start(loading, activation, LM0, start)
+    except ModelDomainError as err:
+        return f"Lane {i} refused: {err}"
+    # at the domain's edge, where the two tests differ by rounding
+    return f"Lane {i} refused: " + formulation.domain_message(loading, activation, LM0, start,
+                                                             start == 0.0)
+
+
+def _objects(lane, phase: int, duration: float, formulation=None):
+    """The formulation, the loading of phase ``phase`` and the activation of ``lane``, as
+    :func:`musclelab.simulate` builds them."""
+    experiment = lane.experiment
+    if formulation is None:
+        formulation = get_formulation(lane.model, lane.parameters)
+    loading = phase_spans(experiment.loading(lane.parameters), duration)[phase][2]
+    return formulation, loading, experiment.activation_profile
+
+
+def _write(out, indices, lanes, x, jobs1, run1, jobs2, run2, t, duration):
+    """Every lane's outcomes from its last phase: at once where it reached its end away
+    from -vmax, from its dense trajectory where it came near -vmax or stopped."""
+    n = len(lanes)
+    last_run = np.full(n, -1)  # 0: its first phase ended it, 1: its second
+    pos = np.full(n, -1)  # its job's position among that run's started jobs
+    for phase, (jobs, run) in enumerate(((jobs1, run1), (jobs2, run2))):
+        if run is None or run.end is None:
+            continue
+        s = np.flatnonzero(run.started)
+        last_run[jobs.lane[s]] = phase
+        pos[jobs.lane[s]] = run.order[s]
+    if run2 is not None:  # a lane run again through simulate has its outcomes already
+        last_run[list(run2.refused)] = -1
+    near = np.zeros(n, bool)  # some phase of the lane came near -vmax
+    for jobs, run in ((jobs1, run1), (jobs2, run2)):
+        if run is not None and run.end is not None:
+            near[jobs.lane[run.started]] |= run.end.near
+    for phase, (jobs, run) in enumerate(((jobs1, run1), (jobs2, run2))):
+        if run is None or run.end is None:
+            continue
+        end = run.end
+        ks = np.flatnonzero(last_run == phase)
+        if ks.size == 0:
+            continue
+        p = pos[ks]
+        job_of = np.flatnonzero(run.started)[p]
+        ok = end.reason[p] == COMPLETED
+        quick = ok & ~near[ks]
+        fast = ks[quick]
+        if fast.size:
+            sub = jobs.model.take(job_of[quick])
+            LM, v = end.y[p[quick]], end.f[p[quick]]
+            FT = _tendon_force(sub, LM)
+            steady = np.abs(v) < STEADY_SPEED_FRACTION * sub.vmax
+            i = indices[fast]
+            out["ok"][i] = True
+            out["steady"][i] = steady
+            out["final_time"][i] = t[-1]
+            out["final_muscle_length"][i] = LM
+            out["final_tendon_force"][i] = FT
+            for k, args in zip(i, zip(LM.tolist(), FT.tolist(), v.tolist(), steady.tolist())):
+                out["message"][k] = Deferred(summary_message, *args)
+        slow = ks[~quick]
+        for k in slow:
+            _write_from_trajectory(out, int(indices[k]), lanes[k], k, x, jobs1, run1, jobs2,
+                                   run2, t, duration, bool(near[k]))
+
+
+def _steps(run, jobs, k):
+    """Lane ``k``'s job in ``jobs``, its accepted steps ``(t0, h, y0, q)`` and its position
+    among the run's started jobs."""
+    j = int(np.flatnonzero(jobs.lane == k)[0])
+    p = int(run.order[j])
+    if run.sorted_log is None:  # the log in job order, each job's steps in time order
+        lane, *columns = run.end.log
+        order = np.argsort(lane, kind="stable")
+        bounds = np.searchsorted(lane[order], np.arange(len(run.end.t) + 1))
+        run.sorted_log = bounds, [c[order] for c in columns]
+    bounds, (t0, h, y0, *q) = run.sorted_log
+    a, b = bounds[p], bounds[p + 1]
+    return j, (t0[a:b], h[a:b], y0[a:b], np.column_stack([c[a:b] for c in q])), p
+
+
+def _write_from_trajectory(out, i, lane, k, x, jobs1, run1, jobs2, run2, t, duration, near):
+    """Lane ``i``'s outcomes as :func:`musclelab.simulate` finds them on its samples, from
+    the dense trajectories of its phases."""
+    solved = []
+    for phase, (jobs, run) in enumerate(((jobs1, run1), (jobs2, run2))):
+        if run is None or run.end is None or not np.any(jobs.lane[run.started] == k):
+            continue
+        j, (t0, h, y0, q), p = _steps(run, jobs, k)
+        end = run.end
+        reason = end.stop_reason(p, STOP_REASONS)
+        if t0.size == 0:
+            t0, h, y0, q = (np.array([jobs.start[j]]), np.ones(1), np.array([jobs.LM0[j]]),
+                            np.zeros((1, 4)))
+        traj = DenseTrajectory(t0=t0, h=h, y0=y0, q=q, t_end=float(end.t[p]),
+                               y_end=float(end.y[p]), reason=reason, crossings=[],
+                               n_rhs=int(end.n_rhs[p]))
+        formulation, loading, activation = _objects(lane, phase, duration,
+                                                    x.formulations[x.group[k]])
+        solved.append(SolvedPhase(float(jobs.start[j]), float(jobs.end[j]), loading,
+                                  formulation, traj, activation))
+    last = solved[-1]
+    formulation, traj = last.solver, last.trajectory
+    ok = traj.reason is StopReason.COMPLETED
+    kept = t if ok else t[t <= traj.t_end]
+    ts = float(kept[-1])
+    phase = last if ts >= last.start or len(solved) == 1 else solved[-2]
+    LM = float(traj.y_end) if ok else float(phase.trajectory(np.array([ts]))[0])
+    FT = float(phase.loading.tendon_force_scalar(ts, LM))
+    if ok:
+        v = float(run_end_speed(solved))
+        steady = abs(v) < STEADY_SPEED_FRACTION * formulation.vmax
+        out["message"][i] = summary_message(LM, FT, v, steady)
+    else:
+        steady = False
+        out["message"][i] = formulation.stop_message(last.loading, last.activation, traj)
+    out["ok"][i] = ok
+    out["steady"][i] = steady
+    out["final_time"][i] = ts
+    out["final_muscle_length"][i] = LM
+    out["final_tendon_force"][i] = FT
+    if near:
+        out["time_at_vmax"][i] = _first_vmax(solved, kept, formulation.vmax, ok)
+
+
+def run_end_speed(solved) -> float:
+    """The speed at the end of the last phase."""
+    last = solved[-1]
+    return last.speed(last.trajectory.t_end)
+
+
+def _first_vmax(solved, kept, vmax: float, ok: bool) -> float:
+    """The first time the speed reaches -vmax on the samples ``kept``, found as
+    :func:`musclelab.simulate` finds it (:func:`musclelab.simulation._speed_events`)."""
+    v = np.empty(kept.size)
+    starts = [phase.start for phase in solved]
+    which = np.clip(np.searchsorted(starts, kept, side="right") - 1, 0, len(solved) - 1)
+    for k, phase in enumerate(solved):
+        at = which == k
+        if at.any():
+            tk = kept[at]
+            v[at] = phase.solver.outputs(tk, phase.trajectory(tk), phase.loading,
+                                         phase.activation)["contraction_speed"]
+    events = _speed_events(kept, v, vmax, _speed_at(solved), ok)
+    reached = [e.time for e in events if e.name == "speed_limit_reached"]
+    return min(reached) if reached else np.nan
+
+
+__all__ = ["covered", "run_kernel"]

@@ -10,7 +10,7 @@ of 1001 samples and 13 columns would be a gigabyte. :meth:`Sweep.result` gives t
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -38,7 +38,19 @@ class Lane:
     model: object
 
 
-@dataclass(eq=False)
+class Deferred:
+    """A lane's message put into words only when it is read (words that take a root solve,
+    e.g. where the singular region begins, cost more than the lane's run): ``words(*args)``."""
+
+    __slots__ = ("words", "args")
+
+    def __init__(self, words, *args):
+        self.words, self.args = words, args
+
+    def __call__(self) -> str:
+        return self.words(*self.args)
+
+
 class Sweep:
     """The outcomes of ``len(sweep)`` scenarios (lanes), arrays indexed by lane.
 
@@ -54,29 +66,38 @@ class Sweep:
         The lane reached the end of the run (False: refused or stopped early).
     message : numpy.ndarray of str
         How the lane ended, in the words :func:`musclelab.simulate` gives (a refused lane's
-        starts with its index).
+        starts with its index); an entry may be a :class:`Deferred`, put into words when the
+        messages are first read.
     refused : numpy.ndarray of bool
         The lane could not start (an input out of range, a start outside the domain).
     steady : numpy.ndarray of bool
         The lane reached its end in a steady state (speed below 1e-3 vmax).
     final_time, final_muscle_length, final_tendon_force : numpy.ndarray
-        Where the lane ended [s, m, N] (NaN for a refused lane).
+        Where the lane ended [s, m, N]: its last sample (NaN for a refused lane).
     time_at_vmax : numpy.ndarray
         The first time the contraction speed reached -vmax [s]; NaN where it never did.
     """
 
-    lanes: tuple
-    duration: float
-    samples: int
-    ok: np.ndarray
-    message: np.ndarray
-    refused: np.ndarray
-    steady: np.ndarray
-    final_time: np.ndarray
-    final_muscle_length: np.ndarray
-    final_tendon_force: np.ndarray
-    time_at_vmax: np.ndarray
-    _equilibrium: np.ndarray | None = field(default=None, repr=False)
+    def __init__(self, lanes, duration, samples, ok, message, refused, steady, final_time,
+                 final_muscle_length, final_tendon_force, time_at_vmax):
+        self.lanes = tuple(lanes)
+        self.duration, self.samples = duration, samples
+        self.ok, self._message, self.refused, self.steady = ok, message, refused, steady
+        self.final_time, self.final_muscle_length = final_time, final_muscle_length
+        self.final_tendon_force, self.time_at_vmax = final_tendon_force, time_at_vmax
+        self._equilibrium = None
+        self._resolved = False
+
+    @property
+    def message(self) -> np.ndarray:
+        """How each lane ended, in words (an array of str)."""
+        words = self._message
+        if not self._resolved:
+            for i, entry in enumerate(words):
+                if not isinstance(entry, str):
+                    words[i] = entry()
+            self._resolved = True
+        return words
 
     def __len__(self) -> int:
         return len(self.lanes)

@@ -1,0 +1,744 @@
+""":func:`integrate_lanes`: :func:`musclelab.integrator.integrate` on many lanes at once.
+
+Each lane is the scalar integrator's run, decision for decision: its own step size and error
+control (Dormand–Prince 5(4), Radau IIA where the stiffness switch says so, with full Newton
+iterations: the state is one number per lane, so each iteration is a 3×3 solve per lane), its
+own kinks (no step straddles one: the step is redone onto it) and stops. The lanes advance
+together in numpy, one attempted step per lane per pass; a lane leaves the passes when it ends.
+The constants and the order of the operations are :mod:`musclelab.integrator`'s, so a lane
+ends where :func:`musclelab.simulate` ends the same run, to rounding
+(``tests/test_sweep.py``).
+
+Covered: one segment per lane (a constant activation, a held length or a constant load); the
+kinks and stops of :class:`~.model.LaneModel`, linear in the state.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..integrator.driver import KINK_PASSES, MAX_FACTOR, MAX_STEPS, MIN_FACTOR, SAFETY
+from ..integrator.radau import MAX_FACTOR as R_MAX_FACTOR
+from ..integrator.radau import MAX_ITERATIONS
+from ..integrator.radau import MIN_FACTOR as R_MIN_FACTOR
+from ..integrator.radau import SAFETY as R_SAFETY
+from ..integrator.steps import START_FRACTION
+from ..integrator.stiffness import (
+    NONSTIFF_BOUND,
+    NONSTIFF_RESET,
+    NONSTIFF_STEPS,
+    STIFF_BOUND,
+    STIFF_STEPS,
+)
+from ..integrator.tableaux import (
+    A2,
+    A3,
+    A4,
+    A5,
+    A6,
+    DENSE_P,
+    RADAU_A,
+    RADAU_C,
+    RADAU_E,
+    RADAU_GAMMA,
+    RADAU_P,
+    B,
+    C,
+    E,
+)
+from ..trajectory import StopReason
+
+_EPS = 2.220446049250313e-16
+#: Why a lane ended: codes of the ``reason`` array.
+COMPLETED, DOMAIN, STOPPED, MAX = 0, 1, 2, 3
+#: How a step attempt failed: none, Newton did not converge, the state left the domain.
+OK, NO_CONVERGENCE, OUT = 0, 1, 2
+
+
+class LaneEnd:
+    """Where each lane ended: ``t``, ``y``, ``f`` (the right-hand side there), ``reason``
+    (:data:`COMPLETED`, :data:`DOMAIN`, :data:`STOPPED` by stop ``stop``, :data:`MAX` steps),
+    ``steps``, ``n_rhs``, ``near`` (some stage of an accepted step had a speed within
+    ``near_speed`` vmax of -vmax) and the accepted steps (``log``: lane, start, length, start
+    state, four dense coefficients) where asked for."""
+
+    def __init__(self, t, y, f, reason, stop, steps, n_rhs, near, log):
+        self.t, self.y, self.f, self.reason, self.stop = t, y, f, reason, stop
+        self.steps, self.n_rhs, self.near, self.log = steps, n_rhs, near, log
+
+    def stop_reason(self, i: int, stop_reasons) -> StopReason:
+        """Lane ``i``'s :class:`~musclelab.trajectory.StopReason` (``stop_reasons[k]``: the
+        reason of stop ``k``)."""
+        code = self.reason[i]
+        if code == COMPLETED:
+            return StopReason.COMPLETED
+        if code == MAX:
+            return StopReason.MAX_STEPS
+        if code == DOMAIN:
+            return StopReason.DOMAIN
+        return stop_reasons[self.stop[i]]
+
+
+def _dopri(m, t, y, h, k1, rtol, atol):
+    """Dormand–Prince steps of the lanes of ``m`` (:func:`~musclelab.integrator.steps.
+    dopri_step`): stages, new state, scaled error, ``h |df/dy|`` and the ``bad`` flags."""
+    k2, b2 = m.rhs(t + C[1] * h, y + h * A2[0] * k1)
+    k3, b3 = m.rhs(t + C[2] * h, y + h * (A3[0] * k1 + A3[1] * k2))
+    k4, b4 = m.rhs(t + C[3] * h, y + h * (A4[0] * k1 + A4[1] * k2 + A4[2] * k3))
+    k5, b5 = m.rhs(t + C[4] * h, y + h * (A5[0] * k1 + A5[1] * k2 + A5[2] * k3 + A5[3] * k4))
+    y6 = y + h * (A6[0] * k1 + A6[1] * k2 + A6[2] * k3 + A6[3] * k4 + A6[4] * k5)
+    k6, b6 = m.rhs(t + h, y6)
+    y_new = y + h * (B[0] * k1 + B[2] * k3 + B[3] * k4 + B[4] * k5 + B[5] * k6)
+    k7, b7 = m.rhs(t + h, y_new)
+    err_abs = h * (E[0] * k1 + E[2] * k3 + E[3] * k4 + E[4] * k5 + E[5] * k6 + E[6] * k7)
+    scale = atol + rtol * np.maximum(np.abs(y), np.abs(y_new))
+    dy = y_new - y6
+    safe = np.where(dy != 0.0, dy, 1.0)
+    h_lambda = np.where(dy != 0.0, np.abs(h * (k7 - k6) / safe), 0.0)
+    bad = b2 | b3 | b4 | b5 | b6 | b7
+    return (k1, k2, k3, k4, k5, k6, k7), y_new, np.abs(err_abs) / scale, h_lambda, bad
+
+
+def _dense(k):
+    """Dormand–Prince dense coefficients of stages ``k`` (:func:`~musclelab.integrator.
+    steps.dense_coefficients`)."""
+    k1, _, k3, k4, k5, k6, k7 = k
+    P1, P3, P4, P5, P6, P7 = (DENSE_P[i] for i in (0, 2, 3, 4, 5, 6))
+    return tuple(k1 * P1[j] + k3 * P3[j] + k4 * P4[j] + k5 * P5[j] + k6 * P6[j] + k7 * P7[j]
+                 for j in range(4))
+
+
+def _dense_value(y0, h, q, x):
+    return y0 + h * x * (q[0] + x * (q[1] + x * (q[2] + x * q[3])))
+
+
+def _locate(c0, c1, t0, y0, h, q, s_old, x_hi, before):
+    """The fraction x in (0, x_hi] of each lane's step where ``g = c0 + c1 y`` leaves the
+    sign ``s_old`` on the dense output, to the bracket of
+    :func:`~musclelab.integrator.crossings.locate` (``(hi - lo) |h| < 1e-14 max(1, |t0|)``):
+    the first fraction past the crossing, or with ``before`` the last one still inside.
+
+    Newton's method on the polynomial ``g(x)`` inside a bracket kept by the signs (a step
+    outside it bisects); once a step is below the tolerance the bracket is closed around the
+    iterate by two evaluations. Where it is not closed within 60 evaluations, the bracket so
+    far is taken (as the scalar search does after its 60 iterations)."""
+    n = len(c0)
+    lo = np.zeros(n)
+    hi = np.full(n, float(x_hi))
+    g_lo = c0 + c1 * y0
+    g_hi = c0 + c1 * _dense_value(y0, h, q, hi)
+    at_zero = g_lo == 0.0
+    positive_old = s_old > 0
+    tol = 1e-14 * np.maximum(1.0, np.abs(t0)) / np.abs(h)
+    delta = 0.45 * tol
+    same = g_hi != g_lo
+    x = np.where(same, (lo * g_hi - hi * g_lo) / np.where(same, g_hi - g_lo, 1.0),
+                 0.5 * (lo + hi))
+    x = np.where((lo < x) & (x < hi), x, 0.5 * (lo + hi))
+    running = ~at_zero & ~(hi - lo < tol)
+    q0, q1, q2, q3 = q
+    for _ in range(60):
+        r = np.flatnonzero(running)
+        if r.size == 0:
+            break
+        xr, hr = x[r], h[r]
+        b0, b1, b2, b3 = q0[r], q1[r], q2[r], q3[r]
+        poly = b0 + xr * (b1 + xr * (b2 + xr * b3))
+        gx = c0[r] + c1[r] * (y0[r] + hr * xr * poly)
+        slope = c1[r] * hr * (b0 + xr * (2.0 * b1 + xr * (3.0 * b2 + xr * 4.0 * b3)))
+        inside = ((gx > 0) == positive_old[r]) & (gx != 0.0)
+        lo_r = np.where(inside, xr, lo[r])
+        hi_r = np.where(inside, hi[r], xr)
+        lo[r], hi[r] = lo_r, hi_r
+        step = np.where(slope != 0.0, gx / np.where(slope != 0.0, slope, 1.0), np.inf)
+        root = xr - step
+        small = np.abs(step) < delta[r]
+        nxt = np.where((lo_r < root) & (root < hi_r), root, 0.5 * (lo_r + hi_r))
+        closed = hi_r - lo_r < tol[r]
+        # a step below the tolerance: close the bracket around Newton's root
+        c = np.flatnonzero(small & ~closed)
+        if c.size:
+            rc = r[c]
+            for probe in (root[c] - delta[rc], root[c] + delta[rc]):
+                probe = np.clip(probe, lo[rc], hi[rc])
+                gp = c0[rc] + c1[rc] * _dense_value(y0[rc], h[rc], tuple(b[rc] for b in q),
+                                                    probe)
+                keep = ((gp > 0) == positive_old[rc]) & (gp != 0.0)
+                lo[rc] = np.where(keep, np.maximum(lo[rc], probe), lo[rc])
+                hi[rc] = np.where(keep, hi[rc], np.minimum(hi[rc], probe))
+            closed[c] = hi[rc] - lo[rc] < tol[rc]
+        x[r] = nxt
+        running[r] = ~closed
+    return np.where(at_zero, 0.0, lo if before else hi)
+
+
+class _Radau:
+    """The :class:`~musclelab.integrator.radau.Radau` state of every lane, and its steps on
+    a subset of lanes."""
+
+    def __init__(self, n, rtol, atol):
+        self.rtol, self.atol = rtol, atol
+        self.newton_tol = max(10.0 * _EPS / rtol, min(0.03, rtol**0.5))
+        self.iterations = np.zeros(n, dtype=np.int64)
+        self.eta = np.ones(n)
+        self.has_last = np.zeros(n, bool)
+        self.last_t = np.full(n, np.nan)
+        self.last_h = np.ones(n)
+        self.last_y = np.zeros(n)
+        self.last_q = np.zeros((3, n))
+        self.h_old = np.full(n, np.nan)  # NaN: None
+        self.err_old = np.full(n, np.nan)
+        self.refine = np.ones(n, bool)
+        self.j0_t = np.full(n, np.nan)
+        self.j0_y = np.full(n, np.nan)
+        self.j0 = np.zeros(n)
+        # the step last tried: (h, y, q) per lane
+        self.try_h = np.ones(n)
+        self.try_y = np.zeros(n)
+        self.try_q = np.zeros((3, n))
+
+    def step(self, m, idx, t, y, h, f0):
+        """Radau IIA steps of lanes ``idx`` (model ``m`` of those lanes): status
+        (:data:`OK`, :data:`NO_CONVERGENCE`, :data:`OUT`), new state, scaled error, dense
+        coefficients, ``h |df/dy|``, ``f(t + h, y_new)`` and evaluations per lane."""
+        (a11, a12, a13), (a21, a22, a23), (a31, a32, a33) = RADAU_A
+        c1, c2, _ = RADAU_C
+        n = len(idx)
+        t1, t2, t3 = t + c1 * h, t + c2 * h, t + h
+        fresh = ~self.has_last[idx] | (self.last_t[idx] != t)
+        if fresh.any():
+            fi = idx[fresh]
+            self.h_old[fi] = np.nan
+            self.err_old[fi] = np.nan
+            self.refine[fi] = True
+        # the iterations' start: the last step's polynomial extrapolated, or Euler's
+        h0, y0 = self.last_h[idx], self.last_y[idx]
+        q0, q1, q2 = self.last_q[0, idx], self.last_q[1, idx], self.last_q[2, idx]
+        starts = []
+        for c in (c1, c2, 1.0):
+            x = 1.0 + c * h / h0
+            starts.append(np.where(fresh, c * h * f0, y0 + h0 * x * (q0 + x * (q1 + x * q2)) - y))
+        z1, z2, z3 = starts
+        scale = self.atol + self.rtol * np.abs(y)
+        tol = self.newton_tol
+        eta = np.maximum(self.eta[idx], _EPS) ** 0.8
+        old = np.full(n, np.nan)
+        calls = np.zeros(n, dtype=np.int64)
+        converged = np.zeros(n, bool)
+        running = np.ones(n, bool)
+        iterations = np.zeros(n, dtype=np.int64)
+        for _ in range(MAX_ITERATIONS):
+            r = np.flatnonzero(running)
+            if r.size == 0:
+                break
+            iterations[r] += 1
+            mr = m.take(r) if r.size < n else m
+            yr, hr = y[r], h[r]
+            z1r, z2r, z3r = z1[r], z2[r], z3[r]
+            F1, J1, bad1 = mr.rhs_and_slope(t1[r], yr + z1r)
+            F2, J2, bad2 = mr.rhs_and_slope(t2[r], yr + z2r)
+            F3, J3, bad3 = mr.rhs_and_slope(t3[r], yr + z3r)
+            bad = bad1 | bad2 | bad3
+            calls[r] += np.where(bad, 0, 3)
+            hJ1, hJ2, hJ3 = hr * J1, hr * J2, hr * J3
+            r1 = hr * (a11 * F1 + a12 * F2 + a13 * F3) - z1r
+            r2 = hr * (a21 * F1 + a22 * F2 + a23 * F3) - z2r
+            r3 = hr * (a31 * F1 + a32 * F2 + a33 * F3) - z3r
+            m11, m12, m13 = 1.0 - a11 * hJ1, -a12 * hJ2, -a13 * hJ3
+            m21, m22, m23 = -a21 * hJ1, 1.0 - a22 * hJ2, -a23 * hJ3
+            m31, m32, m33 = -a31 * hJ1, -a32 * hJ2, 1.0 - a33 * hJ3
+            d11, d12, d13 = m22 * m33 - m23 * m32, m23 * m31 - m21 * m33, m21 * m32 - m22 * m31
+            det = m11 * d11 + m12 * d12 + m13 * d13
+            bad |= det == 0.0
+            inv = 1.0 / np.where(det == 0.0, 1.0, det)
+            d1 = (d11 * r1 + (m13 * m32 - m12 * m33) * r2 + (m12 * m23 - m13 * m22) * r3) * inv
+            d2 = (d12 * r1 + (m11 * m33 - m13 * m31) * r2 + (m13 * m21 - m11 * m23) * r3) * inv
+            d3 = (d13 * r1 + (m12 * m31 - m11 * m32) * r2 + (m11 * m22 - m12 * m21) * r3) * inv
+            size = np.sqrt((d1 * d1 + d2 * d2 + d3 * d3) / 3.0) / scale[r]
+            old_r = old[r]
+            has_old = ~np.isnan(old_r)
+            theta = size / np.where(has_old, old_r, 1.0)
+            diverging = has_old & ~(theta < 0.99)
+            eta_r = np.where(has_old & ~diverging, theta / (1.0 - theta), eta[r])
+            stop_bad = bad | diverging  # the iterations failed: break, not converged
+            go = ~stop_bad
+            eta[r] = np.where(bad, eta[r], eta_r)
+            z1[r] = np.where(go, z1r + d1, z1r)
+            z2[r] = np.where(go, z2r + d2, z2r)
+            z3[r] = np.where(go, z3r + d3, z3r)
+            done = go & ((eta_r * size <= tol) | (size == 0.0))
+            converged[r] = done
+            old[r] = np.maximum(size, _EPS)
+            running[r] = go & ~done
+        self.iterations[idx] = iterations
+        self.eta[idx] = eta
+        status = np.where(converged, OK, NO_CONVERGENCE)
+        y_new = y + z3
+        # the derivative at the step's start, cached per lane
+        cached = (self.j0_t[idx] == t) & (self.j0_y[idx] == y)
+        J0 = self.j0[idx].copy()
+        need = converged & ~cached
+        if need.any():
+            w = np.flatnonzero(need)
+            _, J, bad = m.take(w).rhs_and_slope(t[w], y[w])
+            J0[w] = J
+            status[w[bad]] = OUT
+            good = w[~bad]
+            self.j0_t[idx[good]], self.j0_y[idx[good]], self.j0[idx[good]] = \
+                t[good], y[good], J[~bad]
+        e1, e2, e3 = RADAU_E
+        ze = (e1 * z1 + e2 * z2 + e3 * z3) / h
+        pivot = 1.0 / (RADAU_GAMMA / h - J0)
+        err_abs = (f0 + ze) * pivot
+        scale = self.atol + self.rtol * np.maximum(np.abs(y), np.abs(y_new))
+        err = np.abs(err_abs) / scale
+        refine = (status == OK) & (err > 1.0) & self.refine[idx]
+        if refine.any():
+            w = np.flatnonzero(refine)
+            fr, bad = m.take(w).rhs(t[w], y[w] + err_abs[w])
+            err[w] = np.where(bad, err[w], np.abs((fr + ze[w]) * pivot[w]) / scale[w])
+            calls[w] += 1
+        (p11, p12, p13), (p21, p22, p23), (p31, p32, p33) = RADAU_P
+        inv_h = 1.0 / h
+        q = ((z1 * p11 + z2 * p21 + z3 * p31) * inv_h, (z1 * p12 + z2 * p22 + z3 * p32) * inv_h,
+             (z1 * p13 + z2 * p23 + z3 * p33) * inv_h)
+        f1 = np.zeros(n)
+        ok = status == OK
+        if ok.any():
+            w = np.flatnonzero(ok)
+            fw, bad = m.take(w).rhs(t3[w], y_new[w])
+            f1[w] = fw
+            status[w[bad]] = OUT
+            calls[w] += 1
+        gap = 0.5 * h * (q[0] + 0.5 * (q[1] + 0.5 * q[2])) - 0.5 * z3 - 0.125 * h * (f0 - f1)
+        err = np.maximum(err, np.abs(gap) / scale)
+        tried = idx[status == OK]
+        sel = status == OK
+        self.try_h[tried], self.try_y[tried] = h[sel], y[sel]
+        for j in range(3):
+            self.try_q[j, tried] = q[j][sel]
+        return status, y_new, err, (*q, np.zeros(n)), h * np.abs(J0), f1, calls
+
+    def accepted(self, idx, t_end, err):
+        """Lanes ``idx`` accepted their last tried step, ending at ``t_end``: the next
+        step's length over its own (:meth:`~musclelab.integrator.radau.Radau.accepted`)."""
+        h, y = self.try_h[idx], self.try_y[idx]
+        quot = self._quotient(idx, err)
+        h_old, err_old = self.h_old[idx], self.err_old[idx]
+        has = ~np.isnan(h_old)
+        predicted = (np.where(has, h_old, 1.0) / h) * \
+            (err * err / np.where(has, err_old, 1.0)) ** 0.25 / R_SAFETY
+        quot = np.where(has, np.maximum(quot, np.maximum(1.0 / R_MAX_FACTOR,
+                                                         np.minimum(1.0 / R_MIN_FACTOR,
+                                                                    predicted))), quot)
+        self.has_last[idx] = True
+        self.last_t[idx], self.last_h[idx], self.last_y[idx] = t_end, h, y
+        self.last_q[:, idx] = self.try_q[:, idx]
+        self.h_old[idx], self.err_old[idx] = h, np.maximum(1e-2, err)
+        self.refine[idx] = False
+        return 1.0 / quot
+
+    def rejected(self, idx, err):
+        """Lanes ``idx`` retry their step with the scaled error ``err`` (NaN: Newton
+        failed): the retried step's length over its own."""
+        self.refine[idx] = True
+        return np.where(np.isnan(err), 0.5, 1.0 / self._quotient(idx, np.nan_to_num(err)))
+
+    def _quotient(self, idx, err):
+        it = self.iterations[idx]
+        safety = np.minimum(R_SAFETY, R_SAFETY * (1 + 2 * MAX_ITERATIONS)
+                            / (it + 2 * MAX_ITERATIONS))
+        return np.maximum(1.0 / R_MAX_FACTOR, np.minimum(1.0 / R_MIN_FACTOR,
+                                                         err**0.25 / safety))
+
+    def restart(self, idx):
+        self.eta[idx] = 1.0
+        self.has_last[idx] = False
+        self.h_old[idx] = np.nan
+        self.err_old[idx] = np.nan
+        self.refine[idx] = True
+
+
+def _initial_step(m, t, y, f0, span, rtol, atol):
+    """:func:`~musclelab.integrator.steps.initial_step` on every lane."""
+    scale = atol + rtol * np.abs(y)
+    d0, d1 = np.abs(y) / scale, np.abs(f0) / scale
+    h0 = np.where((d0 < 1e-5) | (d1 < 1e-5), 1e-6, 0.01 * d0 / np.where(d1 > 0, d1, 1.0))
+    h0 = np.minimum(h0, span)
+    f1, bad = m.rhs(t + h0, y + h0 * f0)
+    d2 = np.abs(f1 - f0) / scale / h0
+    flat = (d1 <= 1e-15) & (d2 <= 1e-15)
+    h1 = np.where(flat, np.maximum(1e-6, h0 * 1e-3),
+                  (0.01 / np.where(flat, 1.0, np.maximum(d1, d2))) ** 0.2)
+    return np.where(bad, h0 * 0.01, np.minimum(START_FRACTION * np.minimum(100 * h0, h1), span))
+
+
+def integrate_lanes(model, t_start, y_start, t_stop, *, rtol=1e-7, atol=1e-10,
+                    keep_log=False, near_speed=0.02) -> LaneEnd:
+    """Integrate ``dLM/dt = f`` of every lane of ``model`` from ``t_start`` to ``t_stop``
+    (arrays), as :func:`musclelab.integrator.integrate` integrates each (one segment, the
+    kinks and stops of the model)."""
+    with np.errstate(all="ignore"):
+        return _integrate(model, np.asarray(t_start, float).copy(),
+                          np.asarray(y_start, float).copy(), np.asarray(t_stop, float),
+                          rtol, atol, keep_log, near_speed)
+
+
+def _integrate(model, t, y, t_stop, rtol, atol, keep_log, near_speed):
+    n = len(model)
+    kc0, kc1 = model.kinks
+    sc0, sc1 = model.stops
+    reason = np.full(n, COMPLETED, dtype=np.int8)
+    stop_of = np.full(n, -1, dtype=np.int64)
+    steps = np.zeros(n, dtype=np.int64)
+    n_rhs = np.ones(n, dtype=np.int64)
+    k1, bad = model.rhs(t, y)
+    reason[bad] = DOMAIN
+    near = ~bad & (k1 + model.vmax < near_speed * model.vmax)
+    # the kinks' signs at the start (0: unknown until a step leaves zero)
+    g = kc0 + kc1 * y[:, None]
+    signs = np.sign(g).astype(np.int8)
+    radau = _Radau(n, rtol, atol)
+    h = _initial_step(model, t, y, k1, t_stop - t, rtol, atol)
+    n_rhs += 1
+    stiff = np.zeros(n, bool)
+    count = np.zeros(n, dtype=np.int64)
+    calm = np.zeros(n, dtype=np.int64)
+    log = [] if keep_log else None
+    active = (~bad) & (t < t_stop)
+    while True:
+        idx = np.flatnonzero(active)
+        if idx.size == 0:
+            break
+        over = steps[idx] >= MAX_STEPS
+        if over.any():
+            reason[idx[over]] = MAX
+            active[idx[over]] = False
+            idx = idx[~over]
+            if idx.size == 0:
+                break
+        m = model.take(idx) if idx.size < n else model
+        ti, yi, k1i, seg_end = t[idx], y[idx], k1[idx], t_stop[idx]
+        hi = np.minimum(h[idx], seg_end - ti)
+        hi = np.where(seg_end - (ti + hi) < 1e-12 * np.maximum(1.0, np.abs(seg_end)),
+                      seg_end - ti, hi)
+        st = stiff[idx]
+        res = _attempt(m, radau, idx, st, ti, yi, hi, k1i, rtol, atol)
+        status, y_new, err, q, k, hj, hl, f1, calls = res
+        n_rhs[idx] += calls
+        # failed attempts: shorter, or the run ends at the domain's edge
+        new_h = hi.copy()
+        failed_nc = status == NO_CONVERGENCE
+        failed_out = status == OUT
+        if failed_nc.any():
+            w = np.flatnonzero(failed_nc)
+            new_h[w] = hi[w] * radau.rejected(idx[w], np.full(w.size, np.nan))
+        new_h[failed_out] = hi[failed_out] * 0.25
+        fails = failed_nc | failed_out
+        tiny = fails & (new_h < 1e-12)
+        # rejected on the error
+        rejected = (status == OK) & ~(err <= 1.0)
+        if rejected.any():
+            w = np.flatnonzero(rejected & st)
+            if w.size:
+                e = err[w]
+                known = e == e
+                new_h[w[~known]] = hi[w[~known]] * MIN_FACTOR
+                wk = w[known]
+                if wk.size:
+                    new_h[wk] = hi[wk] * radau.rejected(idx[wk], err[wk])
+            w = np.flatnonzero(rejected & ~st)
+            if w.size:
+                _switch_rejected(stiff, count, calm, idx[w], hl[w])
+                e = err[w]
+                new_h[w] = hi[w] * np.where(e == e, np.maximum(MIN_FACTOR, SAFETY * e**-0.2),
+                                            MIN_FACTOR)
+        tiny |= rejected & (new_h < 1e-14 * np.maximum(1.0, np.abs(ti)))
+        h[idx[fails | rejected]] = new_h[fails | rejected]
+        if tiny.any():
+            reason[idx[tiny]] = DOMAIN
+            active[idx[tiny]] = False
+        good = np.flatnonzero((status == OK) & (err <= 1.0))
+        if good.size == 0:
+            continue
+        _accept(model, m, radau, idx, good, st, ti, yi, hi, k1i, seg_end, y_new, err, q, k,
+                hj, hl, f1, signs, kc0, kc1, sc0, sc1, t, y, k1, h, stiff, count, calm,
+                steps, n_rhs, reason, stop_of, active, rtol, atol, log)
+        # the lanes whose speed came near -vmax in a stage of an accepted step
+        lo = np.minimum(k1i[good], f1[good])
+        if k is not None:
+            for kj in k[1:6]:
+                lo = np.minimum(lo, kj[good])
+        vm = m.vmax[good]
+        near[idx[good]] |= lo + vm < near_speed * vm
+    if keep_log and log:
+        log = tuple(np.concatenate(part) for part in zip(*log))
+    return LaneEnd(t, y, k1, reason, stop_of, steps, n_rhs, near, log)
+
+
+def _attempt(m, radau, idx, st, t, y, h, k1, rtol, atol):
+    """One step attempt per lane: Radau IIA where ``st``, Dormand–Prince elsewhere."""
+    n = len(idx)
+    status = np.zeros(n, dtype=np.int8)
+    y_new = np.zeros(n)
+    err = np.zeros(n)
+    q = [np.zeros(n) for _ in range(4)]
+    k = None
+    hj = np.zeros(n)
+    hl = np.zeros(n)
+    f1 = np.zeros(n)
+    calls = np.zeros(n, dtype=np.int64)
+    explicit = ~st
+    if explicit.all():
+        k, y_new, err, hl, bad = _dopri(m, t, y, h, k1, rtol, atol)
+        status[bad] = OUT
+        calls += 6
+        f1 = k[6]
+        return status, y_new, err, None, k, hj, hl, f1, calls
+    if explicit.any():
+        w = np.flatnonzero(explicit)
+        kw, yw, ew, hlw, bad = _dopri(m.take(w), t[w], y[w], h[w], k1[w], rtol, atol)
+        k = [np.zeros(n) for _ in range(7)]
+        for j in range(7):
+            k[j][w] = kw[j]
+        y_new[w], err[w], hl[w] = yw, ew, hlw
+        status[w[bad]] = OUT
+        calls[w] += 6
+        f1[w] = kw[6]
+    w = np.flatnonzero(st)
+    sw, yw, ew, qw, hjw, f1w, cw = radau.step(m.take(w) if w.size < n else m, idx[w], t[w],
+                                              y[w], h[w], k1[w])
+    status[w], y_new[w], err[w], hj[w], f1[w] = sw, yw, ew, hjw, f1w
+    for j in range(4):
+        q[j][w] = qw[j]
+    calls[w] += cw
+    return status, y_new, err, q, k, hj, hl, f1, calls
+
+
+def _switch_rejected(stiff, count, calm, lanes, h_lambda):
+    """:meth:`~musclelab.integrator.stiffness.StiffnessSwitch.rejected` on ``lanes``."""
+    ev = ~stiff[lanes] & (h_lambda > STIFF_BOUND)
+    w = lanes[ev]
+    count[w] += 1
+    calm[w] = 0
+    switch = w[count[w] >= STIFF_STEPS]
+    stiff[switch] = True
+    count[switch] = 0
+
+
+def _coefficients(st, q, k, sel):
+    """The dense coefficients of the lanes ``sel`` of an attempt."""
+    if k is None:
+        return tuple(c[sel] for c in q)
+    dq = _dense(tuple(kj[sel] for kj in k))
+    if q is None:
+        return dq
+    s = st[sel]
+    return tuple(np.where(s, q[j][sel], dq[j]) for j in range(4))
+
+
+def _accept(model, m, radau, idx, good, st, ti, yi, hi, k1i, seg_end, y_new, err, q, k, hj,
+            hl, f1, signs, kc0, kc1, sc0, sc1, t, y, k1, h, stiff, count, calm, steps, n_rhs,
+            reason, stop_of, active, rtol, atol, log):
+    """The accepted attempts ``good`` (positions in ``idx``): kinks crossed and stops reached
+    (the step redone onto the first), then committed (:func:`~musclelab.integrator.driver.
+    integrate`'s bookkeeping)."""
+    lanes = idx[good]
+    tg, yg, hg, yn = ti[good], yi[good], hi[good], y_new[good]
+    # Watch.after: unknown signs taken, kinks changed, stops reached
+    gk = kc0[lanes] + kc1[lanes] * yn[:, None]
+    s_new = np.sign(gk).astype(np.int8)
+    s_old = signs[lanes]
+    unknown = (s_old == 0) & (s_new != 0)
+    s_old = np.where(unknown, s_new, s_old)
+    signs[lanes] = s_old
+    changed = (s_new != 0) & (s_new != s_old)
+    reached = (sc0[lanes] + sc1[lanes] * yn[:, None]) >= 0.0
+    crossing = changed.any(axis=1) | reached.any(axis=1)
+    h_used = hg.copy()
+    kink_of = np.full(good.size, -1)
+    stop_at = np.full(good.size, -1)
+    abandon = np.zeros(good.size, bool)
+    f_end, y_end, err_end = f1[good].copy(), yn.copy(), err[good].copy()
+    hj_end, hl_end = hj[good].copy(), hl[good].copy()
+    qg = None
+    if crossing.any() or log is not None:
+        qg = _coefficients(st, q, k, good)
+    if crossing.any():
+        c = np.flatnonzero(crossing)
+        lc = lanes[c]
+        qc = tuple(part[c] for part in qg)
+        best_k, x_k = _first(changed[c], lambda j, w: _locate(
+            kc0[lc[w], j], kc1[lc[w], j], tg[c][w], yg[c][w], hg[c][w],
+            tuple(part[w] for part in qc), s_old[c][w, j], 1.0, False))
+        best_s, x_s = _first(reached[c], lambda j, w: _locate(
+            sc0[lc[w], j], sc1[lc[w], j], tg[c][w], yg[c][w], hg[c][w],
+            tuple(part[w] for part in qc), -np.ones(w.size), 1.0, True))
+        both = (best_k >= 0) & (best_s >= 0)
+        stop_first = both & (x_s <= x_k)
+        best_k = np.where(stop_first, -1, best_k)
+        best_s = np.where(both & ~stop_first, -1, best_s)
+        x = np.where(best_k >= 0, x_k, x_s)
+        redo = (x * hg[c] > 1e-12 * np.maximum(1.0, np.abs(tg[c]))) & (x < 1.0)
+        kink_of[c], stop_at[c] = best_k, best_s
+        if redo.any():
+            r = np.flatnonzero(redo)
+            cr = c[r]
+            out = _redo(m.take(good[cr]), radau, idx[good[cr]], st[good[cr]], tg[cr], yg[cr],
+                        x[r] * hg[cr], k1i[good[cr]], rtol, atol, best_k[r], kc0, kc1,
+                        signs, lanes[cr])
+            ok_r, h_r, y_r, err_r, q_r, hj_r, hl_r, f_r, calls_r = out
+            n_rhs[lanes[cr]] += calls_r
+            fail = ~ok_r
+            abandon[cr[fail]] = True
+            h[lanes[cr[fail]]] = 0.5 * x[r][fail] * hg[cr[fail]]
+            keep = cr[ok_r]
+            h_used[keep] = h_r[ok_r]
+            y_end[keep], err_end[keep], f_end[keep] = y_r[ok_r], err_r[ok_r], f_r[ok_r]
+            hj_end[keep], hl_end[keep] = hj_r[ok_r], hl_r[ok_r]
+            for j in range(4):
+                qg[j][keep] = q_r[j][ok_r]
+        # a kink crossed: its sign flips (crossed at the step's new end)
+        crossed = c[(best_k >= 0) & ~abandon[c]]
+        if crossed.size:
+            kk = kink_of[crossed]
+            signs[lanes[crossed], kk] = -signs[lanes[crossed], kk]
+    done = ~abandon
+    if not done.any():
+        return
+    d = np.flatnonzero(done)
+    ld = lanes[d]
+    if log is not None:
+        log.append((ld, tg[d], h_used[d], yg[d], *(part[d] for part in qg)))
+    steps[ld] += 1
+    t_next = tg[d] + h_used[d]
+    t[ld] = np.where(seg_end[good[d]] - t_next > 0, t_next, seg_end[good[d]])
+    y[ld] = y_end[d]
+    k1[ld] = f_end[d]
+    stopped = stop_at[d] >= 0
+    if stopped.any():
+        ls = ld[stopped]
+        reason[ls] = STOPPED
+        stop_of[ls] = stop_at[d][stopped]
+        active[ls] = False
+    go = ~stopped
+    sd = st[good[d]]
+    e = err_end[d]
+    factor = np.empty(d.size)
+    imp = go & sd
+    if imp.any():
+        w = np.flatnonzero(imp)
+        factor[w] = radau.accepted(ld[w], t[ld[w]], e[w])
+        _switch_accepted_implicit(stiff, count, ld[w], hj_end[d][w] * factor[w])
+    exp_ = go & ~sd
+    if exp_.any():
+        w = np.flatnonzero(exp_)
+        ew = e[w]
+        factor[w] = np.where(ew == 0.0, MAX_FACTOR,
+                             np.minimum(MAX_FACTOR, SAFETY * np.where(ew == 0.0, 1.0, ew)
+                                        ** -0.2))
+        _switch_accepted_explicit(stiff, count, calm, ld[w], hl_end[d][w])
+    plain = go & (kink_of[d] < 0)
+    w = np.flatnonzero(plain)
+    h[ld[w]] = hg[d][w] * np.maximum(factor[w], MIN_FACTOR)
+    kinked = np.flatnonzero(go & (kink_of[d] >= 0))  # the step length tried, kept
+    h[ld[kinked]] = hg[d][kinked]
+    finished = go & (t[ld] >= seg_end[good[d]])
+    active[ld[finished]] = False
+
+
+def _first(flags, locate):
+    """For each row of ``flags`` (kinks or stops flagged), the first flagged column with the
+    smallest located fraction, and that fraction (-1 and 2 where none is flagged)."""
+    rows, cols = flags.shape
+    best = np.full(rows, -1)
+    best_x = np.full(rows, 2.0)
+    for j in range(cols):
+        w = np.flatnonzero(flags[:, j])
+        if w.size == 0:
+            continue
+        x = locate(j, w)
+        better = (best[w] < 0) | (x < best_x[w])
+        best[w[better]] = j
+        best_x[w[better]] = x[better]
+    return best, best_x
+
+
+def _redo(m, radau, idx, st, t, y, h_k, k1, rtol, atol, kink, kc0, kc1, signs, lanes):
+    """:func:`~musclelab.integrator.driver._redo_short` on lanes: the step redone with the
+    length ``h_k`` onto its kink (``kink`` -1: a stop), and again while it still ends past
+    the kink. Returns per lane: success, length, state, error, dense coefficients, ``h
+    |df/dy|`` estimates, last stage, evaluations."""
+    n = len(idx)
+    ok = np.ones(n, bool)
+    h_out = h_k.copy()
+    y_out, err_out, f_out = np.zeros(n), np.zeros(n), np.zeros(n)
+    hj_out, hl_out = np.zeros(n), np.zeros(n)
+    q_out = [np.zeros(n) for _ in range(4)]
+    calls = np.zeros(n, dtype=np.int64)
+    running = np.ones(n, bool)
+    h_cur = h_k.copy()
+    for attempt in range(KINK_PASSES):
+        r = np.flatnonzero(running)
+        if r.size == 0:
+            break
+        mr = m.take(r) if r.size < n else m
+        status, y_new, err, q, k, hj, hl, f1, c = _attempt(mr, radau, idx[r], st[r], t[r], y[r],
+                                                           h_cur[r], k1[r], rtol, atol)
+        calls[r] += c
+        failed = status != OK
+        ok[r[failed]] = False
+        running[r[failed]] = False
+        fine = np.flatnonzero(~failed)
+        if fine.size == 0:
+            break
+        rf = r[fine]
+        qf = _coefficients(st[r], q, k, fine)
+        h_out[rf], y_out[rf], err_out[rf], f_out[rf] = h_cur[rf], y_new[fine], err[fine], f1[fine]
+        hj_out[rf], hl_out[rf] = hj[fine], hl[fine]
+        for j in range(4):
+            q_out[j][rf] = qf[j]
+        kf = kink[rf]
+        cont = kf >= 0
+        if attempt + 1 == KINK_PASSES:
+            running[rf] = False
+            break
+        # still past the kink?
+        jj = np.where(cont, kf, 0)
+        gk = kc0[lanes[rf], jj] + kc1[lanes[rf], jj] * y_new[fine]
+        s_old = signs[lanes[rf], jj]
+        past = cont & (np.sign(gk) == -s_old)
+        running[rf[~past]] = False
+        p = np.flatnonzero(past)
+        if p.size == 0:
+            continue
+        rp = rf[p]
+        x_k = _locate(kc0[lanes[rp], jj[p]], kc1[lanes[rp], jj[p]], t[rp], y[rp], h_cur[rp],
+                      tuple(part[p] for part in qf), s_old[p], 1.0, False)
+        hk = x_k * h_cur[rp]
+        inside = (1e-12 * np.maximum(1.0, np.abs(t[rp])) < hk) & (hk < h_cur[rp])
+        running[rp[~inside]] = False
+        h_cur[rp[inside]] = hk[inside]
+    return ok, h_out, y_out, err_out, q_out, hj_out, hl_out, f_out, calls
+
+
+def _switch_accepted_explicit(stiff, count, calm, lanes, h_lambda):
+    """:meth:`~musclelab.integrator.stiffness.StiffnessSwitch.accepted_explicit`."""
+    ev = h_lambda > STIFF_BOUND
+    count[lanes[ev]] += 1
+    calm[lanes[ev]] = 0
+    quiet = lanes[~ev]
+    calm[quiet] += 1
+    count[quiet[calm[quiet] >= NONSTIFF_RESET]] = 0
+    switch = lanes[count[lanes] >= STIFF_STEPS]
+    stiff[switch] = True
+    count[switch] = 0
+    calm[switch] = 0
+
+
+def _switch_accepted_implicit(stiff, count, lanes, next_h_lambda):
+    """:meth:`~musclelab.integrator.stiffness.StiffnessSwitch.accepted_implicit`."""
+    count[lanes] = np.where(next_h_lambda < NONSTIFF_BOUND, count[lanes] + 1, 0)
+    back = lanes[count[lanes] >= NONSTIFF_STEPS]
+    stiff[back] = False
+    count[back] = 0

@@ -1,0 +1,101 @@
+"""The right-hand side of many lanes at once: the evolution law and the elastic-tendon Hill model.
+
+:class:`LaneModel` holds, per lane, the constants of :func:`~musclelab.formulations.base.
+hill_rhs` (the curves of its parameter set, its loading: a held total length ``L`` or a
+constant load ``F``, its constant activation) and evaluates ``f(t, LM)`` and ``df/dLM`` for all
+lanes in numpy, with the same formulas in the same order::
+
+    tau  = FT - FPE(LM),   tau0 = phi F0M fL(LM)
+    f    = b (tau - tau0) / (tau + a)          evolution law (model.md §5)
+    f    = b (tau - tau0) / (tau + A tau0)     elastic-tendon Hill, A = a / F0M (model.md §9)
+
+Where the scalar right-hand side raises :class:`~musclelab.domain.StateOutOfDomain` (a
+denominator not positive; for the elastic Hill model ``tau0`` below
+:data:`~musclelab.domain.MIN_ACTIVE_FRACTION` ``F0M``) or overflows, a lane's ``bad`` flag is
+set. Its kinks and stops are linear in ``LM``: ``g = c0 + c1 LM``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..curves import MAX_EXPONENT
+
+#: The per-lane constants, in the order :class:`LaneModel` takes them.
+CONSTANTS = ("held", "L", "load", "slack", "ft_scale", "ft_rate", "L0M", "inv_L0M", "k_pe",
+             "c2", "mu", "inv_two_var", "a", "b", "A", "least", "steady", "scaled", "vmax")
+
+
+class LaneModel:
+    """The right-hand sides of ``n`` lanes (each constant an array of length ``n``).
+
+    ``held`` is True where the total length ``L`` is held (the tendon force ``FT(L - LM)``),
+    False where the constant ``load`` is; ``scaled`` is True for the elastic-tendon Hill
+    model; ``vmax`` is the maximum contraction speed (the kernel flags the lanes that come
+    near it). ``kinks`` and ``stops`` are ``(c0, c1)`` pairs of arrays of shape ``(n, k)``, with
+    ``c1 = 0`` for a kink or stop a lane does not have (``c0 = 1`` for a kink, ``-1`` for a
+    stop: never crossed, never reached).
+    """
+
+    def __init__(self, constants: dict, kinks, stops):
+        for name in CONSTANTS:
+            setattr(self, name, constants[name])
+        self.kinks = kinks
+        self.stops = stops
+
+    def __len__(self) -> int:
+        return len(self.L)
+
+    def take(self, idx) -> LaneModel:
+        """The model of the lanes ``idx`` (an index array or a boolean mask)."""
+        sub = object.__new__(LaneModel)
+        for name in CONSTANTS:
+            setattr(sub, name, getattr(self, name)[idx])
+        sub.kinks = (self.kinks[0][idx], self.kinks[1][idx])
+        sub.stops = (self.stops[0][idx], self.stops[1][idx])
+        return sub
+
+    def rhs(self, t, LM):
+        """``(f, bad)`` at ``(t, LM)`` (arrays; time-independent: constant activation and a
+        held length or a constant load)."""
+        stretch = self.L - LM - self.slack
+        taut = stretch > 0.0
+        tau = np.where(self.held,
+                       np.where(taut, self.ft_scale
+                                * np.expm1(np.minimum(self.ft_rate * stretch, MAX_EXPONENT)),
+                                0.0),
+                       self.load)
+        lam = LM * self.inv_L0M
+        s = lam * lam - 1.0
+        tau = tau - np.where(LM > self.L0M, self.k_pe * lam * s * np.exp(self.c2 * s * s), 0.0)
+        d = LM - self.mu
+        tau0 = self.steady * np.exp(-d * d * self.inv_two_var)
+        den = tau + np.where(self.scaled, self.A * tau0, self.a)
+        bad = ~(den > 0.0) | (self.scaled & ~(tau0 > self.least))
+        return self.b * (tau - tau0) / den, bad
+
+    def rhs_and_slope(self, t, LM):
+        """``(f, df/dLM, bad)`` at ``(t, LM)``: the formulas of
+        :func:`~musclelab.formulations.base.hill_rhs_and_slope`."""
+        stretch = self.L - LM - self.slack
+        taut = self.held & (stretch > 0.0)
+        grown = np.expm1(np.minimum(self.ft_rate * stretch, MAX_EXPONENT))
+        tau = np.where(taut, self.ft_scale * grown, np.where(self.held, 0.0, self.load))
+        dtau = np.where(taut, -self.ft_scale * self.ft_rate * (grown + 1.0), 0.0)
+        lam = LM * self.inv_L0M
+        lam2 = lam * lam
+        s = lam2 - 1.0
+        e = np.exp(np.minimum(self.c2 * s * s, MAX_EXPONENT))
+        stretched = LM > self.L0M
+        tau = tau - np.where(stretched, self.k_pe * lam * s * e, 0.0)
+        dtau = dtau - np.where(stretched, self.k_pe * self.inv_L0M
+                               * (s + 2.0 * lam2 * (1.0 + 2.0 * self.c2 * s * s)) * e, 0.0)
+        d = LM - self.mu
+        tau0 = self.steady * np.exp(-d * d * self.inv_two_var)
+        dtau0 = -2.0 * d * self.inv_two_var * tau0
+        den = tau + np.where(self.scaled, self.A * tau0, self.a)
+        dden = dtau + np.where(self.scaled, self.A * dtau0, 0.0)
+        bad = ~(den > 0.0) | (self.scaled & ~(tau0 > self.least))
+        gap = tau - tau0
+        return (self.b * gap / den, self.b * ((dtau - dtau0) * den - gap * dden) / (den * den),
+                bad)
