@@ -208,3 +208,35 @@ def test_without_dask_the_error_says_what_to_install(monkeypatch):
     monkeypatch.setitem(sys.modules, "dask.distributed", None)  # import fails
     with pytest.raises(ImportError, match=r"pip install musclelab\[cluster\]"):
         ml.sweep(ml.Isometric(0.423, 0.048), ml.soleus(), 0.05, 11, client=object())
+
+
+def test_docs_cluster_md_names_what_exists():
+    """docs/cluster.md: the extra it installs is pyproject's, and the names it writes exist
+    (ml.X, the dotted musclelab.sweeps names, ml.sweep's keywords, the files it cites)."""
+    import importlib
+    import inspect
+    import re
+    from pathlib import Path
+
+    repo = Path(__file__).resolve().parents[1]
+    text = (repo / "docs" / "cluster.md").read_text(encoding="utf-8")
+    tomllib = pytest.importorskip("tomllib")  # Python 3.11+
+    extras = tomllib.loads((repo / "pyproject.toml").read_text())["project"][
+        "optional-dependencies"]
+    assert 'pip install "musclelab[cluster]"' in text
+    assert extras["cluster"] == ["dask[distributed]>=2024.1"]
+    assert "dask[distributed]>=2024.1" in extras["test"]
+    for name in set(re.findall(r"(?<![\w.])ml\.(\w+)", text)):
+        assert hasattr(ml, name), f"docs/cluster.md writes ml.{name}"
+    for dotted in set(re.findall(r"musclelab\.sweeps(?:\.\w+)+", text)):
+        module, _, name = dotted.rpartition(".")
+        assert hasattr(importlib.import_module(module), name), dotted
+    keywords = set(inspect.signature(ml.sweep).parameters)
+    code = "\n".join(re.findall(r"```python\n(.*?)```", text, flags=re.S))
+    calls = re.findall(r"ml\.sweep\((.*?)\)\n", code, flags=re.S)
+    assert len(calls) >= 2, calls  # the existing cluster's and the LocalCluster's
+    for call in calls:
+        used = set(re.findall(r"(\w+)=", call))
+        assert used and used <= keywords, used - keywords
+    for path in re.findall(r"(tests/\w+\.py)", text):
+        assert (repo / path).is_file(), path
