@@ -97,9 +97,26 @@ def check_chunk_size(chunk_size) -> int | None:
 
 
 def run_chunk(lanes, start: int, duration: float, samples: int) -> dict:
-    """The per-lane arrays of ``lanes`` (lanes ``start``, ``start + 1``, ... of the sweep)
-    run in this process, refused lanes' messages naming their index in the whole sweep: what
-    one task of :func:`sweep_on_cluster` runs on a worker."""
+    """Run one chunk of a sweep in this process: what a task of :func:`sweep_on_cluster`
+    runs on a worker.
+
+    Parameters
+    ----------
+    lanes : tuple of Lane
+        The chunk: lanes ``start``, ``start + 1``, ... of the sweep.
+    start : int
+        The sweep's index of the chunk's first lane.
+    duration : float
+        Simulated time [s].
+    samples : int
+        The sample times of a lane's result.
+
+    Returns
+    -------
+    dict
+        The per-lane arrays of :class:`Sweep` by name (not the lanes: the caller has them),
+        a refused lane's message naming its index in the whole sweep.
+    """
     part = run_lanes(lanes, duration, samples)
     message = part.message.copy()
     for j in map(int, part.refused.nonzero()[0]):  # "Lane j refused: ..." (run_lanes' words)
