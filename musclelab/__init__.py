@@ -17,6 +17,7 @@ from .domain import ModelDomainError
 from .energy import EnergyAudit, energy_audit
 from .equilibria import Equilibrium, equilibria, passive_equilibrium
 from .experiments import EXPERIMENTS, Generic, Isometric, Isotonic, QuickRelease
+from .force_velocity import ForceVelocity, force_velocity
 from .formulations import ElasticHill, EvolutionLaw, Formulation, RigidHill
 from .inverse import RequiredActivation, required_activation
 from .parameters import (
@@ -53,10 +54,12 @@ def __getattr__(name):
 
 __all__ = [
     "COLUMNS", "EXPERIMENTS", "PRESETS", "Comparison", "ComparisonSummary", "ElasticHill",
-    "EnergyAudit", "Equilibrium", "Event", "EvolutionLaw", "Formulation", "Generic",
+    "EnergyAudit", "Equilibrium", "Event", "EvolutionLaw", "ForceVelocity", "Formulation",
+    "Generic",
     "Isometric", "Isotonic", "Measure", "ModelDomainError", "MuscleParameters", "QuickRelease",
     "RequiredActivation", "Result", "RigidHill", "RigidTendonAnalysis", "Sweep", "io",
     "compare", "constant_activation", "energy_audit", "equilibria", "exponential_length",
+    "force_velocity",
     "gastrocnemius_medialis", "parameter_info", "passive_equilibrium", "preset",
     "ramp_activation", "required_activation", "rigid_tendon_analysis", "sampled_activation",
     "sampled_length", "simulate", "soleus", "soleus_delp1990", "step_activation", "sweep",

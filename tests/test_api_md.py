@@ -50,11 +50,12 @@ def objects():
     c = ml.compare(experiment, p, duration=0.3, samples=31)
     return {"res": res, "e": ml.equilibria(ml.Isotonic(1300.0, 0.025), p)[0], "c": c,
             "s": c.summary, "r": ml.rigid_tendon_analysis(res), "a": ml.energy_audit(res),
-            "p": p, "d": ml.EXPERIMENTS["isometric"], "q": ml.required_activation(res)}
+            "p": p, "d": ml.EXPERIMENTS["isometric"], "q": ml.required_activation(res),
+            "fv": ml.force_velocity(p, 0.4349, 0.04, 0.3, loads=[0.0, 849.0])}
 
 
 #: Whose public attributes must all be on the page (the others: what is written must exist).
-BOTH_WAYS = ("res", "e", "c", "s", "r", "a", "q")
+BOTH_WAYS = ("res", "e", "c", "s", "r", "a", "q", "fv")
 
 
 def _public_attributes(obj) -> set[str]:
@@ -66,7 +67,7 @@ def _public_attributes(obj) -> set[str]:
     return names
 
 
-@pytest.mark.parametrize("var", ["res", "e", "c", "s", "r", "a", "p", "d", "q"])
+@pytest.mark.parametrize("var", ["res", "e", "c", "s", "r", "a", "p", "d", "q", "fv"])
 def test_the_attributes_written_exist_and_all_are_written(objects, var):
     obj = objects[var]
     written = set(re.findall(rf"(?<![\w.]){var}\.(\w+)", CODE))
