@@ -27,6 +27,9 @@ L_HELD = 0.4349  # the soleus near LT0 + LM_opt
 #: The speeds against the independent relation at the package's own state at the release:
 #: the measure is the formulation's speed at that state, to rounding.
 SPEED_RTOL, SPEED_ATOL = 1e-9, 1e-12
+#: The same for any parameter set: fL's least-squares fit of an asymmetric set agrees with
+#: this suite's to about 1e-6.
+FIT_RTOL = 1e-5
 
 
 def phi_at(activation, t):
@@ -159,11 +162,13 @@ def test_any_hold_any_loads_give_the_laws_relation(p, data):
     # every release that did not run says why, one sentence each
     assert len(fv.refused) == np.count_nonzero(~ran) + np.count_nonzero(~ran_hill)
     assert all("N (" in why for why in fv.refused)
+    # rtol: an asymmetric set's fL is a least-squares fit on a flat cost, which this suite's
+    # fit and the package's find to about 1e-6 of fL (soleus-like sets: exact, see above)
     expected = law(fv.load, LM, phi, P)
-    assert np.allclose(fv.release_speed[ran], expected[ran], rtol=1e-8, atol=1e-10)
+    assert np.allclose(fv.release_speed[ran], expected[ran], rtol=FIT_RTOL, atol=1e-10)
     expected_hill = elastic_hill(fv.load, fv.elastic_hill_muscle_length_at_release, phi, P)
-    assert np.allclose(fv.elastic_hill_speed[ran_hill], expected_hill[ran_hill], rtol=1e-8,
-                       atol=1e-10)
+    assert np.allclose(fv.elastic_hill_speed[ran_hill], expected_hill[ran_hill],
+                       rtol=FIT_RTOL, atol=1e-10)
     # the law's release runs wherever its denominator tau + a is positive
     tau = fv.load - ind.fpe(LM, P)
     assert np.all(ran[tau + P.A > 1e-6 * P.F0M])
