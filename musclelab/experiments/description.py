@@ -114,6 +114,9 @@ class ExperimentDescription:
     build : callable
         ``build(values, activation)``: the experiment from its inputs' values (SI; None for
         an optional input not given) and an activation.
+    panels : tuple of str
+        Sections its lab shows besides the figures, by name (``"force_velocity"``: Hill's
+        curve from releases to many loads; see ``musclelab.ui.labs.experiment.PANELS``).
     """
 
     name: str
@@ -126,6 +129,7 @@ class ExperimentDescription:
     load_label: str
     build: Callable
     files: tuple[FileInput, ...] = ()
+    panels: tuple[str, ...] = ()
 
     def input(self, name: str) -> Input:
         """The input called ``name``."""

@@ -131,5 +131,6 @@ DESCRIPTION = ExperimentDescription(
     response="muscle_length",
     load_label="tendon FT(L − LM) until the release, then F = {load:.0f} N",
     build=_build,
+    panels=("force_velocity",),
 )
 QuickRelease.description = DESCRIPTION

@@ -10,6 +10,7 @@ and an entry in the comparison lab without a line of code here.
 from __future__ import annotations
 
 import html
+import importlib
 
 import musclelab as ml
 
@@ -49,7 +50,28 @@ class ExperimentLab(Lab):
         self.kind = d.name
         self.title = d.title
         self.intro = f"<b>{html.escape(d.title)} experiment.</b> {html.escape(d.text)}"
+        #: the sections the description asks for, by name (folded: built when first opened)
+        self.panels = {}
         super().__init__(preset, **kw)
+        for name in d.panels:
+            module, cls = PANELS[name]
+            panel = getattr(importlib.import_module(f"...{module}", __name__), cls)(self)
+            self.panels[name] = panel
+            if self.snapshot is not None:
+                panel.show(self.snapshot)
+        if self.panels:
+            view = self.view.box
+            view.children = (*view.children, *(p.box for p in self.panels.values()))
+
+    def _redraw_block(self, snap, index: int) -> None:
+        super()._redraw_block(snap, index)
+        for panel in self.panels.values():
+            panel.show(snap)
+
+    def unfold(self) -> None:
+        super().unfold()
+        for panel in self.panels.values():  # a page without a kernel: drawn, still folded
+            panel.build()
 
     def _make_controls(self) -> list:
         self.form = ExperimentForm(self.description)
@@ -64,6 +86,10 @@ class ExperimentLab(Lab):
     def settings_words(self) -> str:
         return ", ".join(w for w in (self.form.words(), self.activation_panel.describe()) if w)
 
+
+#: The sections a description's ``panels`` name: name -> (module of musclelab.ui, class),
+#: imported when a lab that shows it is built.
+PANELS = {"force_velocity": ("force_velocity_panel", "ForceVelocityPanel")}
 
 _CLASSES: dict = {}
 
