@@ -112,12 +112,16 @@ def legend_entries(fig) -> list[Entry]:
 
 @pytest.fixture(scope="module")
 def figures() -> dict:
-    """Every kind of figure, by name; the isotonic lab at 1300 N has C beyond LM_max (grey)."""
+    """Every kind of figure, by name; the isotonic lab at 1300 N has C beyond LM_max (grey);
+    the quick-release lab's force–velocity figure."""
     isotonic = mui.IsotonicLab()
     isotonic.configure(load=1300.0)
     comparison = mui.ComparisonLab()
     out = {f"isotonic {name}": fig for name, fig in isotonic.named_figures().items()}
     out.update({f"comparison {name}": fig for name, fig in comparison.named_figures().items()})
+    quick = mui.QuickReleaseLab()
+    quick.panels["force_velocity"].open()  # built when opened
+    out["quick release force-velocity"] = quick.panels["force_velocity"].figure
     assert any(mk.outside for mk in isotonic.snapshot.marks), "no grey point to check"
     return out
 
