@@ -50,7 +50,8 @@ class ForceVelocityFigure(bq.Figure):
                                   enable_hover=False)
         self.setting_legend = legend_dot(fv, GREEN, "the lab's load F (this run)",
                                          size=SETTING_SIZE * EQ_SIZE)
-        marks = [self.zero, self.hill, self.elastic, self.law, self.setting]
+        # the law below the others: where the curves coincide their dashes show on it
+        marks = [self.zero, self.law, self.elastic, self.hill, self.setting]
         axes = [bq.Axis(scale=sf, label="load F [N]", grid_lines="none", label_offset="36px",
                         tick_format=".0f"),
                 bq.Axis(scale=sv, label="shortening speed v = −dLM/dt [m/s]", side="left",
