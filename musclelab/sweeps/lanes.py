@@ -160,7 +160,8 @@ def run_kernel(out: dict, indices, lanes, duration: float, samples: int) -> None
     second = jobs1.lane[run1.started & done1 & two[jobs1.lane]]
     # the second phase: the load from the release on, from where the first ended
     y_release = np.empty(len(lanes))
-    y_release[jobs1.lane[run1.started]] = run1.end.y
+    if run1.end is not None:
+        y_release[jobs1.lane[run1.started]] = run1.end.y
     jobs2 = _Jobs(x, second, np.zeros(second.size, bool), x.release[second],
                   np.full(second.size, duration), y_release[second], phase=1)
     run2 = _run_jobs(jobs2, lanes, duration) if second.size else None
