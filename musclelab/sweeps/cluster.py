@@ -117,12 +117,8 @@ def run_chunk(lanes, start: int, duration: float, samples: int) -> dict:
         The per-lane arrays of :class:`Sweep` by name (not the lanes: the caller has them),
         a refused lane's message naming its index in the whole sweep.
     """
-    part = run_lanes(lanes, duration, samples)
-    message = part.message.copy()
-    for j in map(int, part.refused.nonzero()[0]):  # "Lane j refused: ..." (run_lanes' words)
-        local = f"Lane {j} refused"
-        if message[j].startswith(local):
-            message[j] = f"Lane {start + j} refused" + message[j][len(local):]
+    part = run_lanes(lanes, duration, samples, first=start)
     arrays = {name: getattr(part, name) for name in ARRAY_FIELDS}
-    arrays["message"] = message
+    arrays["measures"] = dict(part.measures)
+    arrays["measure_units"] = dict(part.measure_units)
     return arrays

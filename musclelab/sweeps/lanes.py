@@ -37,7 +37,7 @@ from ..trajectory import DenseTrajectory, StopReason
 from .kernel import COMPLETED, integrate_lanes
 from .model import LaneModel
 from .outcomes import Deferred
-from .run import run_one
+from .run import run_one, write_measure
 
 #: The formulations the kernel integrates, and whether Hill's ``a`` is scaled (elastic Hill).
 SCALED = {"evolution": False, "elastic_hill": True}
@@ -123,9 +123,10 @@ class _Lanes:
         self.row = {name: table[self.group, col] for col, name in enumerate(ROW)}
 
 
-def run_kernel(out: dict, indices, lanes, duration: float, samples: int) -> None:
-    """Run the covered ``lanes`` (sweep positions ``indices``) together; their outcomes
-    written into ``out`` (:func:`.run.empty_outcomes`)."""
+def run_kernel(out: dict, indices, lanes, duration: float, samples: int,
+               first: int = 0) -> None:
+    """Run the covered ``lanes`` (positions ``indices`` in ``out``) together; their outcomes
+    written into ``out`` (:func:`.run.empty_outcomes`; a refusal names lane ``first + i``)."""
     indices = np.asarray(indices)
     x = _Lanes(lanes)
     row = x.row
@@ -142,20 +143,21 @@ def run_kernel(out: dict, indices, lanes, duration: float, samples: int) -> None
             lane.experiment.check_duration(duration)
         except ValueError as err:
             out["refused"][indices[k]] = True
-            out["message"][indices[k]] = f"Lane {indices[k]} refused: {err}"
+            out["message"][indices[k]] = f"Lane {first + indices[k]} refused: {err}"
         else:  # the limits tested here and the experiment's disagree by rounding
-            run_one(out, indices[k], lane, duration, samples)
+            run_one(out, indices[k], lane, duration, samples, first)
     held_first = (x.kind == ISOMETRIC) | ((x.kind == QUICK_RELEASE) & (x.release > 0.0))
     two = (x.kind == QUICK_RELEASE) & (x.release > 0.0)
     end_first = np.where(two, x.release, duration)
-    first = np.flatnonzero(valid)
-    jobs1 = _Jobs(x, first, held_first[first], np.zeros(first.size), end_first[first],
-                  x.LM0[first], phase=0)
+    ready = np.flatnonzero(valid)
+    jobs1 = _Jobs(x, ready, held_first[ready], np.zeros(ready.size), end_first[ready],
+                  x.LM0[ready], phase=0)
     run1 = _run_jobs(jobs1, lanes, duration)
     for k, (LM0, start) in run1.refused.items():
         i = int(indices[k])
         out["refused"][i] = True
-        out["message"][i] = Deferred(start_refusal, i, lanes[k], 0, duration, LM0, start)
+        out["message"][i] = Deferred(start_refusal, first + i, lanes[k], 0, duration, LM0,
+                                     start)
     done1 = run1.lane_reason == COMPLETED
     second = jobs1.lane[run1.started & done1 & two[jobs1.lane]]
     # the second phase: the load from the release on, from where the first ended
@@ -167,9 +169,40 @@ def run_kernel(out: dict, indices, lanes, duration: float, samples: int) -> None
     run2 = _run_jobs(jobs2, lanes, duration) if second.size else None
     if run2 is not None:  # a second phase that cannot start: simulate says what it keeps
         for k in run2.refused:
-            run_one(out, indices[k], lanes[k], duration, samples)
+            run_one(out, indices[k], lanes[k], duration, samples, first)
     t = np.linspace(0.0, duration, samples)
     _write(out, indices, lanes, x, jobs1, run1, jobs2, run2, t, duration)
+    _release_measures(out, indices, x, jobs1, run1, jobs2, run2)
+
+
+def _release_measures(out, indices, x, jobs1, run1, jobs2, run2) -> None:
+    """The quick release's measures (:meth:`musclelab.QuickRelease.measures`) of the lanes
+    whose loaded phase started: the step in total length ``L - LM(t_r) - LT(F)``, the tendon
+    force just before the release and the speed just after it, at ``LM(t_r)``."""
+    parts = []
+    if run2 is not None and run2.end is not None:  # released after a held phase
+        parts.append((jobs2, run2))
+    at_once = (x.kind[jobs1.lane] == QUICK_RELEASE) & ~jobs1.held & run1.started
+    if at_once.any():  # released at t = 0
+        parts.append((jobs1, run1, at_once))
+    for part in parts:
+        jobs, run = part[:2]
+        sel = part[2] if len(part) > 2 else run.started
+        j = np.flatnonzero(sel)
+        m = jobs.model.take(j)
+        k = jobs.lane[j]
+        LM, tr = jobs.LM0[j], jobs.start[j]
+        held_tendon = x.L[k] - LM
+        LT = m.slack + np.log1p(np.maximum(m.load, 0.0) / m.ft_scale) / m.ft_rate
+        stretch = held_tendon - m.slack
+        before = np.where(stretch > 0.0, m.ft_scale * np.expm1(np.minimum(
+            m.ft_rate * np.maximum(stretch, 0.0), MAX_EXPONENT)), 0.0)
+        with np.errstate(all="ignore"):
+            speed, _ = m.rhs(tr, LM)
+        i = indices[k]
+        write_measure(out, "length_step", "m", i, held_tendon - LT)
+        write_measure(out, "force_before_release", "N", i, before)
+        write_measure(out, "release_speed", "m/s", i, speed)
 
 
 class _Jobs:

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from types import MappingProxyType
 
 import numpy as np
 
@@ -76,10 +77,15 @@ class Sweep:
         Where the lane ended [s, m, N]: its last sample (NaN for a refused lane).
     time_at_vmax : numpy.ndarray
         The first time the contraction speed reached -vmax [s]; NaN where it never did.
+    measures, measure_units : dict, optional
+        Name -> array of the figures the lanes' experiments define (:attr:`musclelab.Result.
+        measures`, e.g. the quick release's ``release_speed``; NaN for a lane without it),
+        and name -> unit.
     """
 
     def __init__(self, lanes, duration, samples, ok, message, refused, steady, final_time,
-                 final_muscle_length, final_tendon_force, time_at_vmax):
+                 final_muscle_length, final_tendon_force, time_at_vmax, measures=None,
+                 measure_units=None):
         self.lanes = tuple(lanes)
         self.duration, self.samples = duration, samples
         self.ok, self._message, self.refused, self.steady = ok, message, refused, steady
@@ -87,6 +93,8 @@ class Sweep:
         self.final_tendon_force, self.time_at_vmax = final_tendon_force, time_at_vmax
         self._equilibrium = None
         self._resolved = False
+        self.measures = MappingProxyType(dict(measures or {}))
+        self.measure_units = MappingProxyType(dict(measure_units or {}))
 
     @property
     def message(self) -> np.ndarray:
@@ -166,6 +174,7 @@ class Sweep:
                                       dtype=object),
                "model": np.array([_model_name(lane.model) for lane in self.lanes], dtype=object)}
         out.update({name: getattr(self, name) for name in OUTCOME_COLUMNS})
+        out.update(self.measures)
         return out
 
     def to_dataframe(self):
@@ -191,8 +200,9 @@ class Sweep:
             The file (replaced), or a text file open for writing.
         """
         columns = self.as_dict()
-        header = ",".join(f"{name} [{OUTCOME_COLUMNS[name]}]" if OUTCOME_COLUMNS.get(name)
-                          else name for name in columns)
+        units = {**OUTCOME_COLUMNS, **self.measure_units}
+        header = ",".join(f"{name} [{units[name]}]" if units.get(name) else name
+                          for name in columns)
         with writing(path, "CSV file") as fh:
             fh.write(header + "\n")
             for row in zip(*columns.values()):
@@ -213,8 +223,12 @@ def concatenate(parts) -> Sweep:
                              f"{part.duration:g} s/{part.samples}")
     arrays = {name: np.concatenate([getattr(p, name) for p in parts])
               for name in ARRAY_FIELDS}
+    units = {name: unit for p in parts for name, unit in p.measure_units.items()}
+    measures = {name: np.concatenate([p.measures.get(name, np.full(len(p), np.nan))
+                                      for p in parts]) for name in units}
     lanes = tuple(lane for p in parts for lane in p.lanes)
-    return Sweep(lanes, first.duration, first.samples, **arrays)
+    return Sweep(lanes, first.duration, first.samples, **arrays, measures=measures,
+                 measure_units=units)
 
 
 #: The per-lane array fields of :class:`Sweep`, in order.

@@ -137,24 +137,25 @@ def check_lane(i: int, lane: Lane) -> str | None:
     return None
 
 
-def run_lanes(lanes, duration: float, samples: int) -> Sweep:
+def run_lanes(lanes, duration: float, samples: int, first: int = 0) -> Sweep:
     """The :class:`Sweep` of ``lanes`` in this process: the kernel's lanes together, the
-    others through :func:`musclelab.simulate`."""
+    others through :func:`musclelab.simulate`; a refusal names the lane ``first + i`` (the
+    lanes may be a part of a sweep that starts at its lane ``first``)."""
     from .lanes import covered, run_kernel
 
     n = len(lanes)
     out = empty_outcomes(n)
     in_kernel = []
     for i, lane in enumerate(lanes):
-        why = check_lane(i, lane)
+        why = check_lane(first + i, lane)
         if why is not None:
             _refuse(out, i, why)
         elif covered(lane):
             in_kernel.append(i)
         else:
-            run_one(out, i, lane, duration, samples)
+            run_one(out, i, lane, duration, samples, first)
     if in_kernel:
-        run_kernel(out, in_kernel, [lanes[i] for i in in_kernel], duration, samples)
+        run_kernel(out, in_kernel, [lanes[i] for i in in_kernel], duration, samples, first)
     return Sweep(tuple(lanes), duration, samples, **out)
 
 
@@ -164,7 +165,8 @@ def empty_outcomes(n: int) -> dict:
     return {"ok": np.zeros(n, bool), "message": np.full(n, "", dtype=object),
             "refused": np.zeros(n, bool), "steady": np.zeros(n, bool),
             "final_time": nan.copy(), "final_muscle_length": nan.copy(),
-            "final_tendon_force": nan.copy(), "time_at_vmax": nan.copy()}
+            "final_tendon_force": nan.copy(), "time_at_vmax": nan.copy(), "measures": {},
+            "measure_units": {}}
 
 
 def _refuse(out: dict, i: int, why: str) -> None:
@@ -172,12 +174,14 @@ def _refuse(out: dict, i: int, why: str) -> None:
     out["message"][i] = why
 
 
-def run_one(out: dict, i: int, lane: Lane, duration: float, samples: int) -> None:
-    """Lane ``i`` run by :func:`musclelab.simulate`, its outcomes written into ``out``."""
+def run_one(out: dict, i: int, lane: Lane, duration: float, samples: int,
+            first: int = 0) -> None:
+    """Lane ``i`` run by :func:`musclelab.simulate`, its outcomes written into ``out`` (a
+    refusal names it ``first + i``)."""
     try:
         res = simulate(lane.experiment, lane.parameters, duration, samples, model=lane.model)
     except (ModelDomainError, ValueError) as err:
-        _refuse(out, i, f"Lane {i} refused: {err}")
+        _refuse(out, i, f"Lane {first + i} refused: {err}")
         return
     write_result(out, i, res)
 
@@ -192,4 +196,14 @@ def write_result(out: dict, i: int, res) -> None:
     out["final_tendon_force"][i] = res.tendon_force[-1]
     reached = res.event_times("speed_limit_reached")
     out["time_at_vmax"][i] = reached[0] if len(reached) else np.nan
+    for name, measure in res.measures.items():
+        write_measure(out, name, measure.unit, i, measure.value)
+
+
+def write_measure(out: dict, name: str, unit: str, i, value) -> None:
+    """Lane(s) ``i``'s value of the measure ``name`` [``unit``] (NaN for the others)."""
+    if name not in out["measures"]:
+        out["measures"][name] = np.full(len(out["ok"]), np.nan)
+        out["measure_units"][name] = unit
+    out["measures"][name][i] = value
 
