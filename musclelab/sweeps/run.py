@@ -78,6 +78,9 @@ def sweep(experiments, parameters, duration: float = 1.0, samples: int = 1001, *
     if not 2 <= samples <= MAX_SAMPLES:
         raise ValueError(f"samples = {samples} is out of range: allowed 2 <= samples <= "
                          f"{MAX_SAMPLES}")
+    if chunk_size is not None and client is None:
+        raise ValueError(f"chunk_size = {chunk_size!r} needs a cluster: it is the number of "
+                         "lanes per task on client= (one process runs all lanes together)")
     lanes = broadcast_lanes(experiments, parameters, model)
     if client is not None:
         from .cluster import sweep_on_cluster
