@@ -35,3 +35,13 @@ EQUILIBRIUM_STYLES = ((GREEN, True, "equilibrium, stable (filled)"),
 LEGEND_STYLE = {"fill": "white", "fill-opacity": 0.85, "stroke": LIGHT_GREY, "font-size": "7px"}
 LEGEND_TEXT = {"font-size": "11.5px"}
 TITLE_STYLE = {"font-size": "14px"}
+#: The outcome map's categories (musclelab/ui/outcome_grid.py: CATEGORIES, in order): settles
+#: at A, B, C, another equilibrium; still moving; stops early; refused (the neutral grey).
+OUTCOME_COLOURS = {"A": BLUE, "B": ORANGE, "C": GREEN, "other": PURPLE, "moving": RED,
+                   "stopped": BLACK, "refused": GREY}
+#: The outcome map's sequential scale (viridis, low to high) and the colour of a cell without
+#: a value (never reached, did not settle, refused): a light grey, apart from every step of
+#: the scale with every kind of vision (tests/test_colour_vision.py).
+SEQUENTIAL = ("#440154", "#472d7b", "#3b528b", "#2c728e", "#21918c", "#28ae80", "#5ec962",
+              "#addc30", "#fde725")
+MISSING = LIGHT_GREY

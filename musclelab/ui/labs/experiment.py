@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import html
 
+import ipywidgets as widgets
+
 import musclelab as ml
 
 from .. import lab_class_name
@@ -57,6 +59,51 @@ class ExperimentLab(Lab):
 
     def forms(self) -> tuple:
         return (self.form,)
+
+    def _control_rows(self) -> list:
+        #: Outcome map (musclelab/ui/map_panel.py): its panel is built when first turned on
+        self.map_toggle = widgets.ToggleButton(
+            value=False, description="Outcome map", icon="th",
+            tooltip="Outcome map: how the run ends over two of this lab's settings; a click "
+                    "on the map moves the sliders there")
+        self.map_toggle.add_class("ml-map-toggle")
+        self.map_toggle.observe(lambda change: self._guarded(self._outcome_map,
+                                                             bool(change["new"])), "value")
+        self.map_panel = None
+        return [self.map_toggle, self.form.box]
+
+    @property
+    def outcome_map(self) -> bool:
+        """True while the outcome map is shown (the toggle)."""
+        return bool(self.map_toggle.value)
+
+    @outcome_map.setter
+    def outcome_map(self, on: bool) -> None:
+        self.map_toggle.value = bool(on)  # its observer does the rest
+
+    def _outcome_map(self, on: bool) -> None:
+        from ..map_panel import MapPanel
+
+        children = list(self._controls_box.children)
+        if on:
+            if self.map_panel is None:
+                self.map_panel = MapPanel(self, **self.map_options)
+            if self.map_panel.box not in children:
+                children.insert(children.index(self.map_toggle) + 1, self.map_panel.box)
+                self._controls_box.children = children
+            self.map_panel.refresh()
+        elif self.map_panel is not None:
+            self.map_panel.stop()
+            self._controls_box.children = [c for c in children if c is not self.map_panel.box]
+
+    #: Keyword arguments of the map panel when it is built (tests: ``cells``, ``executor``).
+    map_options: dict = {}
+
+    def _update_block(self) -> bool:
+        ok = super()._update_block()
+        if ok and self.map_panel is not None and self.map_toggle.value:
+            self.map_panel.refresh()
+        return ok
 
     def _take(self, *inputs):
         return take_snapshot(*inputs)
