@@ -163,14 +163,14 @@ class MapPanel:
                                  names=["current setting"], display_names=False,
                                  enable_hover=False)
         self.x_axis = bq.Axis(scale=self.x_scale, label="", grid_lines="none")
-        self.y_axis = bq.Axis(scale=self.y_scale, orientation="vertical", label="",
+        self.y_axis = bq.Axis(scale=self.y_scale, side="left", label="",
                               grid_lines="none", label_offset="40px")
-        self.colour_axis = bq.ColorAxis(scale=self.colour_scale, orientation="vertical",
-                                        side="right", label="", visible=False)
+        self.colour_axis = bq.ColorAxis(scale=self.colour_scale, side="right", label="",
+                                        visible=False)
         self.figure = bq.Figure()
         figure_init(self.figure, "ml-fig-map", "", [self.heatmap, self.marker],
                     [self.x_axis, self.y_axis, self.colour_axis], HEIGHT,
-                    margin={"right": 24, "top": 16, "left": 64})
+                    margin={"right": 80, "top": 16, "left": 64})
 
     # --- what the lab calls ----------------------------------------------------------------
     def request(self, cells: int | None = None) -> MapRequest:
