@@ -58,7 +58,8 @@ def test_every_lab_has_its_default_pair_among_its_settings():
         assert axis_names(description)[-1] == ACTIVATION
 
 
-@settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@settings(max_examples=12, deadline=None,
+          suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(kind=st.sampled_from(sorted(PAIRS)), row=st.integers(0, CELLS - 1),
        column=st.integers(0, CELLS - 1))
 def test_a_cell_is_the_run_of_its_setting(grids, kind, row, column):
@@ -159,7 +160,9 @@ def test_a_click_moves_the_sliders_to_the_cell():
     lab.outcome_map = True
     panel = lab.map_panel
     grid = panel.grid
-    panel.heatmap.selected = [[1, 4]]  # what the browser sends: [row, column]
+    # what the browser sends on a click: the cell hit
+    panel._on_cell_click(panel.heatmap, {"event": "element_click",
+                                         "data": {"rowNum": 1, "columnNum": 4, "color": 0}})
     assert lab.total_length.value == pytest.approx(grid.x[4] * 1000, abs=lab.total_length.step)
     assert lab.activation.value == pytest.approx(grid.y[1], abs=lab.activation.step)
     assert list(panel.marker.x) == [lab.total_length.value]

@@ -14,6 +14,8 @@ the slider handles have no focus outline. No trait of ipywidgets reaches those e
   unless it has one (a tooltip is one);
 * the content of a widget with CSS class :data:`LIVE` (the status line) becomes a polite live
   region (``role="status"``, ``aria-live="polite"``): a screen reader reads each new message;
+* a figure inside a widget of class :data:`DESCRIBED` becomes an image (``role="img"``) named
+  by the text of its :data:`FIGURE_LABEL` element (a caption a student sees too);
 * a style sheet (:data:`CSS`): text at AA contrast, a visible focus ring inside the labs, and
   the figures' boxes not scrollable regions (bqplot draws a figure a few pixels wider than its
   box, which made the box scroll, a region a keyboard cannot reach).
@@ -35,6 +37,10 @@ import anywidget
 
 #: CSS class of a widget whose content a screen reader announces when it changes.
 LIVE = "ml-live"
+#: A widget holding a figure (inside a widget of class DESCRIBED_FIGURE) and, somewhere in it,
+#: an element of class FIGURE_LABEL whose text names the figure: the figure becomes
+#: ``role="img"`` with that text as its ``aria-label`` (the outcome map, musclelab/ui/map_panel.py).
+DESCRIBED, DESCRIBED_FIGURE, FIGURE_LABEL = "ml-described", "ml-described-figure", "ml-figure-label"
 #: How long the script waits after a change of the page before it names what was added [ms].
 DEBOUNCE_MS = 120
 #: Focus ring: colour and width (3:1 against white and the light theme's greys).
@@ -115,12 +121,22 @@ function musclelabAccess(doc) {
       set(el, 'aria-live', 'polite');
     });
   }
+  function nameFigures(root) {
+    root.querySelectorAll('.""" + DESCRIBED + r"""').forEach((box) => {
+      const label = box.querySelector('.""" + FIGURE_LABEL + r"""');
+      const figure = box.querySelector('.""" + DESCRIBED_FIGURE + r""" .bqplot');
+      if (!label || !figure) { return; }
+      set(figure, 'role', 'img');
+      set(figure, 'aria-label', (label.textContent || '').trim());
+    });
+  }
   function run() {
     const root = doc.body;
     if (!root) { return; }
     nameSliders(root);
     nameButtons(root);
     liveRegions(root);
+    nameFigures(root);
   }
   const style = doc.createElement('style');
   style.id = 'ml-access-style';

@@ -25,7 +25,7 @@ import numpy as np
 
 import musclelab as ml
 
-from .access import LIVE
+from .access import DESCRIBED, DESCRIBED_FIGURE, FIGURE_LABEL, LIVE
 from .figures.factories import figure_init
 from .figures.style import BLACK, MISSING, OUTCOME_COLOURS, SEQUENTIAL
 from .legend import SWATCH_H, SWATCH_W
@@ -127,11 +127,12 @@ class MapPanel:
         self.caption.add_class("ml-map-status")
         self.caption.add_class(LIVE)
         figure_box = widgets.VBox([self.figure], layout=widgets.Layout(width="100%"))
-        figure_box.add_class("ml-described-figure")
+        figure_box.add_class(DESCRIBED_FIGURE)
         self.box = widgets.VBox([self.x_select, self.y_select, self.quantity, self.caption,
                                  figure_box, self.legend],
                                 layout=widgets.Layout(width="100%"))
         self.box.add_class("ml-map")
+        self.box.add_class(DESCRIBED)
         #: the grid on screen (None before the first), and the request it answers
         self.grid = None
         #: the grid key + quantity of the newest map asked for
@@ -142,6 +143,7 @@ class MapPanel:
         for w in (self.x_select, self.y_select, self.quantity):
             w.observe(self._on_choice, "value")
         self.heatmap.observe(self._on_select, "selected")
+        self.heatmap.on_element_click(self._on_cell_click)
 
     # --- the figure -----------------------------------------------------------------------
     def _build_figure(self) -> None:
@@ -155,14 +157,17 @@ class MapPanel:
             row=np.linspace(0.0, 1.0, n + 1), column=np.linspace(0.0, 1.0, n + 1),
             color=blank, stroke=None, null_color=MISSING,
             scales={"row": self.y_scale, "column": self.x_scale, "color": self.colour_scale},
-            interactions={"click": "select"}, selected_style={}, unselected_style={},
+            # no "select": bqplot 0.13's GridHeatMap selection reads its cell from the d3
+            # event (it gets no cell); without it a click sends the cell it hit
+            # (element_click, with the cell's rowNum and columnNum)
+            interactions={}, selected_style={}, unselected_style={},
             anchor_style={})
         self.marker = bq.Scatter(x=[0.5], y=[0.5], scales={"x": self.x_scale, "y": self.y_scale},
                                  marker="diamond", colors=["white"], stroke=BLACK,
                                  stroke_width=2.5, default_size=150, fill=True,
                                  names=["current setting"], display_names=False,
                                  enable_hover=False)
-        self.x_axis = bq.Axis(scale=self.x_scale, label="", grid_lines="none")
+        self.x_axis = bq.Axis(scale=self.x_scale, label="", grid_lines="none", num_ticks=5)
         self.y_axis = bq.Axis(scale=self.y_scale, side="left", label="",
                               grid_lines="none", label_offset="40px")
         self.colour_axis = bq.ColorAxis(scale=self.colour_scale, side="right", label="",
@@ -170,7 +175,7 @@ class MapPanel:
         self.figure = bq.Figure()
         figure_init(self.figure, "ml-fig-map", "", [self.heatmap, self.marker],
                     [self.x_axis, self.y_axis, self.colour_axis], HEIGHT,
-                    margin={"right": 80, "top": 16, "left": 64})
+                    margin={"right": 70, "top": 16, "left": 56})
 
     # --- what the lab calls ----------------------------------------------------------------
     def request(self, cells: int | None = None) -> MapRequest:
@@ -335,7 +340,7 @@ class MapPanel:
             outcome = self.current_outcome(request)
         except Exception as exc:  # noqa: BLE001 - a setting the model refuses
             outcome = f"refused ({exc})"
-        lines = [f"<span class='ml-figure-label'>{html.escape(title)}.</span>",
+        lines = [f"<span class='{FIGURE_LABEL}'>{html.escape(title)}.</span>",
                  f"Current setting ({html.escape(where)}, the white diamond): "
                  f"{html.escape(outcome)}."]
         if computing:
@@ -365,6 +370,14 @@ class MapPanel:
         row, column = (int(v) for v in np.asarray(selected)[-1])
         self.heatmap.selected = None
         self.lab._guarded(self.choose_cell, row, column)
+
+    def _on_cell_click(self, mark, content) -> None:
+        data = content.get("data") if isinstance(content, dict) else None
+        if not isinstance(data, dict):
+            return
+        row, column = data.get("rowNum"), data.get("columnNum")
+        if isinstance(row, (int, float)) and isinstance(column, (int, float)):
+            self.lab._guarded(self.choose_cell, int(row), int(column))
 
     def choose_cell(self, row: int, column: int) -> None:
         """Move the two sliders to the cell at ``row`` (along y) and ``column`` (along x) of

@@ -35,6 +35,9 @@ from browser_harness import (
 )
 
 HERE = Path(__file__).resolve().parent
+#: The outcome maps' cells per side in the servers' kernels (coarse, fine): a map of the app's
+#: 50 × 50 and 100 × 100 takes seconds until the vectorised sweep lands (test_outcome_map.py).
+MAP_CELLS_ENV, MAP_CELLS = "MUSCLELAB_MAP_CELLS", "8,12"
 
 # Default timeout of every Playwright action and expect() in these tests. A Voila page load
 # takes 1-3 s here (kernel start and notebook run, or a pre-heated kernel's result); a loaded
@@ -74,7 +77,10 @@ def _require_browser_stack() -> None:
 
 @pytest.fixture(scope="session")
 def jupyter_env(tmp_path_factory: pytest.TempPathFactory) -> dict[str, str]:
-    return isolated_jupyter_env(tmp_path_factory.mktemp("jupyter"))
+    env = isolated_jupyter_env(tmp_path_factory.mktemp("jupyter"))
+    # small outcome maps (musclelab/ui/outcome_grid.py: CELLS_ENV), unless the caller says
+    env.setdefault(MAP_CELLS_ENV, MAP_CELLS)
+    return env
 
 
 def _require_notebook(path: Path) -> None:
