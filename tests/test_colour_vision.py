@@ -32,7 +32,13 @@ from colour_vision import (
 )
 
 import musclelab.ui as mui
-from musclelab.ui.figures.style import EVENT_COLOURS, FORMULATION_COLOURS
+from musclelab.ui.figures.style import (
+    EVENT_COLOURS,
+    FORMULATION_COLOURS,
+    MISSING,
+    OUTCOME_COLOURS,
+    SEQUENTIAL,
+)
 from musclelab.ui.legend import DASHES, entries
 
 #: Two colours of one figure at least this far apart (CIEDE2000) with every kind of vision:
@@ -173,7 +179,14 @@ def test_contrast_ratio_is_wcag_s():
 
 # --- the figures' colours -------------------------------------------------------------------
 
-GROUPS = {"formulations": FORMULATION_COLOURS, "events": EVENT_COLOURS}
+GROUPS = {"formulations": FORMULATION_COLOURS, "events": EVENT_COLOURS,
+          "outcome map": OUTCOME_COLOURS}
+
+
+def test_the_maps_missing_grey_stays_apart_from_every_step_of_its_scale():
+    for colour in SEQUENTIAL:
+        d, vision = worst(colour, MISSING)
+        assert d >= MIN_DISTANCE, f"{colour} and the grey {MISSING}: ΔE00 {d:.1f} ({vision})"
 
 
 @pytest.mark.parametrize("group", GROUPS)

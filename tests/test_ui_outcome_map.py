@@ -28,7 +28,7 @@ from musclelab.ui.outcome_grid import (
 
 CELLS = 5
 PAIRS = {"isometric": ("total_length", ACTIVATION), "isotonic": ("load", ACTIVATION),
-         "quick_release": ("total_length", "load"), "generic": ("final_total_length", "rate")}
+         "quick_release": ("total_length", "load"), "generic": ("initial_total_length", "rate")}
 
 
 @pytest.fixture(scope="module")

@@ -42,12 +42,6 @@ CELLS_ENV = "MUSCLELAB_MAP_CELLS"
 REST_S = 0.4
 #: Lanes per call of ``ml.sweep``: a newer request stops a running map between two chunks.
 CHUNK_LANES = 500
-#: The two settings each lab's map starts with (x, y); a lab not listed: its first input
-#: and the activation.
-DEFAULT_PAIRS = {"isometric": ("total_length", ACTIVATION),
-                 "isotonic": ("load", ACTIVATION),
-                 "quick_release": ("total_length", "load"),
-                 "generic": ("final_total_length", "rate")}
 #: What a map's colour shows: (key, words for the selector).
 QUANTITIES = (("outcome", "outcome"), ("force", "steady tendon force"),
               ("vmax_time", "time at which −vmax is first reached"))
@@ -111,12 +105,17 @@ def axis_names(description) -> tuple[str, ...]:
 
 
 def default_pair(description) -> tuple[str, str]:
-    """The (x, y) a lab's map starts with (:data:`DEFAULT_PAIRS`)."""
-    names = axis_names(description)
-    pair = DEFAULT_PAIRS.get(description.name)
-    if pair is None or not all(n in names for n in pair):
-        pair = (names[0], ACTIVATION)
-    return pair
+    """The (x, y) a lab's map starts with, read off the description (no experiment is named
+    here): among the required inputs that are not the start state, the first and the last
+    when there are three or more (quick release: L × F; generic: L0 × C), else the first and
+    the activation (isometric: L × φ; isotonic: F × φ)."""
+    prescribed = [item.name for item in description.inputs
+                  if not item.optional and not item.start]
+    if not prescribed:
+        return axis_names(description)[0], ACTIVATION
+    if len(prescribed) >= 3:
+        return prescribed[0], prescribed[-1]
+    return prescribed[0], ACTIVATION
 
 
 def make_axis(description, name: str, parameters) -> Axis:
