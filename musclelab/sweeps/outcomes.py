@@ -15,7 +15,6 @@ from types import MappingProxyType
 
 import numpy as np
 
-from ..equilibria import equilibria
 from ..files import writing
 from ..simulation import simulate
 
@@ -118,19 +117,14 @@ class Sweep:
     @property
     def equilibrium(self) -> np.ndarray:
         """The label ("A", "B", "C", ...) of the equilibrium each steady lane settles at
-        (model.md §7: the nearest of :func:`musclelab.equilibria` at the run's end); "" for
-        a lane that did not settle. Computed on first use (about 0.3 ms a steady lane)."""
+        (model.md §7: the stable one of :func:`musclelab.equilibria` at the run's end that
+        holds its final muscle length); "" for a lane that did not settle. Computed on first
+        use (:mod:`.labels`)."""
         if self._equilibrium is None:
-            labels = np.full(len(self), "", dtype=object)
-            for i in np.flatnonzero(self.steady):
-                lane = self.lanes[i]
-                found = [e for e in equilibria(lane.experiment, lane.parameters,
-                                               time=self.duration)
-                         if e.kind != "unstable"]
-                if found:
-                    LM = self.final_muscle_length[i]
-                    labels[i] = min(found, key=lambda e: _distance(e, LM)).label
-            self._equilibrium = labels
+            from .labels import labels
+
+            self._equilibrium = labels(self.lanes, self.final_muscle_length, self.steady,
+                                       self.duration)
         return self._equilibrium
 
     @property
@@ -234,13 +228,6 @@ def concatenate(parts) -> Sweep:
 #: The per-lane array fields of :class:`Sweep`, in order.
 ARRAY_FIELDS = ("ok", "message", "refused", "steady", "final_time", "final_muscle_length",
                 "final_tendon_force", "time_at_vmax")
-
-
-def _distance(equilibrium, LM: float) -> float:
-    if equilibrium.interval is not None:
-        low, high = equilibrium.interval
-        return 0.0 if low <= LM <= high else min(abs(LM - low), abs(LM - high))
-    return abs(equilibrium.muscle_length - LM)
 
 
 def _model_name(model) -> str:
