@@ -107,6 +107,20 @@ def test_kernel_lanes_are_the_runs_of_simulate(batch, level):
     s = sweep_of(lanes, duration, samples)
     for i, lane in enumerate(lanes):
         assert_lane_is_its_run(s, i, lane, duration, samples)
+        if s.steady[i]:  # the label ml.equilibria gives the equilibrium it sits at
+            found = [e for e in ml.equilibria(lane.experiment, lane.parameters, time=duration)
+                     if e.kind != "unstable"]
+            LM = s.final_muscle_length[i]
+            nearest = min(found, key=lambda e: _distance(e, LM)).label if found else ""
+            assert s.equilibrium[i] == nearest
+            assert s.outcome[i] == (nearest or "moving")
+
+
+def _distance(e, LM):
+    if e.interval is not None:
+        return 0.0 if e.interval[0] <= LM <= e.interval[1] else \
+            min(abs(LM - e.interval[0]), abs(LM - e.interval[1]))
+    return abs(e.muscle_length - LM)
 
 
 def _with_activation(experiment, level):

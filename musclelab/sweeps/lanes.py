@@ -356,11 +356,8 @@ def _write(out, indices, lanes, x, jobs1, run1, jobs2, run2, t, duration):
                                    run2, t, duration, bool(near[k]))
 
 
-def _steps(run, jobs, k):
-    """Lane ``k``'s job in ``jobs``, its accepted steps ``(t0, h, y0, q)`` and its position
-    among the run's started jobs."""
-    j = int(np.flatnonzero(jobs.lane == k)[0])
-    p = int(run.order[j])
+def _steps(run, p):
+    """The accepted steps ``(t0, h, y0, q)`` of the run's started job ``p``, in time order."""
     if run.sorted_log is None:  # the log in job order, each job's steps in time order
         lane, *columns = run.end.log
         order = np.argsort(lane, kind="stable")
@@ -368,57 +365,86 @@ def _steps(run, jobs, k):
         run.sorted_log = bounds, [c[order] for c in columns]
     bounds, (t0, h, y0, *q) = run.sorted_log
     a, b = bounds[p], bounds[p + 1]
-    return j, (t0[a:b], h[a:b], y0[a:b], np.column_stack([c[a:b] for c in q])), p
+    return t0[a:b], h[a:b], y0[a:b], np.column_stack([c[a:b] for c in q])
+
+
+def _phases_of(k, jobs1, run1, jobs2, run2):
+    """Lane ``k``'s started phases: ``(phase, jobs, run, job index, started position)``."""
+    out = []
+    for phase, (jobs, run) in enumerate(((jobs1, run1), (jobs2, run2))):
+        if run is None or run.end is None:
+            continue
+        j = np.flatnonzero(jobs.lane == k)
+        if j.size and run.started[j[0]]:
+            out.append((phase, jobs, run, int(j[0]), int(run.order[j[0]])))
+    return out
 
 
 def _write_from_trajectory(out, i, lane, k, x, jobs1, run1, jobs2, run2, t, duration, near):
-    """Lane ``i``'s outcomes as :func:`musclelab.simulate` finds them on its samples, from
-    the dense trajectories of its phases."""
-    solved = []
-    for phase, (jobs, run) in enumerate(((jobs1, run1), (jobs2, run2))):
-        if run is None or run.end is None or not np.any(jobs.lane[run.started] == k):
-            continue
-        j, (t0, h, y0, q), p = _steps(run, jobs, k)
-        end = run.end
-        reason = end.stop_reason(p, STOP_REASONS)
-        if t0.size == 0:
-            t0, h, y0, q = (np.array([jobs.start[j]]), np.ones(1), np.array([jobs.LM0[j]]),
-                            np.zeros((1, 4)))
-        traj = DenseTrajectory(t0=t0, h=h, y0=y0, q=q, t_end=float(end.t[p]),
-                               y_end=float(end.y[p]), reason=reason, crossings=[],
-                               n_rhs=int(end.n_rhs[p]))
-        formulation, loading, activation = _objects(lane, phase, duration,
-                                                    x.formulations[x.group[k]])
-        solved.append(SolvedPhase(float(jobs.start[j]), float(jobs.end[j]), loading,
-                                  formulation, traj, activation))
-    last = solved[-1]
-    formulation, traj = last.solver, last.trajectory
-    ok = traj.reason is StopReason.COMPLETED
-    kept = t if ok else t[t <= traj.t_end]
+    """Lane ``i``'s outcomes as :func:`musclelab.simulate` finds them on its samples: its
+    last sample from the dense output of the phase that holds it and, for a lane that came
+    near -vmax, the speed events from its phases as :class:`~musclelab.simulation.
+    SolvedPhase` (simulate's own code)."""
+    phases = _phases_of(k, jobs1, run1, jobs2, run2)
+    phase, jobs, run, j, p = phases[-1]
+    end = run.end
+    reason = end.stop_reason(p, STOP_REASONS)
+    ok = reason is StopReason.COMPLETED
+    t_end, y_end = float(end.t[p]), float(end.y[p])
+    kept = t if ok else t[t <= t_end]
     ts = float(kept[-1])
-    phase = last if ts >= last.start or len(solved) == 1 else solved[-2]
-    LM = float(traj.y_end) if ok else float(phase.trajectory(np.array([ts]))[0])
-    FT = float(phase.loading.tendon_force_scalar(ts, LM))
+    held = phases[-1] if ts >= jobs.start[j] or len(phases) == 1 else phases[-2]
+    _, h_jobs, h_run, hj, hp = held
     if ok:
-        v = float(run_end_speed(solved))
+        LM = y_end
+    else:
+        t0, h, y0, q = _steps(h_run, hp)
+        s = min(max(int(np.searchsorted(t0, ts, side="right")) - 1, 0), t0.size - 1)
+        LM = float(_dense_at(t0[s], h[s], y0[s], q[s], ts)) if t0.size else float(h_jobs.LM0[hj])
+    FT = float(_tendon_force(h_jobs.model.take(np.array([hj])), np.array([LM]))[0])
+    formulation = x.formulations[x.group[k]]
+    if ok:
+        v = float(end.f[p])
         steady = abs(v) < STEADY_SPEED_FRACTION * formulation.vmax
-        out["message"][i] = summary_message(LM, FT, v, steady)
+        out["message"][i] = Deferred(summary_message, LM, FT, v, steady)
     else:
         steady = False
-        out["message"][i] = formulation.stop_message(last.loading, last.activation, traj)
+        out["message"][i] = Deferred(stop_words, lane, phase, duration, t_end, y_end, reason)
     out["ok"][i] = ok
     out["steady"][i] = steady
     out["final_time"][i] = ts
     out["final_muscle_length"][i] = LM
     out["final_tendon_force"][i] = FT
     if near:
+        solved = []
+        for phase_k, jobs_k, run_k, jk, pk in phases:
+            t0, h, y0, q = _steps(run_k, pk)
+            if t0.size == 0:
+                t0, h, y0, q = (np.array([jobs_k.start[jk]]), np.ones(1),
+                                np.array([jobs_k.LM0[jk]]), np.zeros((1, 4)))
+            traj = DenseTrajectory(t0=t0, h=h, y0=y0, q=q, t_end=float(run_k.end.t[pk]),
+                                   y_end=float(run_k.end.y[pk]),
+                                   reason=run_k.end.stop_reason(pk, STOP_REASONS),
+                                   crossings=[], n_rhs=int(run_k.end.n_rhs[pk]))
+            _, loading, activation = _objects(lane, phase_k, duration, formulation)
+            solved.append(SolvedPhase(float(jobs_k.start[jk]), float(jobs_k.end[jk]), loading,
+                                      formulation, traj, activation))
         out["time_at_vmax"][i] = _first_vmax(solved, kept, formulation.vmax, ok)
 
 
-def run_end_speed(solved) -> float:
-    """The speed at the end of the last phase."""
-    last = solved[-1]
-    return last.speed(last.trajectory.t_end)
+def _dense_at(t0, h, y0, q, t):
+    x = (t - t0) / h
+    return y0 + h * x * (q[0] + x * (q[1] + x * (q[2] + x * q[3])))
+
+
+def stop_words(lane, phase: int, duration: float, t_end: float, y_end: float, reason) -> str:
+    """Why ``lane`` stopped in its phase ``phase`` at ``(t_end, y_end)``: the formulation's
+    words (:meth:`~musclelab.formulations.base.Solver.stop_message`)."""
+    formulation, loading, activation = _objects(lane, phase, duration)
+    end = DenseTrajectory(t0=np.array([t_end]), h=np.ones(1), y0=np.array([y_end]),
+                          q=np.zeros((1, 4)), t_end=t_end, y_end=y_end, reason=reason,
+                          crossings=[], n_rhs=0)
+    return formulation.stop_message(loading, activation, end)
 
 
 def _first_vmax(solved, kept, vmax: float, ok: bool) -> float:

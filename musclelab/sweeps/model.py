@@ -42,6 +42,13 @@ class LaneModel:
             setattr(self, name, constants[name])
         self.kinks = kinks
         self.stops = stops
+        self._kinds()
+
+    def _kinds(self):
+        """Whether all lanes, or none, hold a length, or are the elastic Hill model (the
+        right-hand side then skips the branch no lane takes)."""
+        self.all_held, self.none_held = bool(self.held.all()), not self.held.any()
+        self.all_scaled, self.none_scaled = bool(self.scaled.all()), not self.scaled.any()
 
     def __len__(self) -> int:
         return len(self.L)
@@ -53,25 +60,32 @@ class LaneModel:
             setattr(sub, name, getattr(self, name)[idx])
         sub.kinks = (self.kinks[0][idx], self.kinks[1][idx])
         sub.stops = (self.stops[0][idx], self.stops[1][idx])
+        sub._kinds()
         return sub
 
     def rhs(self, t, LM):
         """``(f, bad)`` at ``(t, LM)`` (arrays; time-independent: constant activation and a
         held length or a constant load)."""
-        stretch = self.L - LM - self.slack
-        taut = stretch > 0.0
-        tau = np.where(self.held,
-                       np.where(taut, self.ft_scale
-                                * np.expm1(np.minimum(self.ft_rate * stretch, MAX_EXPONENT)),
-                                0.0),
-                       self.load)
+        if self.none_held:
+            tau = self.load
+        else:
+            stretch = self.L - LM - self.slack
+            tau = np.where(stretch > 0.0, self.ft_scale * np.expm1(
+                np.minimum(self.ft_rate * stretch, MAX_EXPONENT)), 0.0)
+            if not self.all_held:
+                tau = np.where(self.held, tau, self.load)
         lam = LM * self.inv_L0M
         s = lam * lam - 1.0
         tau = tau - np.where(LM > self.L0M, self.k_pe * lam * s * np.exp(self.c2 * s * s), 0.0)
         d = LM - self.mu
         tau0 = self.steady * np.exp(-d * d * self.inv_two_var)
-        den = tau + np.where(self.scaled, self.A * tau0, self.a)
-        bad = ~(den > 0.0) | (self.scaled & ~(tau0 > self.least))
+        if self.none_scaled:
+            den = tau + self.a
+            bad = ~(den > 0.0)
+        else:
+            den = tau + np.where(self.scaled, self.A * tau0, self.a) if not self.all_scaled \
+                else tau + self.A * tau0
+            bad = ~(den > 0.0) | (self.scaled & ~(tau0 > self.least))
         return self.b * (tau - tau0) / den, bad
 
     def rhs_and_slope(self, t, LM):
