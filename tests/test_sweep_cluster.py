@@ -88,8 +88,15 @@ def mixed_lanes():
     return experiments, parameters, models
 
 
+#: A lane may run in the vectorised kernel in one batch and through ml.simulate in another
+#: (the kernel leaves a batch's last few lanes to it): the two agree to rounding, grown over
+#: a run's steps (7e-13 m seen on a 21 mm muscle).
+ROUNDING = 1e-9
+
+
 def assert_same_lanes(got: ml.Sweep, expected: ml.Sweep) -> None:
-    """Every per-lane array equal (NaN where NaN), every message the same, the lanes too."""
+    """Every per-lane array equal to rounding (NaN where NaN), every message the same, the
+    lanes too."""
     assert len(got) == len(expected)
     assert got.lanes == expected.lanes
     for name in ARRAY_FIELDS:
@@ -97,9 +104,11 @@ def assert_same_lanes(got: ml.Sweep, expected: ml.Sweep) -> None:
         assert a.dtype == b.dtype, name
         if name == "message":
             differ = [i for i in range(len(a)) if a[i] != b[i]]
+        elif a.dtype.kind == "f":
+            same = np.isclose(a, b, rtol=ROUNDING, atol=0.0) | (np.isnan(a) & np.isnan(b))
+            differ = np.flatnonzero(~same).tolist()
         else:
-            differ = np.flatnonzero(~((a == b) | (np.isnan(a) & np.isnan(b)))
-                                    if a.dtype.kind == "f" else a != b).tolist()
+            differ = np.flatnonzero(a != b).tolist()
         assert not differ, f"{name} differs at lanes {differ[:10]}: {a[differ[:3]]} vs " \
                            f"{b[differ[:3]]}"
 

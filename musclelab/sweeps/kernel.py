@@ -49,8 +49,11 @@ from ..integrator.tableaux import (
 from ..trajectory import StopReason
 
 _EPS = 2.220446049250313e-16
-#: Why a lane ended: codes of the ``reason`` array.
-COMPLETED, DOMAIN, STOPPED, MAX = 0, 1, 2, 3
+#: Why a lane ended: codes of the ``reason`` array (TAIL: left to the scalar integrator).
+COMPLETED, DOMAIN, STOPPED, MAX, TAIL = 0, 1, 2, 3, 4
+#: When this few lanes are left, a pass costs more than running them one by one: the kernel
+#: leaves them (reason TAIL) to :func:`musclelab.simulate`.
+TAIL_LANES = 8
 #: How a step attempt failed: none, Newton did not converge, the state left the domain.
 OK, NO_CONVERGENCE, OUT = 0, 1, 2
 
@@ -374,17 +377,18 @@ def _initial_step(m, t, y, f0, span, rtol, atol):
 
 
 def integrate_lanes(model, t_start, y_start, t_stop, *, rtol=1e-7, atol=1e-10,
-                    keep_log=False, near_speed=0.02) -> LaneEnd:
+                    keep_log=False, near_speed=0.02, tail=TAIL_LANES) -> LaneEnd:
     """Integrate ``dLM/dt = f`` of every lane of ``model`` from ``t_start`` to ``t_stop``
     (arrays), as :func:`musclelab.integrator.integrate` integrates each (one segment, the
-    kinks and stops of the model)."""
+    kinks and stops of the model). Once ``tail`` lanes or fewer are left, they end with the
+    reason :data:`TAIL` (their runs are left to the scalar integrator)."""
     with np.errstate(all="ignore"):
         return _integrate(model, np.asarray(t_start, float).copy(),
                           np.asarray(y_start, float).copy(), np.asarray(t_stop, float),
-                          rtol, atol, keep_log, near_speed)
+                          rtol, atol, keep_log, near_speed, tail)
 
 
-def _integrate(model, t, y, t_stop, rtol, atol, keep_log, near_speed):
+def _integrate(model, t, y, t_stop, rtol, atol, keep_log, near_speed, tail):
     n = len(model)
     kc0, kc1 = model.kinks
     sc0, sc1 = model.stops
@@ -409,6 +413,10 @@ def _integrate(model, t, y, t_stop, rtol, atol, keep_log, near_speed):
     while True:
         idx = np.flatnonzero(active)
         if idx.size == 0:
+            break
+        if idx.size <= tail:
+            reason[idx] = TAIL
+            active[idx] = False
             break
         over = steps[idx] >= MAX_STEPS
         if over.any():

@@ -34,7 +34,7 @@ from ..simulation import (
     summary_message,
 )
 from ..trajectory import DenseTrajectory, StopReason
-from .kernel import COMPLETED, integrate_lanes
+from .kernel import COMPLETED, TAIL, integrate_lanes
 from .model import LaneModel
 from .outcomes import Deferred
 from .run import run_one, write_measure
@@ -158,6 +158,8 @@ def run_kernel(out: dict, indices, lanes, duration: float, samples: int,
         out["refused"][i] = True
         out["message"][i] = Deferred(start_refusal, first + i, lanes[k], 0, duration, LM0,
                                      start)
+    for k in run1.tail:
+        run_one(out, indices[k], lanes[k], duration, samples, first)
     done1 = run1.lane_reason == COMPLETED
     second = jobs1.lane[run1.started & done1 & two[jobs1.lane]]
     # the second phase: the load from the release on, from where the first ended
@@ -168,7 +170,7 @@ def run_kernel(out: dict, indices, lanes, duration: float, samples: int,
                   np.full(second.size, duration), y_release[second], phase=1)
     run2 = _run_jobs(jobs2, lanes, duration) if second.size else None
     if run2 is not None:  # a second phase that cannot start: simulate says what it keeps
-        for k in run2.refused:
+        for k in (*run2.refused, *run2.tail):
             run_one(out, indices[k], lanes[k], duration, samples, first)
     t = np.linspace(0.0, duration, samples)
     _write(out, indices, lanes, x, jobs1, run1, jobs2, run2, t, duration)
@@ -224,10 +226,13 @@ class _Run:
     :class:`~.kernel.LaneEnd` (``end``, in the order of the started jobs) and
     ``lane_reason`` (per job; -1 where it did not start)."""
 
-    def __init__(self, started, refused, end, lane_reason, order):
+    def __init__(self, started, refused, end, lane_reason, order, lanes_started):
         self.started, self.refused, self.end = started, refused, end
         self.lane_reason, self.order = lane_reason, order
         self.sorted_log = None
+        #: the lanes the kernel left to simulate (its last few: TAIL)
+        self.tail = [] if end is None else \
+            [int(k) for k in lanes_started[end.reason == TAIL]]
 
 
 def _run_jobs(jobs, lanes, duration) -> _Run:
@@ -253,7 +258,7 @@ def _run_jobs(jobs, lanes, duration) -> _Run:
         lane_reason[go] = end.reason
     order = np.full(n, -1)
     order[go] = np.arange(go.size)
-    return _Run(started, refused, end, lane_reason, order)
+    return _Run(started, refused, end, lane_reason, order, jobs.lane[go])
 
 
 def _tendon_force(m, LM):
@@ -319,8 +324,10 @@ def _write(out, indices, lanes, x, jobs1, run1, jobs2, run2, t, duration):
         s = np.flatnonzero(run.started)
         last_run[jobs.lane[s]] = phase
         pos[jobs.lane[s]] = run.order[s]
-    if run2 is not None:  # a lane run again through simulate has its outcomes already
-        last_run[list(run2.refused)] = -1
+    # a lane run again through simulate has its outcomes already
+    last_run[run1.tail] = -1
+    if run2 is not None:
+        last_run[[*run2.refused, *run2.tail]] = -1
     near = np.zeros(n, bool)  # some phase of the lane came near -vmax
     for jobs, run in ((jobs1, run1), (jobs2, run2)):
         if run is not None and run.end is not None:
@@ -415,7 +422,7 @@ def _write_from_trajectory(out, i, lane, k, x, jobs1, run1, jobs2, run2, t, dura
     out["final_time"][i] = ts
     out["final_muscle_length"][i] = LM
     out["final_tendon_force"][i] = FT
-    if near:
+    if near and _sample_margin(phases, kept, formulation.vmax) <= TOUCH_FRACTION:
         solved = []
         for phase_k, jobs_k, run_k, jk, pk in phases:
             t0, h, y0, q = _steps(run_k, pk)
@@ -430,6 +437,28 @@ def _write_from_trajectory(out, i, lane, k, x, jobs1, run1, jobs2, run2, t, dura
             solved.append(SolvedPhase(float(jobs_k.start[jk]), float(jobs_k.end[jk]), loading,
                                       formulation, traj, activation))
         out["time_at_vmax"][i] = _first_vmax(solved, kept, formulation.vmax, ok)
+
+
+def _sample_margin(phases, kept, vmax: float) -> float:
+    """The least ``(v + vmax) / vmax`` over the samples ``kept`` (from each phase's dense
+    output and right-hand side): simulate looks for a speed event only where it is below
+    TOUCH_FRACTION (a sign change, or a minimum that close to -vmax)."""
+    least = np.inf
+    for n, (_, jobs, run, j, p) in enumerate(phases):
+        start = jobs.start[j]
+        stop = phases[n + 1][1].start[phases[n + 1][3]] if n + 1 < len(phases) else np.inf
+        times = kept[(kept >= start) & (kept < stop)] if n + 1 < len(phases) else \
+            kept[kept >= start]
+        t0, h, y0, q = _steps(run, p)
+        if times.size == 0 or t0.size == 0:
+            continue
+        s = np.clip(np.searchsorted(t0, times, side="right") - 1, 0, t0.size - 1)
+        LM = _dense_at(t0[s], h[s], y0[s], q[s].T, times)
+        model = jobs.model.take(np.full(times.size, j))
+        with np.errstate(all="ignore"):
+            v, _ = model.rhs(times, LM)
+        least = min(least, float(np.min((v + vmax) / vmax)))
+    return least
 
 
 def _dense_at(t0, h, y0, q, t):

@@ -10,7 +10,7 @@ of 1001 samples and 13 columns would be a gigabyte. :meth:`Sweep.result` gives t
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from typing import NamedTuple
 from types import MappingProxyType
 
 import numpy as np
@@ -29,9 +29,9 @@ OUTCOME_COLUMNS = {
 }
 
 
-@dataclass(frozen=True)
-class Lane:
-    """What one lane runs: the experiment, the parameter set and the formulation's name."""
+class Lane(NamedTuple):
+    """What one lane runs: the experiment, the parameter set and the formulation (its name,
+    or a class)."""
 
     experiment: object
     parameters: object

@@ -149,11 +149,22 @@ def run_lanes(lanes, duration: float, samples: int, first: int = 0) -> Sweep:
     n = len(lanes)
     out = empty_outcomes(n)
     in_kernel = []
+    kinds = {}  # what the checks found of a kind of lane (they read only the kinds)
     for i, lane in enumerate(lanes):
-        why = check_lane(first + i, lane)
-        if why is not None:
+        e = lane.experiment
+        try:
+            kind = (type(e), type(lane.parameters), lane.model, type(e.activation))
+            known = kinds.get(kind)
+        except (AttributeError, TypeError):  # not an experiment, an unhashable model
+            kind = known = None
+        if known is None:
+            why = check_lane(first + i, lane)
+            known = "refused" if why is not None else "kernel" if covered(lane) else "one"
+            if kind is not None and why is None:
+                kinds[kind] = known
+        if known == "refused":
             _refuse(out, i, why)
-        elif covered(lane):
+        elif known == "kernel":
             in_kernel.append(i)
         else:
             run_one(out, i, lane, duration, samples, first)
