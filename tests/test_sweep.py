@@ -20,6 +20,7 @@ from hypothesis import strategies as st
 from strategies import experiments, parameter_sets
 
 import musclelab as ml
+from musclelab.sweeps import kernel, run
 from musclelab.sweeps.lanes import covered
 from musclelab.sweeps.outcomes import Lane
 
@@ -46,6 +47,14 @@ def batches(draw, max_lanes=6, names=None, models=ml.formulations.NAMES):
     duration = draw(st.sampled_from([0.3, 1.0, 2.0]))
     samples = draw(st.sampled_from([201, 1001]))
     return lanes, duration, samples
+
+
+@pytest.fixture(autouse=True)
+def every_lane_in_the_kernel(monkeypatch):
+    """The kernel takes batches of KERNEL_LANES or more and leaves their last few lanes to
+    ml.simulate (TAIL_LANES): here it runs all, so that small batches test the kernel."""
+    monkeypatch.setattr(kernel, "TAIL_LANES", 0)
+    monkeypatch.setattr(run, "KERNEL_LANES", 0)
 
 
 def sweep_of(lanes, duration, samples):

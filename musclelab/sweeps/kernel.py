@@ -54,8 +54,12 @@ COMPLETED, DOMAIN, STOPPED, MAX, TAIL = 0, 1, 2, 3, 4
 #: When this few lanes are left, a pass costs more than running them one by one: the kernel
 #: leaves them (reason TAIL) to :func:`musclelab.simulate`.
 TAIL_LANES = 8
-#: How a step attempt failed: none, Newton did not converge, the state left the domain.
-OK, NO_CONVERGENCE, OUT = 0, 1, 2
+#: How a step attempt failed: none, Newton did not converge, the state left the domain (SKIP:
+#: the lane had ended, its attempt is ignored).
+OK, NO_CONVERGENCE, OUT, SKIP = 0, 1, 2, 3
+#: The passes gather the active lanes afresh when fewer than this fraction of those they run
+#: on are active.
+COMPACT = 0.7
 
 
 class LaneEnd:
@@ -377,11 +381,13 @@ def _initial_step(m, t, y, f0, span, rtol, atol):
 
 
 def integrate_lanes(model, t_start, y_start, t_stop, *, rtol=1e-7, atol=1e-10,
-                    keep_log=False, near_speed=0.02, tail=TAIL_LANES) -> LaneEnd:
+                    keep_log=False, near_speed=0.02, tail=None) -> LaneEnd:
     """Integrate ``dLM/dt = f`` of every lane of ``model`` from ``t_start`` to ``t_stop``
     (arrays), as :func:`musclelab.integrator.integrate` integrates each (one segment, the
     kinks and stops of the model). Once ``tail`` lanes or fewer are left, they end with the
-    reason :data:`TAIL` (their runs are left to the scalar integrator)."""
+    reason :data:`TAIL` (their runs are left to the scalar integrator; default
+    :data:`TAIL_LANES`)."""
+    tail = TAIL_LANES if tail is None else tail
     with np.errstate(all="ignore"):
         return _integrate(model, np.asarray(t_start, float).copy(),
                           np.asarray(y_start, float).copy(), np.asarray(t_stop, float),
@@ -410,30 +416,43 @@ def _integrate(model, t, y, t_stop, rtol, atol, keep_log, near_speed, tail):
     calm = np.zeros(n, dtype=np.int64)
     log = [] if keep_log else None
     active = (~bad) & (t < t_stop)
+    # the passes run on the lanes of ``cur`` (the active ones and a few that have ended since
+    # it was taken: their attempts are computed and ignored), taken afresh only when fewer
+    # than COMPACT of them are active: a gather of every constant costs more than a pass
+    # over some ended lanes
+    cur, m = np.arange(n), model
     while True:
-        idx = np.flatnonzero(active)
-        if idx.size == 0:
+        live = active[cur]
+        count_live = int(np.count_nonzero(live))
+        if count_live == 0:
             break
-        if idx.size <= tail:
-            reason[idx] = TAIL
-            active[idx] = False
+        if count_live <= tail:
+            ending = cur[live]
+            reason[ending] = TAIL
+            active[ending] = False
             break
-        over = steps[idx] >= MAX_STEPS
+        over = live & (steps[cur] >= MAX_STEPS)
         if over.any():
-            reason[idx[over]] = MAX
-            active[idx[over]] = False
-            idx = idx[~over]
-            if idx.size == 0:
+            reason[cur[over]] = MAX
+            active[cur[over]] = False
+            live &= ~over
+            count_live = int(np.count_nonzero(live))
+            if count_live == 0:
                 break
-        m = model.take(idx) if idx.size < n else model
+        if count_live < COMPACT * cur.size:
+            cur = cur[live]
+            m = model.take(cur)
+            live = np.ones(cur.size, bool)
+        idx = cur
         ti, yi, k1i, seg_end = t[idx], y[idx], k1[idx], t_stop[idx]
         hi = np.minimum(h[idx], seg_end - ti)
         hi = np.where(seg_end - (ti + hi) < 1e-12 * np.maximum(1.0, np.abs(seg_end)),
                       seg_end - ti, hi)
-        st = stiff[idx]
+        st = stiff[idx] & live
         res = _attempt(m, radau, idx, st, ti, yi, hi, k1i, rtol, atol)
         status, y_new, err, q, k, hj, hl, f1, calls = res
-        n_rhs[idx] += calls
+        status = np.where(live, status, SKIP)
+        n_rhs[idx] += np.where(live, calls, 0)
         # failed attempts: shorter, or the run ends at the domain's edge
         new_h = hi.copy()
         failed_nc = status == NO_CONVERGENCE

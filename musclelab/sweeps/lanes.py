@@ -422,7 +422,8 @@ def _write_from_trajectory(out, i, lane, k, x, jobs1, run1, jobs2, run2, t, dura
     out["final_time"][i] = ts
     out["final_muscle_length"][i] = LM
     out["final_tendon_force"][i] = FT
-    if near and _sample_margin(phases, kept, formulation.vmax) <= TOUCH_FRACTION:
+    v = _sample_speeds(phases, kept) if near else None
+    if near and np.min((v + formulation.vmax) / formulation.vmax) <= TOUCH_FRACTION:
         solved = []
         for phase_k, jobs_k, run_k, jk, pk in phases:
             t0, h, y0, q = _steps(run_k, pk)
@@ -436,29 +437,31 @@ def _write_from_trajectory(out, i, lane, k, x, jobs1, run1, jobs2, run2, t, dura
             _, loading, activation = _objects(lane, phase_k, duration, formulation)
             solved.append(SolvedPhase(float(jobs_k.start[jk]), float(jobs_k.end[jk]), loading,
                                       formulation, traj, activation))
-        out["time_at_vmax"][i] = _first_vmax(solved, kept, formulation.vmax, ok)
+        out["time_at_vmax"][i] = _first_vmax(solved, kept, v, formulation.vmax, ok)
 
 
-def _sample_margin(phases, kept, vmax: float) -> float:
-    """The least ``(v + vmax) / vmax`` over the samples ``kept`` (from each phase's dense
-    output and right-hand side): simulate looks for a speed event only where it is below
-    TOUCH_FRACTION (a sign change, or a minimum that close to -vmax)."""
-    least = np.inf
+def _sample_speeds(phases, kept) -> np.ndarray:
+    """The contraction speed at the samples ``kept``, from the dense output and right-hand
+    side of the phase that holds each (simulate looks for a speed event only where one comes
+    within TOUCH_FRACTION vmax of -vmax: a sign change, or a minimum that close)."""
+    v = np.full(kept.size, np.inf)
     for n, (_, jobs, run, j, p) in enumerate(phases):
-        start = jobs.start[j]
-        stop = phases[n + 1][1].start[phases[n + 1][3]] if n + 1 < len(phases) else np.inf
-        times = kept[(kept >= start) & (kept < stop)] if n + 1 < len(phases) else \
-            kept[kept >= start]
+        inside = kept >= jobs.start[j]
+        if n + 1 < len(phases):
+            nxt = phases[n + 1]
+            inside &= kept < nxt[1].start[nxt[3]]
+        times = kept[inside]
         t0, h, y0, q = _steps(run, p)
-        if times.size == 0 or t0.size == 0:
+        if times.size == 0:
             continue
-        s = np.clip(np.searchsorted(t0, times, side="right") - 1, 0, t0.size - 1)
-        LM = _dense_at(t0[s], h[s], y0[s], q[s].T, times)
-        model = jobs.model.take(np.full(times.size, j))
+        if t0.size == 0:
+            LM = np.full(times.size, jobs.LM0[j])
+        else:
+            s = np.clip(np.searchsorted(t0, times, side="right") - 1, 0, t0.size - 1)
+            LM = _dense_at(t0[s], h[s], y0[s], q[s].T, times)
         with np.errstate(all="ignore"):
-            v, _ = model.rhs(times, LM)
-        least = min(least, float(np.min((v + vmax) / vmax)))
-    return least
+            v[inside], _ = jobs.model.take(np.full(times.size, j)).rhs(times, LM)
+    return v
 
 
 def _dense_at(t0, h, y0, q, t):
@@ -476,18 +479,10 @@ def stop_words(lane, phase: int, duration: float, t_end: float, y_end: float, re
     return formulation.stop_message(loading, activation, end)
 
 
-def _first_vmax(solved, kept, vmax: float, ok: bool) -> float:
-    """The first time the speed reaches -vmax on the samples ``kept``, found as
-    :func:`musclelab.simulate` finds it (:func:`musclelab.simulation._speed_events`)."""
-    v = np.empty(kept.size)
-    starts = [phase.start for phase in solved]
-    which = np.clip(np.searchsorted(starts, kept, side="right") - 1, 0, len(solved) - 1)
-    for k, phase in enumerate(solved):
-        at = which == k
-        if at.any():
-            tk = kept[at]
-            v[at] = phase.solver.outputs(tk, phase.trajectory(tk), phase.loading,
-                                         phase.activation)["contraction_speed"]
+def _first_vmax(solved, kept, v, vmax: float, ok: bool) -> float:
+    """The first time the speed (``v`` at the samples ``kept``) reaches -vmax, found as
+    :func:`musclelab.simulate` finds it (:func:`musclelab.simulation._speed_events`,
+    refined on the phases' dense output)."""
     events = _speed_events(kept, v, vmax, _speed_at(solved), ok)
     reached = [e.time for e in events if e.name == "speed_limit_reached"]
     return min(reached) if reached else np.nan

@@ -10,8 +10,8 @@ of 1001 samples and 13 columns would be a gigabyte. :meth:`Sweep.result` gives t
 from __future__ import annotations
 
 import math
-from typing import NamedTuple
 from types import MappingProxyType
+from typing import NamedTuple
 
 import numpy as np
 

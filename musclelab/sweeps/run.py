@@ -26,6 +26,9 @@ from .outcomes import Lane, Sweep
 
 #: Most lanes one call takes in one process (a cluster takes more, chunk by chunk).
 MAX_LANES = 10_000_000
+#: Fewer lanes of the kernel's than this run one by one: a pass of the kernel has a fixed
+#: cost, and below about 250 lanes simulate's loop is faster (benchmarks/bench_sweep.py).
+KERNEL_LANES = 250
 
 
 def sweep(experiments, parameters, duration: float = 1.0, samples: int = 1001, *,
@@ -168,7 +171,10 @@ def run_lanes(lanes, duration: float, samples: int, first: int = 0) -> Sweep:
             in_kernel.append(i)
         else:
             run_one(out, i, lane, duration, samples, first)
-    if in_kernel:
+    if len(in_kernel) < KERNEL_LANES:  # too few to gain from running together
+        for i in in_kernel:
+            run_one(out, i, lanes[i], duration, samples, first)
+    elif in_kernel:
         run_kernel(out, in_kernel, [lanes[i] for i in in_kernel], duration, samples, first)
     return Sweep(tuple(lanes), duration, samples, **out)
 
