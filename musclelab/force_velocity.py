@@ -14,10 +14,9 @@ speed) where ``phi fL(LM) = 1`` and the parallel element is slack. The elastic-H
 relation has ``a phi fL`` in the denominator instead of ``a`` (model.md §9): the two agree at
 zero speed whatever ``phi fL``, and everywhere where ``phi fL = 1``.
 
-:func:`force_velocity` runs the releases, one :func:`musclelab.simulate` per load and
-formulation (:func:`_release_runs`, the one place that would change to run them as a
-:func:`musclelab.sweep` once a sweep keeps the runs' measures), and returns a
-:class:`ForceVelocity`.
+:func:`force_velocity` runs the releases to every load by both formulations as one
+:func:`musclelab.sweep` (:func:`_release_runs`; each lane's measure ``release_speed``) and
+returns a :class:`ForceVelocity`.
 """
 
 from __future__ import annotations
@@ -33,6 +32,7 @@ from .experiments import Isometric, QuickRelease
 from .parameters import MuscleParameters, check_parameters
 from .profiles import as_activation
 from .simulation import MAX_DURATION, simulate
+from .sweeps import sweep
 from .validation import check_range
 
 #: Loads of the default sweep.
@@ -248,23 +248,22 @@ def _held_state(p, total_length, initial_muscle_length, release_time, activation
 
 def _release_runs(p, total_length, initial_muscle_length, release_time, loads, activation):
     """The speed just after each release (measure ``"release_speed"``) per formulation of
-    :data:`MODELS`, NaN where a run could not reach the release; and why, in words."""
-    speeds = {model: np.full(loads.size, np.nan) for model in MODELS}
-    refused = []
-    duration = release_time + AFTER_RELEASE
-    for i, F in enumerate(loads):
-        experiment = QuickRelease(total_length, initial_muscle_length, release_time, float(F),
-                                  activation)
-        for model in MODELS:
-            try:
-                res = simulate(experiment, p, duration=duration, samples=2, model=model)
-            except (ModelDomainError, ValueError) as err:
-                refused.append(f"F = {F:.0f} N ({model}): {err}")
-                continue
-            measure = res.measures.get("release_speed")
-            if measure is None:
+    :data:`MODELS`, NaN where a run could not reach the release; and why, in words: the
+    releases to every load by both formulations, one :func:`musclelab.sweep`."""
+    experiments = [QuickRelease(total_length, initial_muscle_length, release_time, float(F),
+                                activation) for F in loads]
+    runs = sweep(experiments * len(MODELS), p, duration=release_time + AFTER_RELEASE,
+                 samples=2, model=[model for model in MODELS for _ in loads])
+    measured = runs.measures.get("release_speed", np.full(len(runs), np.nan))
+    speeds, refused = {}, []
+    for k, model in enumerate(MODELS):
+        lanes = range(k * loads.size, (k + 1) * loads.size)
+        speeds[model] = np.array([measured[i] for i in lanes], dtype=float)
+        for F, i in zip(loads, lanes):
+            if runs.refused[i]:
+                why = runs.message[i].split(" refused: ", 1)[-1]
+                refused.append(f"F = {F:.0f} N ({model}): {why}")
+            elif math.isnan(measured[i]):
                 refused.append(f"F = {F:.0f} N ({model}): the run stopped before the "
-                               f"release: {res.message}")
-                continue
-            speeds[model][i] = measure.value
+                               f"release: {runs.message[i]}")
     return speeds, refused
