@@ -41,7 +41,9 @@ CELLS_ENV = "MUSCLELAB_MAP_CELLS"
 #: Seconds without a change before the fine map is computed.
 REST_S = 0.4
 #: Lanes per call of ``ml.sweep``: a newer request stops a running map between two chunks.
-CHUNK_LANES = 500
+#: A pass of the sweep's kernel has a fixed cost: a coarse 50 x 50 map in one chunk takes
+#: less than half the time of five chunks of 500 (benchmarks/bench_map.py).
+CHUNK_LANES = 2500
 #: What a map's colour shows: (key, words for the selector).
 QUANTITIES = (("outcome", "outcome"), ("force", "steady tendon force"),
               ("vmax_time", "time at which −vmax is first reached"))
