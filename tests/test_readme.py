@@ -19,3 +19,5 @@ def test_readme_python_example(tmp_path):
     assert "C 63.0 mm stable False" in out
     assert (tmp_path / "isometric.csv").exists()
     assert "0.007249 m: the step in total length at the release" in out
+    assert "['A', 'A', 'A', 'A', 'A', 'A']" in out
+    assert (tmp_path / "sweep.csv").exists()
