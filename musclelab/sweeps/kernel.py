@@ -394,28 +394,51 @@ def integrate_lanes(model, t_start, y_start, t_stop, *, rtol=1e-7, atol=1e-10,
                           rtol, atol, keep_log, near_speed, tail)
 
 
+class _State:
+    """Every lane's integrator state (arrays of length n): time, state, last stage, step,
+    the stiffness switch, the kinks' signs, a redo in progress, how it ended."""
+
+    def __init__(self, model, t, y, t_stop, rtol, atol, keep_log, near_speed):
+        n = len(model)
+        self.model, self.t, self.y, self.t_stop = model, t, y, t_stop
+        self.rtol, self.atol, self.near_speed = rtol, atol, near_speed
+        self.kc0, self.kc1 = model.kinks
+        self.sc0, self.sc1 = model.stops
+        self.reason = np.full(n, COMPLETED, dtype=np.int8)
+        self.stop_of = np.full(n, -1, dtype=np.int64)
+        self.steps = np.zeros(n, dtype=np.int64)
+        self.n_rhs = np.ones(n, dtype=np.int64)
+        self.k1, bad = model.rhs(t, y)
+        self.reason[bad] = DOMAIN
+        self.near = ~bad & (self.k1 + model.vmax < near_speed * model.vmax)
+        # the kinks' signs at the start (0: unknown until a step leaves zero)
+        self.signs = np.sign(self.kc0 + self.kc1 * y[:, None]).astype(np.int8)
+        self.radau = _Radau(n, rtol, atol)
+        self.h = _initial_step(model, t, y, self.k1, t_stop - t, rtol, atol)
+        self.n_rhs += 1
+        self.stiff = np.zeros(n, bool)
+        self.count = np.zeros(n, dtype=np.int64)
+        self.calm = np.zeros(n, dtype=np.int64)
+        # a step being redone onto a kink or a stop (driver._redo_short, one pass a redo):
+        # the kink (NO_REDO: none; -1: a stop, ``redo_stop``), the passes so far, and the
+        # fraction and length of the step that crossed it
+        self.redo_kink = np.full(n, NO_REDO, dtype=np.int64)
+        self.redo_stop = np.full(n, -1, dtype=np.int64)
+        self.redo_pass = np.zeros(n, dtype=np.int64)
+        self.redo_x = np.zeros(n)
+        self.redo_h = np.zeros(n)
+        self.log = [] if keep_log else None
+        self.active = (~bad) & (t < t_stop)
+
+
+#: ``redo_kink`` of a lane not redoing a step.
+NO_REDO = -2
+
+
 def _integrate(model, t, y, t_stop, rtol, atol, keep_log, near_speed, tail):
     n = len(model)
-    kc0, kc1 = model.kinks
-    sc0, sc1 = model.stops
-    reason = np.full(n, COMPLETED, dtype=np.int8)
-    stop_of = np.full(n, -1, dtype=np.int64)
-    steps = np.zeros(n, dtype=np.int64)
-    n_rhs = np.ones(n, dtype=np.int64)
-    k1, bad = model.rhs(t, y)
-    reason[bad] = DOMAIN
-    near = ~bad & (k1 + model.vmax < near_speed * model.vmax)
-    # the kinks' signs at the start (0: unknown until a step leaves zero)
-    g = kc0 + kc1 * y[:, None]
-    signs = np.sign(g).astype(np.int8)
-    radau = _Radau(n, rtol, atol)
-    h = _initial_step(model, t, y, k1, t_stop - t, rtol, atol)
-    n_rhs += 1
-    stiff = np.zeros(n, bool)
-    count = np.zeros(n, dtype=np.int64)
-    calm = np.zeros(n, dtype=np.int64)
-    log = [] if keep_log else None
-    active = (~bad) & (t < t_stop)
+    z = _State(model, t, y, t_stop, rtol, atol, keep_log, near_speed)
+    active, reason, steps, h, radau = z.active, z.reason, z.steps, z.h, z.radau
     # the passes run on the lanes of ``cur`` (the active ones and a few that have ended since
     # it was taken: their attempts are computed and ignored), taken afresh only when fewer
     # than COMPACT of them are active: a gather of every constant costs more than a pass
@@ -431,7 +454,7 @@ def _integrate(model, t, y, t_stop, rtol, atol, keep_log, near_speed, tail):
             reason[ending] = TAIL
             active[ending] = False
             break
-        over = live & (steps[cur] >= MAX_STEPS)
+        over = live & (steps[cur] >= MAX_STEPS) & (z.redo_kink[cur] == NO_REDO)
         if over.any():
             reason[cur[over]] = MAX
             active[cur[over]] = False
@@ -444,63 +467,223 @@ def _integrate(model, t, y, t_stop, rtol, atol, keep_log, near_speed, tail):
             m = model.take(cur)
             live = np.ones(cur.size, bool)
         idx = cur
-        ti, yi, k1i, seg_end = t[idx], y[idx], k1[idx], t_stop[idx]
+        ti, yi, k1i, seg_end = t[idx], y[idx], z.k1[idx], t_stop[idx]
+        rd = live & (z.redo_kink[idx] != NO_REDO)
         hi = np.minimum(h[idx], seg_end - ti)
         hi = np.where(seg_end - (ti + hi) < 1e-12 * np.maximum(1.0, np.abs(seg_end)),
                       seg_end - ti, hi)
-        st = stiff[idx] & live
-        res = _attempt(m, radau, idx, st, ti, yi, hi, k1i, rtol, atol)
-        status, y_new, err, q, k, hj, hl, f1, calls = res
-        status = np.where(live, status, SKIP)
-        n_rhs[idx] += np.where(live, calls, 0)
-        # failed attempts: shorter, or the run ends at the domain's edge
-        new_h = hi.copy()
-        failed_nc = status == NO_CONVERGENCE
-        failed_out = status == OUT
-        if failed_nc.any():
-            w = np.flatnonzero(failed_nc)
-            new_h[w] = hi[w] * radau.rejected(idx[w], np.full(w.size, np.nan))
-        new_h[failed_out] = hi[failed_out] * 0.25
-        fails = failed_nc | failed_out
-        tiny = fails & (new_h < 1e-12)
-        # rejected on the error
-        rejected = (status == OK) & ~(err <= 1.0)
-        if rejected.any():
-            w = np.flatnonzero(rejected & st)
-            if w.size:
-                e = err[w]
-                known = e == e
-                new_h[w[~known]] = hi[w[~known]] * MIN_FACTOR
-                wk = w[known]
-                if wk.size:
-                    new_h[wk] = hi[wk] * radau.rejected(idx[wk], err[wk])
-            w = np.flatnonzero(rejected & ~st)
-            if w.size:
-                _switch_rejected(stiff, count, calm, idx[w], hl[w])
-                e = err[w]
-                new_h[w] = hi[w] * np.where(e == e, np.maximum(MIN_FACTOR, SAFETY * e**-0.2),
-                                            MIN_FACTOR)
-        tiny |= rejected & (new_h < 1e-14 * np.maximum(1.0, np.abs(ti)))
-        h[idx[fails | rejected]] = new_h[fails | rejected]
-        if tiny.any():
-            reason[idx[tiny]] = DOMAIN
-            active[idx[tiny]] = False
-        good = np.flatnonzero((status == OK) & (err <= 1.0))
-        if good.size == 0:
-            continue
-        _accept(model, m, radau, idx, good, st, ti, yi, hi, k1i, seg_end, y_new, err, q, k,
-                hj, hl, f1, signs, kc0, kc1, sc0, sc1, t, y, k1, h, stiff, count, calm,
-                steps, n_rhs, reason, stop_of, active, rtol, atol, log)
-        # the lanes whose speed came near -vmax in a stage of an accepted step
-        lo = np.minimum(k1i[good], f1[good])
-        if k is not None:
-            for kj in k[1:6]:
-                lo = np.minimum(lo, kj[good])
-        vm = m.vmax[good]
-        near[idx[good]] |= lo + vm < near_speed * vm
+        hi = np.where(rd, h[idx], hi)  # a redo's length, as it was cut
+        st = z.stiff[idx] & live
+        a = _attempt(m, radau, idx, st, ti, yi, hi, k1i, rtol, atol)
+        status = np.where(live, a[0], SKIP)
+        y_new, err, q, k, hj, hl, f1, calls = a[1:]
+        z.n_rhs[idx] += np.where(live, calls, 0)
+        normal = live & ~rd
+        _failed_or_rejected(z, idx, normal, status, err, hi, hl, ti, st)
+        # a redo whose step fails: the crossing step is retried at half the fraction
+        rfail = np.flatnonzero(rd & (status != OK))
+        if rfail.size:
+            lf = idx[rfail]
+            h[lf] = 0.5 * z.redo_x[lf] * z.redo_h[lf]
+            z.redo_kink[lf] = NO_REDO
+        fine = (status == OK) & live
+        if fine.any():  # the lanes whose speed came near -vmax in a stage of a step
+            w = np.flatnonzero(fine)
+            lo = np.minimum(k1i[w], f1[w])
+            if k is not None:
+                for kj in k[1:6]:
+                    lo = np.minimum(lo, kj[w])
+            vm = m.vmax[w]
+            z.near[idx[w]] |= lo + vm < near_speed * vm
+        good = np.flatnonzero(fine & ~rd & (err <= 1.0))
+        redone = np.flatnonzero(fine & rd)
+        attempt = (ti, yi, hi, seg_end, y_new, err, q, k, hj, hl, f1, st)
+        if good.size:
+            _after(z, m, idx, good, attempt)
+        if redone.size:
+            _redone(z, idx, redone, attempt)
+    log = z.log
     if keep_log and log:
         log = tuple(np.concatenate(part) for part in zip(*log))
-    return LaneEnd(t, y, k1, reason, stop_of, steps, n_rhs, near, log)
+    return LaneEnd(t, y, z.k1, reason, z.stop_of, steps, z.n_rhs, z.near, log)
+
+
+def _failed_or_rejected(z, idx, normal, status, err, hi, hl, ti, st):
+    """Attempts of ``normal`` lanes (not redoing a step) that failed (shorter: Newton did not
+    converge, or the state left the domain) or were rejected on their error; a step below
+    1e-12 s ends the lane at the domain's edge."""
+    radau, h = z.radau, z.h
+    new_h = hi.copy()
+    failed_nc = normal & (status == NO_CONVERGENCE)
+    failed_out = normal & (status == OUT)
+    if failed_nc.any():
+        w = np.flatnonzero(failed_nc)
+        new_h[w] = hi[w] * radau.rejected(idx[w], np.full(w.size, np.nan))
+    new_h[failed_out] = hi[failed_out] * 0.25
+    fails = failed_nc | failed_out
+    tiny = fails & (new_h < 1e-12)
+    rejected = normal & (status == OK) & ~(err <= 1.0)
+    if rejected.any():
+        w = np.flatnonzero(rejected & st)
+        if w.size:
+            e = err[w]
+            known = e == e
+            new_h[w[~known]] = hi[w[~known]] * MIN_FACTOR
+            wk = w[known]
+            if wk.size:
+                new_h[wk] = hi[wk] * radau.rejected(idx[wk], err[wk])
+        w = np.flatnonzero(rejected & ~st)
+        if w.size:
+            _switch_rejected(z.stiff, z.count, z.calm, idx[w], hl[w])
+            e = err[w]
+            new_h[w] = hi[w] * np.where(e == e, np.maximum(MIN_FACTOR, SAFETY * e**-0.2),
+                                        MIN_FACTOR)
+    tiny |= rejected & (new_h < 1e-14 * np.maximum(1.0, np.abs(ti)))
+    h[idx[fails | rejected]] = new_h[fails | rejected]
+    if tiny.any():
+        z.reason[idx[tiny]] = DOMAIN
+        z.active[idx[tiny]] = False
+
+
+def _after(z, m, idx, good, attempt):
+    """The accepted attempts ``good`` (positions in ``idx``): the kinks they crossed and the
+    stops they reached (:meth:`~musclelab.integrator.crossings.Watch.after`); a step that
+    crosses one starts its redo onto the first (committed once redone), the others are
+    committed."""
+    ti, yi, hi, seg_end, y_new, err, q, k, hj, hl, f1, st = attempt
+    lanes = idx[good]
+    tg, yg, hg, yn = ti[good], yi[good], hi[good], y_new[good]
+    gk = z.kc0[lanes] + z.kc1[lanes] * yn[:, None]
+    s_new = np.sign(gk).astype(np.int8)
+    s_old = z.signs[lanes]
+    unknown = (s_old == 0) & (s_new != 0)
+    s_old = np.where(unknown, s_new, s_old)
+    z.signs[lanes] = s_old
+    changed = (s_new != 0) & (s_new != s_old)
+    reached = (z.sc0[lanes] + z.sc1[lanes] * yn[:, None]) >= 0.0
+    crossing = changed.any(axis=1) | reached.any(axis=1)
+    kink_of = np.full(good.size, -1)
+    stop_at = np.full(good.size, -1)
+    commit = np.ones(good.size, bool)
+    if crossing.any():
+        c = np.flatnonzero(crossing)
+        lc = lanes[c]
+        qc = _coefficients(st, q, k, good[c])
+        tc, yc, hc = tg[c], yg[c], hg[c]
+        best_k, x_k = _first(changed[c], lambda j, w: _locate(
+            z.kc0[lc[w], j], z.kc1[lc[w], j], tc[w], yc[w], hc[w],
+            tuple(part[w] for part in qc), s_old[c][w, j], 1.0, False))
+        best_s, x_s = _first(reached[c], lambda j, w: _locate(
+            z.sc0[lc[w], j], z.sc1[lc[w], j], tc[w], yc[w], hc[w],
+            tuple(part[w] for part in qc), -np.ones(w.size), 1.0, True))
+        both = (best_k >= 0) & (best_s >= 0)
+        stop_first = both & (x_s <= x_k)
+        best_k = np.where(stop_first, -1, best_k)
+        best_s = np.where(both & ~stop_first, -1, best_s)
+        x = np.where(best_k >= 0, x_k, x_s)
+        kink_of[c], stop_at[c] = best_k, best_s
+        redo = (x * hc > 1e-12 * np.maximum(1.0, np.abs(tc))) & (x < 1.0)
+        if redo.any():  # the step is redone with x h, in the next pass
+            r = np.flatnonzero(redo)
+            lr = lc[r]
+            z.redo_kink[lr] = np.where(best_k[r] >= 0, best_k[r], -1)
+            z.redo_stop[lr] = best_s[r]
+            z.redo_pass[lr] = 0
+            z.redo_x[lr], z.redo_h[lr] = x[r], hc[r]
+            z.h[lr] = x[r] * hc[r]
+            commit[c[r]] = False
+    w = np.flatnonzero(commit)
+    if w.size:
+        _commit(z, idx, good[w], attempt, hg[w], kink_of[w], stop_at[w], hg[w])
+
+
+def _redone(z, idx, redone, attempt):
+    """The redo attempts ``redone`` that succeeded (their error is not tested, as in
+    driver._redo_short): redone again onto the kink while they still end past it (up to
+    KINK_PASSES in all), else committed, the kink crossed."""
+    ti, yi, hi, seg_end, y_new, err, q, k, hj, hl, f1, st = attempt
+    lanes = idx[redone]
+    kink = z.redo_kink[lanes]
+    again = np.zeros(redone.size, bool)
+    more = (kink >= 0) & (z.redo_pass[lanes] + 1 < KINK_PASSES)
+    if more.any():
+        w = np.flatnonzero(more)
+        lw, jj = lanes[w], kink[w]
+        s_old = z.signs[lw, jj]
+        gk = z.kc0[lw, jj] + z.kc1[lw, jj] * y_new[redone[w]]
+        past = np.sign(gk) == -s_old
+        if past.any():
+            p = w[past]
+            lp = lanes[p]
+            qp = _coefficients(st, q, k, redone[p])
+            h_cur = hi[redone[p]]
+            x_k = _locate(z.kc0[lp, kink[p]], z.kc1[lp, kink[p]], ti[redone[p]],
+                          yi[redone[p]], h_cur, qp, z.signs[lp, kink[p]], 1.0, False)
+            hk = x_k * h_cur
+            inside = (1e-12 * np.maximum(1.0, np.abs(ti[redone[p]])) < hk) & (hk < h_cur)
+            go = p[inside]
+            z.h[lanes[go]] = hk[inside]
+            z.redo_pass[lanes[go]] += 1
+            again[go] = True
+    done = np.flatnonzero(~again)
+    if done.size:
+        ld = lanes[done]
+        kinks = np.where(kink[done] >= 0, kink[done], -1)
+        stops = np.where(kink[done] >= 0, -1, z.redo_stop[ld])
+        h_orig = z.redo_h[ld]
+        z.redo_kink[ld] = NO_REDO
+        _commit(z, idx, redone[done], attempt, hi[redone[done]], kinks, stops, h_orig)
+
+
+def _commit(z, idx, sel, attempt, h_used, kink_of, stop_at, h_tried):
+    """Accept the attempts ``sel`` (positions in ``idx``), of length ``h_used``, crossing the
+    kinks ``kink_of`` and reaching the stops ``stop_at`` (-1: none): the step logged, the
+    state moved on, the step controllers and the stiffness switch told; the next step's
+    length from the step tried (``h_tried``: a step that crossed a kink keeps it)."""
+    ti, yi, hi, seg_end, y_new, err, q, k, hj, hl, f1, st = attempt
+    ld = idx[sel]
+    if z.log is not None:
+        qd = _coefficients(st, q, k, sel)
+        z.log.append((ld, ti[sel], h_used, yi[sel], *qd))
+    crossed = kink_of >= 0
+    if crossed.any():
+        lc, kk = ld[crossed], kink_of[crossed]
+        z.signs[lc, kk] = -z.signs[lc, kk]
+    z.steps[ld] += 1
+    t_next = ti[sel] + h_used
+    end = seg_end[sel]
+    z.t[ld] = np.where(end - t_next > 0, t_next, end)
+    z.y[ld] = y_new[sel]
+    z.k1[ld] = f1[sel]
+    stopped = stop_at >= 0
+    if stopped.any():
+        ls = ld[stopped]
+        z.reason[ls] = STOPPED
+        z.stop_of[ls] = stop_at[stopped]
+        z.active[ls] = False
+    go = ~stopped
+    sd = st[sel]
+    e = err[sel]
+    factor = np.empty(sel.size)
+    imp = go & sd
+    if imp.any():
+        w = np.flatnonzero(imp)
+        factor[w] = z.radau.accepted(ld[w], z.t[ld[w]], e[w])
+        _switch_accepted_implicit(z.stiff, z.count, ld[w], hj[sel][w] * factor[w])
+    exp_ = go & ~sd
+    if exp_.any():
+        w = np.flatnonzero(exp_)
+        ew = e[w]
+        factor[w] = np.where(ew == 0.0, MAX_FACTOR,
+                             np.minimum(MAX_FACTOR, SAFETY * np.where(ew == 0.0, 1.0, ew)
+                                        ** -0.2))
+        _switch_accepted_explicit(z.stiff, z.count, z.calm, ld[w], hl[sel][w])
+    plain = np.flatnonzero(go & ~crossed)
+    z.h[ld[plain]] = hi[sel][plain] * np.maximum(factor[plain], MIN_FACTOR)
+    kinked = np.flatnonzero(go & crossed)  # the step length tried, kept
+    z.h[ld[kinked]] = h_tried[kinked]
+    finished = go & (z.t[ld] >= end)
+    z.active[ld[finished]] = False
 
 
 def _attempt(m, radau, idx, st, t, y, h, k1, rtol, atol):
@@ -564,116 +747,6 @@ def _coefficients(st, q, k, sel):
     return tuple(np.where(s, q[j][sel], dq[j]) for j in range(4))
 
 
-def _accept(model, m, radau, idx, good, st, ti, yi, hi, k1i, seg_end, y_new, err, q, k, hj,
-            hl, f1, signs, kc0, kc1, sc0, sc1, t, y, k1, h, stiff, count, calm, steps, n_rhs,
-            reason, stop_of, active, rtol, atol, log):
-    """The accepted attempts ``good`` (positions in ``idx``): kinks crossed and stops reached
-    (the step redone onto the first), then committed (:func:`~musclelab.integrator.driver.
-    integrate`'s bookkeeping)."""
-    lanes = idx[good]
-    tg, yg, hg, yn = ti[good], yi[good], hi[good], y_new[good]
-    # Watch.after: unknown signs taken, kinks changed, stops reached
-    gk = kc0[lanes] + kc1[lanes] * yn[:, None]
-    s_new = np.sign(gk).astype(np.int8)
-    s_old = signs[lanes]
-    unknown = (s_old == 0) & (s_new != 0)
-    s_old = np.where(unknown, s_new, s_old)
-    signs[lanes] = s_old
-    changed = (s_new != 0) & (s_new != s_old)
-    reached = (sc0[lanes] + sc1[lanes] * yn[:, None]) >= 0.0
-    crossing = changed.any(axis=1) | reached.any(axis=1)
-    h_used = hg.copy()
-    kink_of = np.full(good.size, -1)
-    stop_at = np.full(good.size, -1)
-    abandon = np.zeros(good.size, bool)
-    f_end, y_end, err_end = f1[good].copy(), yn.copy(), err[good].copy()
-    hj_end, hl_end = hj[good].copy(), hl[good].copy()
-    qg = None
-    if crossing.any() or log is not None:
-        qg = _coefficients(st, q, k, good)
-    if crossing.any():
-        c = np.flatnonzero(crossing)
-        lc = lanes[c]
-        qc = tuple(part[c] for part in qg)
-        best_k, x_k = _first(changed[c], lambda j, w: _locate(
-            kc0[lc[w], j], kc1[lc[w], j], tg[c][w], yg[c][w], hg[c][w],
-            tuple(part[w] for part in qc), s_old[c][w, j], 1.0, False))
-        best_s, x_s = _first(reached[c], lambda j, w: _locate(
-            sc0[lc[w], j], sc1[lc[w], j], tg[c][w], yg[c][w], hg[c][w],
-            tuple(part[w] for part in qc), -np.ones(w.size), 1.0, True))
-        both = (best_k >= 0) & (best_s >= 0)
-        stop_first = both & (x_s <= x_k)
-        best_k = np.where(stop_first, -1, best_k)
-        best_s = np.where(both & ~stop_first, -1, best_s)
-        x = np.where(best_k >= 0, x_k, x_s)
-        redo = (x * hg[c] > 1e-12 * np.maximum(1.0, np.abs(tg[c]))) & (x < 1.0)
-        kink_of[c], stop_at[c] = best_k, best_s
-        if redo.any():
-            r = np.flatnonzero(redo)
-            cr = c[r]
-            out = _redo(m.take(good[cr]), radau, idx[good[cr]], st[good[cr]], tg[cr], yg[cr],
-                        x[r] * hg[cr], k1i[good[cr]], rtol, atol, best_k[r], kc0, kc1,
-                        signs, lanes[cr])
-            ok_r, h_r, y_r, err_r, q_r, hj_r, hl_r, f_r, calls_r = out
-            n_rhs[lanes[cr]] += calls_r
-            fail = ~ok_r
-            abandon[cr[fail]] = True
-            h[lanes[cr[fail]]] = 0.5 * x[r][fail] * hg[cr[fail]]
-            keep = cr[ok_r]
-            h_used[keep] = h_r[ok_r]
-            y_end[keep], err_end[keep], f_end[keep] = y_r[ok_r], err_r[ok_r], f_r[ok_r]
-            hj_end[keep], hl_end[keep] = hj_r[ok_r], hl_r[ok_r]
-            for j in range(4):
-                qg[j][keep] = q_r[j][ok_r]
-        # a kink crossed: its sign flips (crossed at the step's new end)
-        crossed = c[(best_k >= 0) & ~abandon[c]]
-        if crossed.size:
-            kk = kink_of[crossed]
-            signs[lanes[crossed], kk] = -signs[lanes[crossed], kk]
-    done = ~abandon
-    if not done.any():
-        return
-    d = np.flatnonzero(done)
-    ld = lanes[d]
-    if log is not None:
-        log.append((ld, tg[d], h_used[d], yg[d], *(part[d] for part in qg)))
-    steps[ld] += 1
-    t_next = tg[d] + h_used[d]
-    t[ld] = np.where(seg_end[good[d]] - t_next > 0, t_next, seg_end[good[d]])
-    y[ld] = y_end[d]
-    k1[ld] = f_end[d]
-    stopped = stop_at[d] >= 0
-    if stopped.any():
-        ls = ld[stopped]
-        reason[ls] = STOPPED
-        stop_of[ls] = stop_at[d][stopped]
-        active[ls] = False
-    go = ~stopped
-    sd = st[good[d]]
-    e = err_end[d]
-    factor = np.empty(d.size)
-    imp = go & sd
-    if imp.any():
-        w = np.flatnonzero(imp)
-        factor[w] = radau.accepted(ld[w], t[ld[w]], e[w])
-        _switch_accepted_implicit(stiff, count, ld[w], hj_end[d][w] * factor[w])
-    exp_ = go & ~sd
-    if exp_.any():
-        w = np.flatnonzero(exp_)
-        ew = e[w]
-        factor[w] = np.where(ew == 0.0, MAX_FACTOR,
-                             np.minimum(MAX_FACTOR, SAFETY * np.where(ew == 0.0, 1.0, ew)
-                                        ** -0.2))
-        _switch_accepted_explicit(stiff, count, calm, ld[w], hl_end[d][w])
-    plain = go & (kink_of[d] < 0)
-    w = np.flatnonzero(plain)
-    h[ld[w]] = hg[d][w] * np.maximum(factor[w], MIN_FACTOR)
-    kinked = np.flatnonzero(go & (kink_of[d] >= 0))  # the step length tried, kept
-    h[ld[kinked]] = hg[d][kinked]
-    finished = go & (t[ld] >= seg_end[good[d]])
-    active[ld[finished]] = False
-
-
 def _first(flags, locate):
     """For each row of ``flags`` (kinks or stops flagged), the first flagged column with the
     smallest located fraction, and that fraction (-1 and 2 where none is flagged)."""
@@ -689,64 +762,6 @@ def _first(flags, locate):
         best[w[better]] = j
         best_x[w[better]] = x[better]
     return best, best_x
-
-
-def _redo(m, radau, idx, st, t, y, h_k, k1, rtol, atol, kink, kc0, kc1, signs, lanes):
-    """:func:`~musclelab.integrator.driver._redo_short` on lanes: the step redone with the
-    length ``h_k`` onto its kink (``kink`` -1: a stop), and again while it still ends past
-    the kink. Returns per lane: success, length, state, error, dense coefficients, ``h
-    |df/dy|`` estimates, last stage, evaluations."""
-    n = len(idx)
-    ok = np.ones(n, bool)
-    h_out = h_k.copy()
-    y_out, err_out, f_out = np.zeros(n), np.zeros(n), np.zeros(n)
-    hj_out, hl_out = np.zeros(n), np.zeros(n)
-    q_out = [np.zeros(n) for _ in range(4)]
-    calls = np.zeros(n, dtype=np.int64)
-    running = np.ones(n, bool)
-    h_cur = h_k.copy()
-    for attempt in range(KINK_PASSES):
-        r = np.flatnonzero(running)
-        if r.size == 0:
-            break
-        mr = m.take(r) if r.size < n else m
-        status, y_new, err, q, k, hj, hl, f1, c = _attempt(mr, radau, idx[r], st[r], t[r], y[r],
-                                                           h_cur[r], k1[r], rtol, atol)
-        calls[r] += c
-        failed = status != OK
-        ok[r[failed]] = False
-        running[r[failed]] = False
-        fine = np.flatnonzero(~failed)
-        if fine.size == 0:
-            break
-        rf = r[fine]
-        qf = _coefficients(st[r], q, k, fine)
-        h_out[rf], y_out[rf], err_out[rf], f_out[rf] = h_cur[rf], y_new[fine], err[fine], f1[fine]
-        hj_out[rf], hl_out[rf] = hj[fine], hl[fine]
-        for j in range(4):
-            q_out[j][rf] = qf[j]
-        kf = kink[rf]
-        cont = kf >= 0
-        if attempt + 1 == KINK_PASSES:
-            running[rf] = False
-            break
-        # still past the kink?
-        jj = np.where(cont, kf, 0)
-        gk = kc0[lanes[rf], jj] + kc1[lanes[rf], jj] * y_new[fine]
-        s_old = signs[lanes[rf], jj]
-        past = cont & (np.sign(gk) == -s_old)
-        running[rf[~past]] = False
-        p = np.flatnonzero(past)
-        if p.size == 0:
-            continue
-        rp = rf[p]
-        x_k = _locate(kc0[lanes[rp], jj[p]], kc1[lanes[rp], jj[p]], t[rp], y[rp], h_cur[rp],
-                      tuple(part[p] for part in qf), s_old[p], 1.0, False)
-        hk = x_k * h_cur[rp]
-        inside = (1e-12 * np.maximum(1.0, np.abs(t[rp])) < hk) & (hk < h_cur[rp])
-        running[rp[~inside]] = False
-        h_cur[rp[inside]] = hk[inside]
-    return ok, h_out, y_out, err_out, q_out, hj_out, hl_out, f_out, calls
 
 
 def _switch_accepted_explicit(stiff, count, calm, lanes, h_lambda):
