@@ -9,7 +9,8 @@ The constants and the order of the operations are :mod:`musclelab.integrator`'s,
 ends where :func:`musclelab.simulate` ends the same run, to rounding
 (``tests/test_sweep.py``).
 
-Covered: one segment per lane (a constant activation, a held length or a constant load); the
+Covered: a held length or a constant load, an activation with breakpoints (a step, a ramp:
+each lane's segments end there and start afresh); the
 kinks and stops of :class:`~.model.LaneModel`, linear in the state.
 """
 
@@ -380,27 +381,48 @@ def _initial_step(m, t, y, f0, span, rtol, atol):
     return np.where(bad, h0 * 0.01, np.minimum(START_FRACTION * np.minimum(100 * h0, h1), span))
 
 
-def integrate_lanes(model, t_start, y_start, t_stop, *, rtol=1e-7, atol=1e-10,
+def integrate_lanes(model, t_start, y_start, t_stop, *, breaks=None, rtol=1e-7, atol=1e-10,
                     keep_log=False, near_speed=0.02, tail=None) -> LaneEnd:
     """Integrate ``dLM/dt = f`` of every lane of ``model`` from ``t_start`` to ``t_stop``
-    (arrays), as :func:`musclelab.integrator.integrate` integrates each (one segment, the
-    kinks and stops of the model). Once ``tail`` lanes or fewer are left, they end with the
+    (arrays), as :func:`musclelab.integrator.integrate` integrates each (the kinks and stops
+    of the model; ``breaks``, shape ``(n, k)``, the times inside the run where a lane's
+    activation may jump, inf for none: its segments end there and start afresh). Once
+    ``tail`` lanes or fewer are left, they end with the
     reason :data:`TAIL` (their runs are left to the scalar integrator; default
     :data:`TAIL_LANES`)."""
     tail = TAIL_LANES if tail is None else tail
     with np.errstate(all="ignore"):
+        t_stop = np.asarray(t_stop, float)
+        if breaks is None:
+            breaks = np.full((t_stop.size, 0), np.inf)
         return _integrate(model, np.asarray(t_start, float).copy(),
-                          np.asarray(y_start, float).copy(), np.asarray(t_stop, float),
+                          np.asarray(y_start, float).copy(), t_stop, np.asarray(breaks, float),
                           rtol, atol, keep_log, near_speed, tail)
+
+
+def _left(seg_end, final):
+    """Where a segment ending at ``seg_end`` evaluates its inputs at the latest
+    (:func:`musclelab.integrator.driver._left_of`): just left of a breakpoint, anywhere
+    (inf) in the last segment."""
+    return np.where(seg_end < final, seg_end - 1e-12 * np.maximum(1.0, np.abs(seg_end)),
+                    np.inf)
 
 
 class _State:
     """Every lane's integrator state (arrays of length n): time, state, last stage, step,
     the stiffness switch, the kinks' signs, a redo in progress, how it ended."""
 
-    def __init__(self, model, t, y, t_stop, rtol, atol, keep_log, near_speed):
+    def __init__(self, model, t, y, t_stop, breaks, rtol, atol, keep_log, near_speed):
         n = len(model)
         self.model, self.t, self.y, self.t_stop = model, t, y, t_stop
+        # the ends of each lane's segments: its breakpoints inside the run, then its end
+        inside = (breaks > t[:, None]) & (breaks < t_stop[:, None])
+        self.ends = np.sort(np.concatenate([np.where(inside, breaks, t_stop[:, None]),
+                                            t_stop[:, None]], axis=1), axis=1)
+        self.segment = np.zeros(n, dtype=np.int64)
+        self.seg_end = self.ends[:, 0].copy()
+        self.clamp = _left(self.seg_end, t_stop)
+        model.clamp = self.clamp.copy()
         self.rtol, self.atol, self.near_speed = rtol, atol, near_speed
         self.kc0, self.kc1 = model.kinks
         self.sc0, self.sc1 = model.stops
@@ -435,9 +457,10 @@ class _State:
 NO_REDO = -2
 
 
-def _integrate(model, t, y, t_stop, rtol, atol, keep_log, near_speed, tail):
+def _integrate(model, t, y, t_stop, breaks, rtol, atol, keep_log, near_speed, tail):
     n = len(model)
-    z = _State(model, t, y, t_stop, rtol, atol, keep_log, near_speed)
+    z = _State(model, t, y, t_stop, breaks, rtol, atol, keep_log, near_speed)
+    segmented = breaks.shape[1] > 0 and bool(np.isfinite(breaks).any())
     active, reason, steps, h, radau = z.active, z.reason, z.steps, z.h, z.radau
     # the passes run on the lanes of ``cur`` (the active ones and a few that have ended since
     # it was taken: their attempts are computed and ignored), taken afresh only when fewer
@@ -467,7 +490,9 @@ def _integrate(model, t, y, t_stop, rtol, atol, keep_log, near_speed, tail):
             m = model.take(cur)
             live = np.ones(cur.size, bool)
         idx = cur
-        ti, yi, k1i, seg_end = t[idx], y[idx], z.k1[idx], t_stop[idx]
+        if segmented:
+            m.clamp = z.clamp[idx]
+        ti, yi, k1i, seg_end = t[idx], y[idx], z.k1[idx], z.seg_end[idx]
         rd = live & (z.redo_kink[idx] != NO_REDO)
         hi = np.minimum(h[idx], seg_end - ti)
         hi = np.where(seg_end - (ti + hi) < 1e-12 * np.maximum(1.0, np.abs(seg_end)),
@@ -683,7 +708,36 @@ def _commit(z, idx, sel, attempt, h_used, kink_of, stop_at, h_tried):
     kinked = np.flatnonzero(go & crossed)  # the step length tried, kept
     z.h[ld[kinked]] = h_tried[kinked]
     finished = go & (z.t[ld] >= end)
-    z.active[ld[finished]] = False
+    if finished.any():
+        lf = ld[finished]
+        later = z.seg_end[lf] < z.t_stop[lf]
+        z.active[lf[~later]] = False
+        if later.any():
+            _next_segment(z, lf[later])
+
+
+def _next_segment(z, lanes):
+    """Lanes at the end of a segment, at a breakpoint of their activation: the next
+    segment, started afresh (driver.integrate: the right-hand side there, the kinks' unknown
+    signs taken, Radau IIA restarted, the step no longer than a new estimate)."""
+    z.segment[lanes] += 1
+    z.seg_end[lanes] = z.ends[lanes, z.segment[lanes]]
+    z.clamp[lanes] = _left(z.seg_end[lanes], z.t_stop[lanes])
+    m = z.model.take(lanes)
+    m.clamp = z.clamp[lanes]
+    t, y = z.t[lanes], z.y[lanes]
+    f, bad = m.rhs(t, y)
+    z.n_rhs[lanes] += 2
+    z.k1[lanes] = f
+    z.reason[lanes[bad]] = DOMAIN
+    z.active[lanes[bad]] = False
+    unknown = z.signs[lanes] == 0
+    if unknown.any():
+        g = np.sign(z.kc0[lanes] + z.kc1[lanes] * y[:, None]).astype(np.int8)
+        z.signs[lanes] = np.where(unknown, g, z.signs[lanes])
+    z.radau.restart(lanes)
+    h_start = _initial_step(m, t, y, f, z.seg_end[lanes] - t, z.rtol, z.atol)
+    z.h[lanes] = np.minimum(z.h[lanes], h_start)
 
 
 def _attempt(m, radau, idx, st, t, y, h, k1, rtol, atol):

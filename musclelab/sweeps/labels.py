@@ -4,8 +4,8 @@
 (:func:`musclelab.statics.intersections`: SCAN_POINTS muscle lengths and the kinks) and labels
 the sign changes and the runs of zeros A, B, C, ... in order. A settled lane sits on one of
 them; its label is the number of those found below it. :func:`labels` makes the same scan for
-many lanes as one array (the lanes of the vectorised kernel: a constant activation, a held
-length or a constant load at the run's end) and picks, for each, the grid cell of a stable or
+many lanes as one array (the lanes of the vectorised kernel: a constant, step or ramp
+activation, a held length or a constant load at the run's end) and picks, for each, the grid cell of a stable or
 neutral equilibrium that holds its final muscle length (the nearest one where none does: a
 lane still creeping towards it). Other lanes ask :func:`musclelab.equilibria` itself.
 """
@@ -81,7 +81,11 @@ def _scan(lanes, LM_end, duration):
     inside = (grid >= lo[:, None]) & (grid <= np.minimum(hi, reach)[:, None])
     grid = np.sort(np.where(inside, grid, np.nan), axis=1)  # NaN (outside the scan) last
     with np.errstate(all="ignore"):
-        g = _g(row, held, x.L, x.load, x.level, grid)
+        # the activation at the run's end (RampActivation.scalar)
+        span = np.where(x.te > x.ts, x.te - x.ts, 1.0)
+        level = np.where(duration < x.ts, x.phi0, np.where(
+            duration >= x.te, x.phi1, x.phi0 + (x.phi1 - x.phi0) * (duration - x.ts) / span))
+        g = _g(row, held, x.L, x.load, level, grid)
     valid = ~np.isnan(grid)
     zero = valid & (np.abs(g) <= ZERO_FORCE * row["F0M"][:, None])
     positive = valid & (g > 0) & ~zero

@@ -1,9 +1,9 @@
 """The lanes the vectorised kernel runs, from their experiments to their outcomes.
 
 Covered: the evolution law and the elastic-tendon Hill model (model.md §5, §9) under a
-constant activation in the isometric and isotonic experiments and the quick release (its two
-phases run as two sets of jobs, the second from where the first ended). Each lane goes through
-what :func:`musclelab.simulate` does with it: the experiment's checks against the parameter
+constant, step or ramp activation in the isometric and isotonic experiments and the quick
+release (its two phases run as two sets of jobs, the second from where the first ended). Each
+lane goes through what :func:`musclelab.simulate` does with it: the experiment's checks against the parameter
 set's input limits, the start checked against the formulation's domain (a lane the lanes' test
 flags is checked by the formulation itself, in its words), the phases integrated
 (:func:`.kernel.integrate_lanes`), the message, the steady state and the first time the speed
@@ -24,7 +24,7 @@ from ..domain import MIN_ACTIVE_FRACTION, ModelDomainError, force_limit, input_l
 from ..experiments import Isometric, Isotonic, QuickRelease
 from ..formulations import ElasticHill, EvolutionLaw, get_formulation
 from ..loading import phase_spans
-from ..profiles import ConstantActivation
+from ..profiles import ConstantActivation, RampActivation
 from ..simulation import (
     STEADY_SPEED_FRACTION,
     TOUCH_FRACTION,
@@ -63,19 +63,24 @@ def model_name(model) -> str | None:
     return _CLASSES.get(model)
 
 
-def _level(activation) -> float | None:
-    """The level of a constant activation (a number or a ConstantActivation), else None."""
+def _ramp(activation) -> tuple | None:
+    """``(phi0, phi1, ts, te)`` of an activation the kernel takes (a number, a
+    ConstantActivation: ``ts = te = inf``; a step or a ramp, RampActivation), else None."""
+    if isinstance(activation, RampActivation):
+        return activation.initial, activation.level, activation.start, activation.end
     if isinstance(activation, ConstantActivation):
-        return activation.level
-    if isinstance(activation, Real) and not isinstance(activation, bool):
-        return float(activation)
-    return None
+        level = activation.level
+    elif isinstance(activation, Real) and not isinstance(activation, bool):
+        level = float(activation)
+    else:
+        return None
+    return level, level, np.inf, np.inf
 
 
 def covered(lane) -> bool:
     """True if the kernel runs ``lane`` (else :func:`musclelab.simulate` does)."""
     return (model_name(lane.model) is not None and type(lane.experiment) in KINDS
-            and _level(lane.experiment.activation) is not None)
+            and _ramp(lane.experiment.activation) is not None)
 
 
 def _formulation_row(f) -> list:
@@ -99,7 +104,9 @@ class _Lanes:
         n = len(lanes)
         self.kind = np.empty(n, dtype=np.int8)
         self.L, self.load, self.LM0 = np.zeros(n), np.zeros(n), np.zeros(n)
-        self.release, self.level = np.zeros(n), np.zeros(n)
+        self.release = np.zeros(n)
+        self.phi0, self.phi1 = np.zeros(n), np.zeros(n)
+        self.ts, self.te = np.zeros(n), np.zeros(n)
         self.group = np.empty(n, dtype=np.int64)
         self.formulations, keys = [], {}
         for k, lane in enumerate(lanes):
@@ -118,7 +125,7 @@ class _Lanes:
             if kind == QUICK_RELEASE:
                 self.release[k] = e.release_time
             self.LM0[k] = e.initial_muscle_length
-            self.level[k] = _level(e.activation)
+            self.phi0[k], self.phi1[k], self.ts[k], self.te[k] = _ramp(e.activation)
         table = np.array([_formulation_row(f) for f in self.formulations])
         self.row = {name: table[self.group, col] for col, name in enumerate(ROW)}
 
@@ -215,6 +222,9 @@ class _Jobs:
         self.lane, self.held, self.start, self.end, self.LM0 = lane, held, start, end, LM0
         self.phase = phase
         self.model = _lane_model(x, lane, held)
+        # the activation's breakpoints (a step's time, a ramp's start and end), once each
+        ts, te = x.ts[lane], x.te[lane]
+        self.breaks = np.column_stack([ts, np.where(te > ts, te, np.inf)])
 
     def __len__(self):
         return len(self.lane)
@@ -254,7 +264,7 @@ def _run_jobs(jobs, lanes, duration) -> _Run:
     lane_reason = np.full(n, -1)
     if go.size:
         end = integrate_lanes(m.take(go), jobs.start[go], jobs.LM0[go], jobs.end[go],
-                              keep_log=True, near_speed=NEAR_VMAX)
+                              breaks=jobs.breaks[go], keep_log=True, near_speed=NEAR_VMAX)
         lane_reason[go] = end.reason
     order = np.full(n, -1)
     order[go] = np.arange(go.size)
@@ -277,8 +287,10 @@ def _lane_model(x, lane, held) -> LaneModel:
     L = x.L[lane]
     n = lane.size
     constants = {name: row[name] for name in ROW[:13]}
-    constants.update(held=held, L=L, load=x.load[lane], steady=x.level[lane] * row["F0M"],
-                     scaled=row["scaled"] > 0.5, vmax=row["vmax"])
+    constants.update(held=held, L=L, load=x.load[lane], steady=x.phi1[lane] * row["F0M"],
+                     scaled=row["scaled"] > 0.5, vmax=row["vmax"], F0M=row["F0M"],
+                     phi0=x.phi0[lane], phi1=x.phi1[lane], ts=x.ts[lane], te=x.te[lane],
+                     clamp=np.full(n, np.inf))
     ones = np.ones(n)
     kinks = (np.column_stack([np.where(held, L - row["slack"], 1.0), -row["L0M"]]),
              np.column_stack([np.where(held, -1.0, 0.0), ones]))

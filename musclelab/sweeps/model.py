@@ -2,7 +2,7 @@
 
 :class:`LaneModel` holds, per lane, the constants of :func:`~musclelab.formulations.base.
 hill_rhs` (the curves of its parameter set, its loading: a held total length ``L`` or a
-constant load ``F``, its constant activation) and evaluates ``f(t, LM)`` and ``df/dLM`` for all
+constant load ``F``, its activation: constant, a step or a ramp) and evaluates ``f(t, LM)`` and ``df/dLM`` for all
 lanes in numpy, with the same formulas in the same order::
 
     tau  = FT - FPE(LM),   tau0 = phi F0M fL(LM)
@@ -23,7 +23,8 @@ from ..curves import MAX_EXPONENT
 
 #: The per-lane constants, in the order :class:`LaneModel` takes them.
 CONSTANTS = ("held", "L", "load", "slack", "ft_scale", "ft_rate", "L0M", "inv_L0M", "k_pe",
-             "c2", "mu", "inv_two_var", "a", "b", "A", "least", "steady", "scaled", "vmax")
+             "c2", "mu", "inv_two_var", "a", "b", "A", "least", "steady", "scaled", "vmax",
+             "F0M", "phi0", "phi1", "ts", "te", "clamp")
 
 
 class LaneModel:
@@ -32,7 +33,12 @@ class LaneModel:
     ``held`` is True where the total length ``L`` is held (the tendon force ``FT(L - LM)``),
     False where the constant ``load`` is; ``scaled`` is True for the elastic-tendon Hill
     model; ``vmax`` is the maximum contraction speed (the kernel flags the lanes that come
-    near it). ``kinks`` and ``stops`` are ``(c0, c1)`` pairs of arrays of shape ``(n, k)``, with
+    near it). The activation is ``steady / F0M`` where it is constant; where it is a ramp or
+    a step (:class:`~musclelab.profiles.RampActivation`: ``phi0`` until ``ts``, linear to
+    ``phi1`` at ``te``; ``ts = te = inf`` for a constant) it is taken at ``min(t, clamp)``:
+    the kernel sets ``clamp`` just left of the end of a lane's segment at a breakpoint, as
+    :func:`musclelab.integrator.driver._left_of` does, so that a step acts only after it.
+    ``kinks`` and ``stops`` are ``(c0, c1)`` pairs of arrays of shape ``(n, k)``, with
     ``c1 = 0`` for a kink or stop a lane does not have (``c0 = 1`` for a kink, ``-1`` for a
     stop: never crossed, never reached).
     """
@@ -49,6 +55,19 @@ class LaneModel:
         right-hand side then skips the branch no lane takes)."""
         self.all_held, self.none_held = bool(self.held.all()), not self.held.any()
         self.all_scaled, self.none_scaled = bool(self.scaled.all()), not self.scaled.any()
+        self.ramped = bool(np.isfinite(self.ts).any())
+
+    def active_force(self, t):
+        """``phi F0M`` at ``t`` per lane (:meth:`~musclelab.profiles.RampActivation.scalar`
+        at ``min(t, clamp)``)."""
+        if not self.ramped:
+            return self.steady
+        tc = np.minimum(t, self.clamp)
+        span = self.te - self.ts
+        rising = self.phi0 + (self.phi1 - self.phi0) * (tc - self.ts) / np.where(
+            span > 0.0, span, 1.0)
+        phi = np.where(tc < self.ts, self.phi0, np.where(tc >= self.te, self.phi1, rising))
+        return phi * self.F0M
 
     def __len__(self) -> int:
         return len(self.L)
@@ -64,7 +83,7 @@ class LaneModel:
         return sub
 
     def rhs(self, t, LM):
-        """``(f, bad)`` at ``(t, LM)`` (arrays; time-independent: constant activation and a
+        """``(f, bad)`` at ``(t, LM)`` (arrays; the loading does not depend on time: a
         held length or a constant load)."""
         if self.none_held:
             tau = self.load
@@ -78,7 +97,7 @@ class LaneModel:
         s = lam * lam - 1.0
         tau = tau - np.where(LM > self.L0M, self.k_pe * lam * s * np.exp(self.c2 * s * s), 0.0)
         d = LM - self.mu
-        tau0 = self.steady * np.exp(-d * d * self.inv_two_var)
+        tau0 = self.active_force(t) * np.exp(-d * d * self.inv_two_var)
         if self.none_scaled:
             den = tau + self.a
             bad = ~(den > 0.0)
@@ -105,7 +124,7 @@ class LaneModel:
         dtau = dtau - np.where(stretched, self.k_pe * self.inv_L0M
                                * (s + 2.0 * lam2 * (1.0 + 2.0 * self.c2 * s * s)) * e, 0.0)
         d = LM - self.mu
-        tau0 = self.steady * np.exp(-d * d * self.inv_two_var)
+        tau0 = self.active_force(t) * np.exp(-d * d * self.inv_two_var)
         dtau0 = -2.0 * d * self.inv_two_var * tau0
         den = tau + np.where(self.scaled, self.A * tau0, self.a)
         dden = dtau + np.where(self.scaled, self.A * dtau0, 0.0)
