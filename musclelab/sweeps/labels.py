@@ -5,9 +5,10 @@
 the sign changes and the runs of zeros A, B, C, ... in order. A settled lane sits on one of
 them; its label is the number of those found below it. :func:`labels` makes the same scan for
 many lanes as one array (the lanes of the vectorised kernel: a constant, step or ramp
-activation, a held length or a constant load at the run's end) and picks, for each, the grid cell of a stable or
-neutral equilibrium that holds its final muscle length (the nearest one where none does: a
-lane still creeping towards it). Other lanes ask :func:`musclelab.equilibria` itself.
+activation, a held length or a constant load at the run's end) and picks, for each, the grid
+cell of a stable or neutral equilibrium that holds its final muscle length (the nearest one
+where none does: a lane still creeping towards it). Other lanes ask :func:`musclelab.equilibria`
+itself.
 """
 
 from __future__ import annotations

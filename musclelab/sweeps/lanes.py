@@ -1,9 +1,9 @@
 """The lanes the vectorised kernel runs, from their experiments to their outcomes.
 
-Covered: the evolution law and the elastic-tendon Hill model (model.md §5, §9) under a
-constant, step or ramp activation in the isometric and isotonic experiments and the quick
-release (its two phases run as two sets of jobs, the second from where the first ended). Each
-lane goes through what :func:`musclelab.simulate` does with it: the experiment's checks against the parameter
+Covered: the evolution law and the elastic-tendon Hill model (model.md §5, §9) under a constant,
+step or ramp activation in the isometric and isotonic experiments and the quick release (its two
+phases run as two sets of jobs, the second from where the first ended). Each lane goes through
+what :func:`musclelab.simulate` does with it: the experiment's checks against the parameter
 set's input limits, the start checked against the formulation's domain (a lane the lanes' test
 flags is checked by the formulation itself, in its words), the phases integrated
 (:func:`.kernel.integrate_lanes`), the message, the steady state and the first time the speed

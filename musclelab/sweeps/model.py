@@ -2,8 +2,8 @@
 
 :class:`LaneModel` holds, per lane, the constants of :func:`~musclelab.formulations.base.
 hill_rhs` (the curves of its parameter set, its loading: a held total length ``L`` or a
-constant load ``F``, its activation: constant, a step or a ramp) and evaluates ``f(t, LM)`` and ``df/dLM`` for all
-lanes in numpy, with the same formulas in the same order::
+constant load ``F``, its activation: constant, a step or a ramp) and evaluates ``f(t, LM)``
+and ``df/dLM`` for all lanes in numpy, with the same formulas in the same order::
 
     tau  = FT - FPE(LM),   tau0 = phi F0M fL(LM)
     f    = b (tau - tau0) / (tau + a)          evolution law (model.md §5)
