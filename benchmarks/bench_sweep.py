@@ -2,9 +2,9 @@
 
 The scenarios (seeded): the isometric, isotonic and quick-release experiments in equal parts,
 every input drawn within the range its slider offers (ml.EXPERIMENTS) for one of the four
-presets, a constant activation in [0, 1], the evolution law for two lanes in three and the
-elastic-tendon Hill model for the third; 1 s, 1001 samples. These are the lanes the vectorised
-kernel integrates. It prints, in one run:
+presets, a constant, step or ramp activation (levels in [0, 1], times in the first 0.6 s), the
+evolution law for two lanes in three and the elastic-tendon Hill model for the third; 1 s, 1001
+samples. These are the lanes the vectorised kernel integrates. It prints, in one run:
 
 1. ``ml.sweep`` of 10,000 of them (CPU time, the extra memory its arrays take, tracemalloc's
    peak), the loop of ``ml.simulate`` over the same 10,000, and ``solve_ivp`` (LSODA, rtol
@@ -12,8 +12,8 @@ kernel integrates. It prints, in one run:
    difference of a lane's final muscle length from its simulate run, and from the tight solve
    of tests/independent.py on a sample.
 2. ``ml.sweep`` of 100 of them (the size of a live figure): median CPU time.
-3. A fully mixed batch (the generic experiment, step, ramp and sampled activations and the
-   rigid-tendon model too): the lanes the kernel does not cover run through ``ml.simulate``.
+3. A fully mixed batch (the generic experiment, sampled activations and the rigid-tendon model
+   too): the lanes the kernel does not cover run through ``ml.simulate``.
 
 Before the figures, the time of one ``ml.simulate`` of the thesis's isometric case (0.45 ms on
 a quiet machine) tells how busy the machine is. Run: ``.venv/bin/python
@@ -74,9 +74,9 @@ def scenarios(n: int, seed: int = 20261221, mixed: bool = False):
 
 def _activation(rng, mixed):
     level = float(rng.uniform(0.0, 1.0))
-    kind = rng.integers(4) if mixed else 0
+    kind = rng.integers(4) if mixed else rng.integers(3)
     if kind == 1:
-        return ml.step_activation(float(rng.uniform(0.0, 0.5)), level)
+        return ml.step_activation(float(rng.uniform(0.0, 0.6)), level)
     if kind == 2:
         a, b = sorted(rng.uniform(0.0, 0.6, 2))
         return ml.ramp_activation(float(a), float(b), level)
