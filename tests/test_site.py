@@ -158,8 +158,10 @@ def test_the_app_page_shows_every_lab_in_its_tab(exported_site):
         ("ml-lab-quick_release",), ("ml-lab-comparison",)]
     for lab in labs:
         figures = _reachable_figures(models, lab)
-        # three figures per lab; the comparison lab adds the activations and the energy
-        assert len(figures) == (5 if lab.dom_classes == ("ml-lab-comparison",) else 3)
+        # three figures per lab; the comparison lab adds the activations and the energy, the
+        # quick-release lab its force-velocity section (unfolded on a page without a kernel)
+        extra = {("ml-lab-comparison",): 2, ("ml-lab-quick_release",): 1}
+        assert len(figures) == 3 + extra.get(lab.dom_classes, 0)
         for figure in figures:
             lines = [m for m in models.refs(figure.get("marks"))
                      if m.name == "LinesModel" and m.get("visible")]
@@ -267,11 +269,13 @@ def test_model_page_is_the_markdown_with_its_math_for_mathjax(exported_site):
 
 def test_the_export_takes_one_kernel_per_notebook_and_reports_it(exported_site):
     pages = {p.file: p for p in exported_site.pages}
-    # four labs of three figures and the comparison lab's five
-    assert pages["app.html"].figures == 17
+    # four labs of three figures, the quick release's force-velocity section, the comparison's five
+    assert pages["app.html"].figures == 18
     for nb in NOTEBOOKS:
         if nb.stem != "app":
-            expected = 5 if nb.stem == "04-rigid-vs-elastic" else 3
+            # the comparison lab's five; the quick-release lab's three and its force-velocity
+            # section, which the tutorial opens
+            expected = {"04-rigid-vs-elastic": 5, "05-quick-release": 4}.get(nb.stem, 3)
             assert pages[f"{nb.stem}.html"].figures == expected
     assert exported_site.size_bytes > 5e6  # the JavaScript alone is ~7 MB
     # every notebook page shows a lab, whose batch channel and accessible names (two

@@ -72,8 +72,9 @@ class ExperimentLab(Lab):
 
     def unfold(self) -> None:
         super().unfold()
-        for panel in self.panels.values():  # a page without a kernel: drawn, still folded
+        for panel in self.panels.values():  # a page without a kernel: drawn and shown
             panel.build()
+            panel.box.selected_index = 0
 
     def _make_controls(self) -> list:
         self.form = ExperimentForm(self.description)
