@@ -112,13 +112,7 @@ def simulate(experiment: Experiment, parameters: MuscleParameters, duration: flo
     """
     check_parameters(parameters)
     check_experiment(experiment)
-    duration = check_range("duration", duration, 0.0, MAX_DURATION, unit="s",
-                           low_inclusive=False)
-    if isinstance(samples, bool) or not isinstance(samples, Integral):
-        raise ValueError(f"samples must be an integer >= 2, got {samples!r}")
-    if not 2 <= samples <= MAX_SAMPLES:
-        raise ValueError(f"samples = {samples} is out of range: allowed 2 <= samples <= "
-                         f"{MAX_SAMPLES}")
+    duration, samples = check_time_grid(duration, samples)
     experiment.check_duration(duration)
     formulation = get_formulation(model, parameters)
     loading = experiment.loading(parameters)
@@ -155,6 +149,19 @@ def simulate(experiment: Experiment, parameters: MuscleParameters, duration: flo
                          "stiff_steps": traj.stiff_steps},
                   measures=MappingProxyType(experiment.measures(phases)),
                   phase_changes=_phase_changes(phases, activation))
+
+
+def check_time_grid(duration, samples) -> tuple[float, int]:
+    """``duration`` [s] as a float in ``(0, MAX_DURATION]`` and ``samples`` as an int in
+    ``[2, MAX_SAMPLES]``; a ValueError naming the one that is not."""
+    duration = check_range("duration", duration, 0.0, MAX_DURATION, unit="s",
+                           low_inclusive=False)
+    if isinstance(samples, bool) or not isinstance(samples, Integral):
+        raise ValueError(f"samples must be an integer >= 2, got {samples!r}")
+    if not 2 <= samples <= MAX_SAMPLES:
+        raise ValueError(f"samples = {samples} is out of range: allowed 2 <= samples <= "
+                         f"{MAX_SAMPLES}")
+    return duration, int(samples)
 
 
 def _phase_changes(phases, activation) -> tuple[PhaseChange, ...]:

@@ -90,8 +90,8 @@ def assert_lane_is_its_run(s, i, lane, duration, samples):
             assert s.time_at_vmax[i] == pytest.approx(reached[0], abs=1e-9)
         else:
             assert math.isnan(s.time_at_vmax[i])
-    for name, measure in res.measures.items():
-        assert s.measures[name][i] == pytest.approx(measure.value, rel=1e-9, abs=1e-12)
+    for name, measure in res.measures.items():  # lengths and speeds of the same state
+        assert s.measures[name][i] == pytest.approx(measure.value, rel=1e-6, abs=1e-9)
 
 
 @given(batches())

@@ -12,7 +12,6 @@ the cluster (:mod:`.cluster`).
 from __future__ import annotations
 
 from collections.abc import Sequence
-from numbers import Integral
 
 import numpy as np
 
@@ -20,8 +19,7 @@ from ..domain import ModelDomainError
 from ..experiments import Experiment, check_experiment
 from ..formulations import formulation_class
 from ..parameters import MuscleParameters, check_parameters
-from ..simulation import MAX_DURATION, MAX_SAMPLES, simulate
-from ..validation import check_range
+from ..simulation import check_time_grid, simulate
 from .outcomes import Lane, Sweep
 
 #: Most lanes one call takes in one process (a cluster takes more, chunk by chunk).
@@ -74,13 +72,7 @@ def sweep(experiments, parameters, duration: float = 1.0, samples: int = 1001, *
     >>> [round(float(F)) for F in runs.final_tendon_force]
     [370, 1434]
     """
-    duration = check_range("duration", duration, 0.0, MAX_DURATION, unit="s",
-                           low_inclusive=False)
-    if isinstance(samples, bool) or not isinstance(samples, Integral):
-        raise ValueError(f"samples must be an integer >= 2, got {samples!r}")
-    if not 2 <= samples <= MAX_SAMPLES:
-        raise ValueError(f"samples = {samples} is out of range: allowed 2 <= samples <= "
-                         f"{MAX_SAMPLES}")
+    duration, samples = check_time_grid(duration, samples)
     if chunk_size is not None and client is None:
         raise ValueError(f"chunk_size = {chunk_size!r} needs a cluster: it is the number of "
                          "lanes per task on client= (one process runs all lanes together)")
