@@ -129,7 +129,7 @@ def lsoda(lane):
         inside = t[(t >= start) & (t <= end)]
         sol = solve_ivp(rhs, (start, end), [lm], method="LSODA", t_eval=inside, rtol=1e-8,
                         atol=1e-10)
-        if not sol.success or sol.y.shape[1] == 0:
+        if not sol.success or sol.y.shape[1] == 0 or not np.isfinite(sol.y[0][-1]):
             return None
         law.outputs(inside, sol.y[0], loading, phi)
         lm = float(sol.y[0][-1])
@@ -159,10 +159,10 @@ def main():
     peak = tracemalloc.get_traced_memory()[1] / 1e6
     tracemalloc.stop()
     t_loop, runs = cpu(lambda: loop(lanes))
-    sample = lanes[:: max(1, n // 200)]
+    ended = [i for i, r in enumerate(runs) if r is not None and r.ok]
+    sample = [lanes[i] for i in ended[:: max(1, len(ended) // 200)]]  # runs that reach the end
     t_lsoda, _ = cpu(lambda: [lsoda(lane) for lane in sample])
     per_lsoda = t_lsoda / len(sample)
-    ended = [i for i, r in enumerate(runs) if r is not None and r.ok]
     diff = max(abs(s.final_muscle_length[i] - runs[i].muscle_length[-1]) for i in ended)
     checked = [i for i in ended[:: max(1, len(ended) // 40)]]
     tight = max(abs(s.final_muscle_length[i] - ind.solve_experiment(
@@ -176,7 +176,7 @@ def main():
     print(f"   loop of ml.simulate  {t_loop:8.3f} s CPU   ({t_loop / t_sweep:.1f}x the sweep; "
           f"goal >= {GOAL_RATIO:g}x: {'met' if t_loop / t_sweep >= GOAL_RATIO else 'NOT MET'})")
     print(f"   solve_ivp (LSODA)    {per_lsoda * n:8.3f} s CPU   (per scenario "
-          f"{1e3 * per_lsoda:.2f} ms on {len(sample)} of them, times {n})")
+          f"{1e3 * per_lsoda:.2f} ms on {len(sample)} that reach the end, times {n})")
     print(f"   memory: tracemalloc peak {peak:.0f} MB during the sweep (goal <= {GOAL_MB:g} MB: "
           f"{'met' if peak <= GOAL_MB else 'NOT MET'})")
     print(f"   final muscle length: largest |sweep - simulate| {diff:.2g} m over {len(ended)} "
