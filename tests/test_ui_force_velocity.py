@@ -146,8 +146,10 @@ def test_folded_again_it_waits_and_computes_when_reopened(lab):
     assert panel.computed == 2 and panel.curves.total_length == pytest.approx(0.43)
 
 
-def test_a_page_without_a_kernel_gets_it_drawn_and_folded(lab):
+def test_a_page_without_a_kernel_gets_it_drawn_and_open(lab):
+    """The exported page has no kernel to compute the section when a reader opens it: it is
+    drawn, once, and shown open."""
     lab.unfold()
     panel = panel_of(lab)
     assert panel.figure is not None and panel.computed == 1
-    assert panel.box.selected_index is None
+    assert panel.box.selected_index == 0
