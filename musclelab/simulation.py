@@ -128,8 +128,8 @@ def simulate(experiment: Experiment, parameters: MuscleParameters, duration: flo
     kept = t if ok else t[t <= end] if refused is None else t[t < end]
     columns = _columns(phases, kept, activation)
     events = _kink_events(traj) + _phase_events(loading, end)
-    events += _speed_events(kept, columns["contraction_speed"], formulation.vmax,
-                            _speed_at(phases), ok)
+    events += speed_events(kept, columns["contraction_speed"], formulation.vmax,
+                           speed_at_phases(phases), ok)
     if refused is not None:
         message = refused
     elif not traj.ok:
@@ -222,7 +222,7 @@ def _columns(phases, t, activation) -> dict:
             for name in COLUMNS if name != "t"}
 
 
-def _speed_at(phases):
+def speed_at_phases(phases):
     """The contraction speed at one time, from the phase that holds it."""
     if len(phases) == 1:
         return phases[0].speed
@@ -262,7 +262,7 @@ def _kink_events(traj) -> list:
     return [Event.make(names[(c.name, c.sign)], c.time) for c in traj.crossings]
 
 
-def _speed_events(t, v, vmax, speed_at, ok) -> list:
+def speed_events(t, v, vmax, speed_at, ok) -> list:
     """Speed limit (v = -vmax) crossings and the start of the steady state, refined in time."""
     events = []
     margin = v + vmax

@@ -29,8 +29,8 @@ from ..simulation import (
     STEADY_SPEED_FRACTION,
     TOUCH_FRACTION,
     SolvedPhase,
-    _speed_at,
-    _speed_events,
+    speed_at_phases,
+    speed_events,
     summary_message,
 )
 from ..trajectory import DenseTrajectory, StopReason
@@ -493,9 +493,9 @@ def stop_words(lane, phase: int, duration: float, t_end: float, y_end: float, re
 
 def _first_vmax(solved, kept, v, vmax: float, ok: bool) -> float:
     """The first time the speed (``v`` at the samples ``kept``) reaches -vmax, found as
-    :func:`musclelab.simulate` finds it (:func:`musclelab.simulation._speed_events`,
+    :func:`musclelab.simulate` finds it (:func:`musclelab.simulation.speed_events`,
     refined on the phases' dense output)."""
-    events = _speed_events(kept, v, vmax, _speed_at(solved), ok)
+    events = speed_events(kept, v, vmax, speed_at_phases(solved), ok)
     reached = [e.time for e in events if e.name == "speed_limit_reached"]
     return min(reached) if reached else np.nan
 
