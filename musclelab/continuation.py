@@ -50,17 +50,17 @@ class Balance:
         cv = self.curves
         return cv.tendon(L - LM) - cv.parallel(LM) - c * cv.force_length(LM)
 
-    def value_and_slope(self, L, c, LM):
-        """``(g, dg/dLM, dFT/dLT)``, each curve's value and slope from one exponential (the
-        tendon's stiffness apart too: :func:`newton` steps with it where ``dg/dLM >= 0``)."""
+    def muscle_side(self, L, c, LM):
+        """``(g, M, dM/dLM)``: the balance and the force the muscle side holds,
+        ``M = FPE(LM) + c fL(LM)``, with its slope (each curve's value and slope from one
+        exponential; :func:`newton` solves ``FT(L - LM) = M`` in the tendon's length)."""
         cv = self.curves
-        (FT, dFT), (fL, dfL) = (cv.tendon.value_and_slope(L - LM),
-                                cv.force_length.value_and_slope(LM))
-        g, slope = FT - c * fL, -dFT - c * dfL
+        fL, dfL = cv.force_length.value_and_slope(LM)
+        M, dM = c * fL, c * dfL
         if (LM > self.resting).any():  # the parallel element is slack below L0M
             FPE, dFPE = cv.parallel.value_and_slope(LM)
-            g, slope = g - FPE, slope - dFPE
-        return g, slope, dFT
+            M, dM = M + FPE, dM + dFPE
+        return cv.tendon(L - LM) - M, M, dM
 
     def scalar(self, L: float, c: float):
         """``g`` at ``(L, c)`` as a function of one muscle length."""
@@ -108,18 +108,21 @@ def near_root(balance: Balance, L: float, c: float, ref: float, reach: float) ->
 
 
 def newton(balance: Balance, L, c, x, iterations=15):
-    """Newton's method on ``g(L, c, x) = 0`` for arrays of times at once: (roots, converged).
+    """Newton's method on the balance for arrays of times at once: (roots, converged).
 
-    Each step is at most a tenth of the root's size (so it does not leap to another branch);
-    a zero within BALANCE_TOLERANCE F0M is a root, a flat zero (a rest interval) included.
-    Only the times not converged yet are iterated on. A muscle length where the tendon is
-    slack (beyond ``L - LsT``) and the balance negative holds no root (nothing but the
-    muscle's own forces, which do not vanish there): it moves to where the tendon would take
-    the force the muscle pulls with there, ``L - LT(FPE + c fL)`` (the tendon's inverse),
-    not to the kink, where Newton's method on the tendon's flat toe would only drift away or
-    take a dozen steps up its exponential. Fifteen steps reach a root from
-    any muscle length within a factor 2 of it; a time that needs more is left to the
-    caller's bracket."""
+    The balance is solved in the tendon's length, ``h(LM) = (L - LM) - LT(M(LM)) = 0`` with
+    ``M = FPE + c fL`` the force the muscle side holds and ``LT`` the tendon's inverse: ``h``
+    has the sign of ``g`` and no exponential of the tendon in it (a logarithm instead), and
+    it is smooth across the tendon's kink, so Newton's method meets its root in a few steps
+    from either side where on ``g`` it would creep down the tendon's exponential a
+    millimetre per step. Where ``h`` does not fall with the length (the descending limb of
+    fL steeper than the tendon), the step is ``h`` itself: the muscle length where the
+    tendon would take the force the muscle holds now. Each step is at most a tenth of the
+    root's size (so it does not leap to another branch); a step that leaves the bracket of
+    the latest iterates of either sign bisects it instead; a zero within
+    BALANCE_TOLERANCE F0M is a root, a flat zero (a rest interval) included. Only the
+    times not converged yet are iterated on; a time whose balance grew twice running, with
+    no root bracketed, is left to the caller's bracket."""
     x = np.array(x, dtype=float)
     L, c = np.asarray(L, dtype=float), np.asarray(c, dtype=float)
     if L.shape != x.shape:
@@ -127,7 +130,7 @@ def newton(balance: Balance, L, c, x, iterations=15):
     if c.shape != x.shape:
         c = np.broadcast_to(c, x.shape)
     tol = BALANCE_TOLERANCE * balance.F0M
-    tendon_length = balance.curves.tendon.length
+    tendon_length = balance.curves.tendon.length_and_compliance
     done = np.zeros(x.shape, dtype=bool)
     # the times still iterated on (their indices into x; their L, c and current x), and
     # each one's latest iterates where the balance was positive and negative (a bracket)
@@ -137,11 +140,9 @@ def newton(balance: Balance, L, c, x, iterations=15):
     bracketed = np.zeros(xa.size, dtype=bool)
     with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
         for _ in range(iterations):
-            gx, slope, stiffness = balance.value_and_slope(La, ca, xa)
+            gx, M, dM = balance.muscle_side(La, ca, xa)
             size = np.abs(gx)
             close = size <= tol
-            # a time whose balance grew twice running, with no root bracketed yet, is
-            # left to the caller (Newton's method is on its way to no root near)
             stalls = np.where((size >= last) & ~bracketed, stalls + 1, 0)
             far = ~close & (stalls < 2)
             if not far.all():
@@ -150,13 +151,14 @@ def newton(balance: Balance, L, c, x, iterations=15):
                 active = active[far]
                 if not active.size:
                     break
-                La, ca, xa, gx, slope, stiffness, xp, xn, size, stalls = (
-                    La[far], ca[far], xa[far], gx[far], slope[far], stiffness[far], xp[far],
-                    xn[far], size[far], stalls[far])
+                La, ca, xa, gx, M, dM, xp, xn, size, stalls = (
+                    La[far], ca[far], xa[far], gx[far], M[far], dM[far], xp[far], xn[far],
+                    size[far], stalls[far])
             last = size
-            # Newton's step; where the balance does not fall with the length, that step
-            # would go against the way it pushes: the tendon's stiffness alone gives it
-            step = gx / np.where(slope < 0.0, -slope, stiffness)
+            LT, compliance = tendon_length(M)
+            h = La - xa - LT
+            slope = -1.0 - dM * compliance
+            step = h / np.where(slope < 0.0, -slope, 1.0)
             cap = 0.1 * xa + 1e-6
             step = np.minimum(np.maximum(step, -cap), cap)  # an infinite step too
             step[np.isnan(step)] = 0.0
@@ -169,11 +171,6 @@ def newton(balance: Balance, L, c, x, iterations=15):
             outside = bracketed & ((new <= lo) | (new >= hi))
             if outside.any():
                 new[outside] = 0.5 * (lo[outside] + hi[outside])
-            slack_side = (stiffness == 0.0) & (gx < 0.0)
-            if slack_side.any():
-                # the tendon takes the force the muscle pulls with here, -g
-                new[slack_side] = np.maximum(
-                    La[slack_side] - tendon_length(-gx[slack_side]) * (1.0 + 1e-12), 1e-9)
             xa = new
     x.flat[active] = xa
     return x, done

@@ -232,6 +232,13 @@ class Tendon:
         f = np.asarray(force, dtype=float)
         return self.slack_length + np.log1p(np.maximum(f, 0.0) / self._scale) / self._rate
 
+    def length_and_compliance(self, force):
+        """``(LT(F), dLT/dF)`` for ``F >= 0`` (vectorised): the inverse and its slope
+        ``1 / (J / (L0T - LsT) (F + F0M / (e^J - 1)))``, in m and m/N."""
+        f = np.maximum(np.asarray(force, dtype=float), 0.0)
+        return (self.slack_length + np.log1p(f / self._scale) / self._rate,
+                1.0 / (self._rate * (f + self._scale)))
+
     def energy(self, length):
         """Strain energy ``PsiT = integral of FT from LsT`` in J."""
         stretch = np.maximum(np.asarray(length, dtype=float) - self.slack_length, 0.0)

@@ -2,8 +2,9 @@
 
 Newton's method on many times at once must reach the balance's root from the starts the
 continuation gives it (the previous time's solution), also where Newton's plain step goes
-astray: from beyond the tendon's kink on a stiff tendon's flat toe, and on the descending limb
-of fL where the balance rises with the length. The roots are checked against Brent's method on
+astray: from beyond the tendon's kink on a stiff tendon's flat toe, from far below the root
+on a stiff tendon's steep side, and on the descending limb of fL where the balance rises
+with the length. The roots are checked against Brent's method on
 tests/independent.py's formulas. And in a rest interval (every force zero: any muscle length
 solves the balance) the model's own assumption, a tendon rigid in speed, picks the length.
 """
@@ -35,6 +36,10 @@ STEEP_FL = dataclasses.replace(
     max_muscle_length=0.18491521813386225, resting_muscle_length=0.17173941776669666,
     tendon_slack_length=0.4530804173546351, tendon_strain_at_max_force=0.1395827341417392,
     tendon_shape=9.005315897100363, pe_c1=18.720902547062046, pe_c2=0.44841776842119163)
+# a gastrocnemius with a longer tendon slack length (the sweep's slowest rigid-Hill runs): a
+# stretch's first solution is far below the later times' roots, on the tendon's steep side
+LONG_SLACK = dataclasses.replace(ml.gastrocnemius_medialis(),
+                                 tendon_slack_length=0.07713099160561916)
 
 
 def independent_root(p, L, c, lo, hi):
@@ -55,6 +60,13 @@ def independent_root(p, L, c, lo, hi):
     # Newton's step there led away from the root (a cycle of four lengths)
     (STEEP_FL, 0.6519901899451758, 92.43366815898935, 0.17180481511732734, (0.16, 0.1705),
      15),
+    # 5 to 8 mm short of the root with the tendon pulling 4 to 40 times F0M: Newton's step on
+    # the balance crept down the tendon's exponential about a millimetre per step (9 and
+    # more than 15 steps); in the tendon's length its logarithm leaves a few
+    (LONG_SLACK, 0.10841332793133379, 437.0824161919606, 0.025307076355715698,
+     (0.0253, 0.035), 5),
+    (LONG_SLACK, 0.12207520230935565, 111.70508157245325, 0.029444299080438382,
+     (0.035, 0.05), 8),
 ])
 def test_newton_reaches_the_root_where_its_plain_step_goes_astray(p, L, c, start, bracket,
                                                                   iterations):
