@@ -7,10 +7,11 @@ solves at each time the balance
 
 the equilibria of model.md §7 with the activation scaled by ``fV``. :func:`follow` solves it
 on a grid of times, continuously from a chosen start: Newton's method on many times at once
-(:func:`newton`, from :func:`coarse_start`), and where a solution jumps to another branch or
-Newton's method fails, the root nearest the last one (:func:`near_root`) or the one the
-balance pushes towards (:func:`choose_root`, from the roots of :func:`musclelab.statics.
-intersections`). No ODE is integrated: the model has none where the length is prescribed.
+(:func:`newton`, every time from the stretch's first solution), and where a solution jumps
+to another branch or Newton's method fails, the root nearest the last one
+(:func:`near_root`) or the one the balance pushes towards (:func:`choose_root`, from the
+roots of :func:`musclelab.statics.intersections`). No ODE is integrated: the model has
+none where the length is prescribed.
 """
 
 from __future__ import annotations
@@ -23,13 +24,6 @@ from .trajectory import Crossing
 
 #: A balance within this fraction of F0M counts as solved (and as pushing nowhere).
 BALANCE_TOLERANCE = 1e-9
-#: A stretch of at most this many times starts Newton's method from its first solution at
-#: every time (one call; the coarse pass of :func:`coarse_start` would cost a second).
-DIRECT = 64
-#: Newton steps :func:`coarse_start` gives its coarse times (one that needs more is left out).
-COARSE_ITERATIONS = 8
-
-
 class NoBalance(Exception):
     """No solution of the balance at grid index ``index``."""
 
@@ -176,33 +170,18 @@ def newton(balance: Balance, L, c, x, iterations=15):
     return x, done
 
 
-def coarse_start(balance: Balance, L, c, first: float, stride: int = 8) -> np.ndarray:
-    """Starting values for :func:`newton` on a stretch of times: the solution on every
-    ``stride``-th time (and the last), each from ``first``, interpolated linearly in between
-    from the times where it converged within COARSE_ITERATIONS steps (Newton's method then
-    needs a few steps at the other times, not a dozen; a coarse time slower than that is
-    left out of the interpolation, not waited for)."""
-    n = L.size
-    if n <= DIRECT:
-        return np.full(n, first)
-    coarse = np.unique(np.append(np.arange(0, n, stride), n - 1))
-    x, ok = newton(balance, L[coarse], c[coarse], np.full(coarse.size, first),
-                   iterations=COARSE_ITERATIONS)
-    if not ok.any():
-        return np.full(n, first)
-    return np.interp(np.arange(n), coarse[ok], x[ok])  # from the times it solved
-
-
 def follow(balance: Balance, L, c, first: float, jump: float, choose, out) -> float:
     """Solve the balance at the times ``L``, ``c`` (arrays of one stretch) into ``out``,
     starting from the solution ``first``: Newton's method on all the stretch's times at once,
-    from :func:`coarse_start`; at the first time whose solution jumps by more than ``jump``
-    (another branch) or does not converge, the solution nearest its predecessor
-    (:func:`near_root`, or ``choose(i, ref)`` if none is near), then the rest of the stretch
-    at once again from there, unless the next time's solution already follows on from it
+    each from ``first`` (in the tendon's length it reaches the roots a stretch drifts to in a
+    few steps more, and a step costs the same on a thousand times as on a hundred: a coarse
+    pass for better starts costs more than it saves); at the first time whose solution jumps
+    by more than ``jump`` (another branch) or does not converge, the solution nearest its
+    predecessor (:func:`near_root`, or ``choose(i, ref)`` if none is near), then the rest of
+    the stretch at once again from there, unless the next time's solution already follows on from it
     (converged, within ``jump``: the rest, checked time by time, still holds). Returns the
     stretch's last muscle length."""
-    out[:], ok = newton(balance, L, c, coarse_start(balance, L, c, first))
+    out[:], ok = newton(balance, L, c, np.full(L.size, first))
     steps = np.abs(np.diff(np.concatenate([[first], out])))
     bad = np.flatnonzero(~ok | (steps > jump))
     n = L.size
@@ -217,8 +196,7 @@ def follow(balance: Balance, L, c, first: float, jump: float, choose, out) -> fl
             bad = bad[bad > i + 1]
             continue
         rest = slice(i + 1, n)
-        out[rest], ok[rest] = newton(balance, L[rest], c[rest],
-                                     coarse_start(balance, L[rest], c[rest], out[i]))
+        out[rest], ok[rest] = newton(balance, L[rest], c[rest], np.full(n - i - 1, out[i]))
         steps = np.abs(np.diff(out[i:]))
         bad = i + 1 + np.flatnonzero(~ok[rest] | (steps > jump))
     keep_tendon_length_at_rest(balance, L, c, out)

@@ -8,6 +8,7 @@ settings per property (see tests/conftest.py).
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import independent as ind
@@ -59,9 +60,11 @@ def run(experiment, p, duration, samples, model="evolution"):
         return None
 
 
-def independent_solve(res, p, law="evolution"):
-    """The muscle length at ``res.t`` by tests/independent.py, from the experiment's numbers."""
-    return ind.solve_experiment(res.experiment, p, float(res.t[-1]), int(res.t.size), law)
+def independent_solve(res, p, law="evolution", upto=None):
+    """The muscle length at ``res.t`` (its first ``upto`` samples) by tests/independent.py,
+    from the experiment's numbers."""
+    n = res.t.size if upto is None else upto
+    return ind.solve_experiment(res.experiment, p, float(res.t[n - 1]), int(n), law)
 
 
 def assert_physical(res):
@@ -70,29 +73,30 @@ def assert_physical(res):
     assert np.all(res.muscle_length > 0.0), res.muscle_length.min()
 
 
-def growth(res, p, law="evolution"):
-    """How many times a change of START_NUDGE m of the start grows over the run (the
-    condition of the run, from two tight solves)."""
-    import dataclasses
-
+def growth(res, p, law="evolution", upto=None):
+    """How many times a change of START_NUDGE m of the start grows over the run (its first
+    ``upto`` samples): the condition of the run, from two tight solves."""
+    n = res.t.size if upto is None else upto
     lm0 = float(res.muscle_length[0])
     nudged = dataclasses.replace(res.experiment, initial_muscle_length=lm0 + START_NUDGE)
     a = ind.solve_experiment(dataclasses.replace(res.experiment, initial_muscle_length=lm0),
-                             p, float(res.t[-1]), int(res.t.size), law)
-    b = ind.solve_experiment(nudged, p, float(res.t[-1]), int(res.t.size), law)
+                             p, float(res.t[n - 1]), int(n), law)
+    b = ind.solve_experiment(nudged, p, float(res.t[n - 1]), int(n), law)
     return float(np.max(np.abs(b - a))) / START_NUDGE
 
 
-def assert_accurate(res, p, law="evolution"):
-    """Every muscle length within ACCURACY of the tight solve, or, for an ill-conditioned
-    run, within what its condition lets the integrator's tolerance grow to."""
-    error = np.max(np.abs(res.muscle_length - independent_solve(res, p, law)))
+def assert_accurate(res, p, law="evolution", upto=None):
+    """Every muscle length (of the first ``upto`` samples) within ACCURACY of the tight
+    solve, or, for an ill-conditioned run, within what its condition lets the integrator's
+    tolerance grow to."""
+    lm = res.muscle_length[:upto]
+    error = np.max(np.abs(lm - independent_solve(res, p, law, upto)))
     note(f"muscle-length error {error:.3g} m")
     if error <= ACCURACY:
         return
-    kappa = growth(res, p, law)
+    kappa = growth(res, p, law, upto)
     note(f"condition: a change of the start grows {kappa:.3g} times")
-    tolerance = RTOL * float(np.max(np.abs(res.muscle_length))) + ATOL
+    tolerance = RTOL * float(np.max(np.abs(lm))) + ATOL
     assert kappa >= CONDITION and error <= INTEGRATOR_STEPS_MARGIN * kappa * tolerance, error
 
 
@@ -153,7 +157,20 @@ FOUND_EVOLUTION = [
 #: A passive start at -vmax, where the first step of Hairer's size had an embedded error
 #: estimate 800 times too small (error 2.3e-6 m before the integrator's START_FRACTION).
 FOUND_ELASTIC = [(ml.Generic(ml.exponential_length(0.4305, 0.395, rate=0.5), 0.84375),
-                  ml.soleus(), 1.0, 401)]
+                  ml.soleus(), 1.0, 401),
+                 # the activation falls to 0 (clipped): the run stops in words where phi fL
+                 # falls below 1e-6; the tight solve of its last samples failed (NaN)
+                 (ml.QuickRelease(0.4305, 0.016875, 0.5148762100670602, 0.0, activation=(
+                     ml.sampled_activation(
+                         [0.0, 0.16746155597855222, 0.33492311195710445, 0.50163754996982,
+                          0.9682719552903507, 1.1881821993429447, 1.8332855619872843],
+                         [0.10000000000000009, 0.030640490622932268, -0.004459713490645334,
+                          -1.0699241216910576e-252, 0.0, 0.0, 0.0], clip=True))),
+                  dataclasses.replace(ml.gastrocnemius_medialis(), tendon_slack_length=0.408,
+                                      fibre_twitch=10.0), 1.5021533900391637, 401)]
+#: Below this fraction of F0M of active force (phi F0M fL) the elastic Hill model's speed is
+#: ill-conditioned: a run that stops at the activation guard is checked up to there.
+HILL_ACTIVE_MARGIN = 1e-3
 
 
 #: Reliability issue 3's sampled activations that the integrator stepped over (its knots and
@@ -259,6 +276,7 @@ def test_evolution_law_is_finite_accurate_and_consistent(setting):
 
 @given(settings())
 @example(FOUND_ELASTIC[0])
+@example(FOUND_ELASTIC[1])
 def test_elastic_hill_is_finite_accurate_and_physical(setting):
     experiment, p, duration, samples = setting
     res = run(experiment, p, duration, samples, model="elastic_hill")
@@ -267,9 +285,20 @@ def test_elastic_hill_is_finite_accurate_and_physical(setting):
     assert_finite(res)
     assert_physical(res)
     assume(res.t.size >= 2)
-    assert_accurate(res, p, law="elastic_hill")
-    # Hill's relation inverted (model.md §9), from independent formulas and the run's state
     P = ind.numbers_of(p)
+    upto = None
+    if not res.ok:
+        # Hill's relation loses the speed as phi F0M fL -> 0, where the run stops in words:
+        # the approach is ill-conditioned (the speed swings between -vmax and b within a
+        # vanishing change of force), and the tight solve fails on it (NaN in Radau's
+        # Jacobian, or no end). The claim is checked while the muscle can still make
+        # HILL_ACTIVE_MARGIN F0M.
+        active = res.activation * P.F0M * ind.fl(res.muscle_length, P)
+        weak = np.flatnonzero(active < HILL_ACTIVE_MARGIN * P.F0M)
+        upto = int(weak[0]) if weak.size else None
+        assume(upto is None or upto >= 2)
+    assert_accurate(res, p, law="elastic_hill", upto=upto)
+    # Hill's relation inverted (model.md §9), from independent formulas and the run's state
     np.testing.assert_allclose(
         res.contraction_speed,
         ind.hill_speed(res.tendon_force, res.muscle_length, res.activation, P),
