@@ -16,6 +16,7 @@ import musclelab.ui as mui
 from musclelab.ui import batch as batch_module
 from musclelab.ui.batch import widget_tree
 from musclelab.ui.comparison import FORMULATIONS, shown_activation
+from musclelab.ui.figures.activation import INVERSE_LABEL
 from musclelab.ui.figures.style import FORMULATION_COLOURS as COLOURS
 from musclelab.ui.figures.style import RED
 from musclelab.ui.readout import describe_comparison
@@ -244,6 +245,36 @@ def test_phi3e_outside_0_1_is_shaded_and_said(lab):
     assert stretches and np.allclose(stretches[0], analysis.outside[0], atol=EXACT)
     assert analysis.message in lab.status_line.status.details
     assert "more than full activation" in analysis.message
+
+
+def test_the_activation_the_evolution_law_needs_for_the_rigid_run_is_drawn_and_said(lab):
+    """Beside phi3E, the other way round (model.md §11): the activation the evolution law
+    needs to follow the rigid-tendon model's run, ml.required_activation of that run, dotted
+    in the evolution law's colour. Isometric at full activation the rigid run is a steady
+    state: 1 throughout, nothing said. Isotonic 1300 N from 25 mm the rigid model's
+    muscle shortens at once: the evolution law would need a muscle that pushes, and the
+    status line says so."""
+    af = lab.fig_activation
+    assert INVERSE_LABEL in af.legend.labels()
+    for kind in ("isometric", "isotonic"):
+        lab.experiment_kind.value = kind
+        c, _ = core(lab)
+        rigid = c.results["rigid_hill"]
+        inverse = ml.required_activation(rigid)
+        shown = shown_activation(inverse.activation)
+        drawn = np.isfinite(shown)
+        assert drawn.sum() > 10
+        x, y = lines_by_colour(af.inverse)[COLOURS["evolution"]]
+        span = af.scale_activation.max - af.scale_activation.min
+        assert_drawn(x, y, rigid.t[drawn], shown[drawn], span)
+        assert af.inverse.visible and af.inverse.line_style == "dotted"
+        said = inverse.message in lab.status_line.status.details
+        if kind == "isometric":
+            assert inverse.ok and not said
+            np.testing.assert_allclose(inverse.activation, 1.0, atol=1e-6)
+        else:
+            assert not inverse.ok and inverse.below_zero and said
+            assert "push" in inverse.message
 
 
 def test_without_the_clamp_the_energy_figure_shows_the_broken_second_law(lab, monkeypatch):

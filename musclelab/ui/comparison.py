@@ -93,6 +93,14 @@ class ComparisonSnapshot:
     rerun_force: np.ndarray | None
     free_audit: ml.EnergyAudit | None
     analysed: bool = False
+    #: the activation the evolution law needs to follow the rigid-tendon model's run
+    #: (``rigid_inverse``, :func:`musclelab.required_activation` of it, model.md §11), for
+    #: the figure (clipped like phi3E; NaN where undefined and beyond where that run
+    #: stopped); None where it could not be inverted; the sentence that says what it shows,
+    #: or why it is missing
+    rigid_inverse: ml.RequiredActivation | None = None
+    evolution_activation: np.ndarray | None = None
+    evolution_activation_note: str = ""
     #: what the figures derive from the runs, computed once (see ComparisonPlane.payload)
     prepared: dict = field(default_factory=dict, repr=False, compare=False)
 
@@ -192,5 +200,27 @@ def analyse(snap: ComparisonSnapshot) -> ComparisonSnapshot:
             rerun = analysis.rerun
             n = min(rerun.t.size, evolution.t.size)
             snap.rerun_force = finite(rerun.tendon_force[:n]) if n > 1 else None
+        invert_rigid_run(snap)
     snap.analysed = True
     return snap
+
+
+def invert_rigid_run(snap: ComparisonSnapshot) -> None:
+    """Set ``snap.evolution_activation`` and its note: the activation the evolution law
+    needs to follow the rigid-tendon model's run, beside phi3E (the one the rigid model
+    needs to follow the evolution law's)."""
+    rigid = snap.comparison.results["rigid_hill"]
+    if rigid.t.size < 3:  # refused, or stopped at once: nothing to invert
+        return
+    try:
+        inverse = ml.required_activation(rigid)
+    except ValueError as exc:  # outside what the inverse takes (a force beyond the limit)
+        snap.evolution_activation_note = (
+            f"The rigid-tendon model's run could not be inverted for the evolution law: {exc}")
+        return
+    values = np.full(snap.t.shape, np.nan)
+    n = min(values.size, inverse.t.size)
+    values[:n] = shown_activation(inverse.activation[:n])
+    snap.rigid_inverse, snap.evolution_activation = inverse, values
+    snap.evolution_activation_note = (
+        "For the rigid-tendon model's run (dotted activation line): " + inverse.message)

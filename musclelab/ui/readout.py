@@ -62,8 +62,9 @@ def lag_words(snap) -> str:
 
 
 def formulation_notes(snap) -> list[str]:
-    """A sentence for every formulation that was refused or stopped, and for phi3E leaving
-    [0, 1]."""
+    """A sentence for every formulation that was refused or stopped, for phi3E leaving
+    [0, 1], and for the activation the evolution law needs to follow the rigid model's run
+    leaving it."""
     notes = []
     for run in snap.runs.values():
         who = WORDS[run.name][0].upper() + WORDS[run.name][1:]
@@ -75,6 +76,9 @@ def formulation_notes(snap) -> list[str]:
         notes.append(snap.analysis.message)
     if snap.analysis_note:
         notes.append(snap.analysis_note)
+    if snap.evolution_activation_note and (snap.rigid_inverse is None
+                                           or not snap.rigid_inverse.ok):
+        notes.append(snap.evolution_activation_note)  # said where it leaves [0, 1]
     return notes
 
 

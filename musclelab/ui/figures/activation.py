@@ -2,7 +2,9 @@
 
 The run's activation phi (black, solid), the activation phi3E the rigid-tendon model needs to
 make the same forces (in its colour, dash-dotted) and the virtual activation FT/FM of the run
-(the evolution law's colour, dashed), with the spans where phi3E leaves [0, 1] shaded: each
+(the evolution law's colour, dashed), with the spans where phi3E leaves [0, 1] shaded; and,
+the other way round, the activation the evolution law needs to follow the rigid-tendon
+model's run (:func:`musclelab.required_activation`, the evolution law's colour, dotted): each
 line told apart by its dash as well as its colour.
 """
 
@@ -16,6 +18,9 @@ from .comparison import HEIGHT, TOP_ROOM, ComparisonAxes, lines_mark, time_axis
 from .geometry import band_outline, padded
 from .marks import LineSet, set_scale, set_xy
 from .style import BLACK, FORMULATION_COLOURS, LIGHT_GREY
+
+#: The legend's words for the activation the evolution law needs for the rigid model's run.
+INVERSE_LABEL = "φ the evolution law needs for the rigid model's run"
 
 
 class ActivationFigure(ComparisonAxes):
@@ -39,12 +44,15 @@ class ActivationFigure(ComparisonAxes):
                                    colors=[FORMULATION_COLOURS["rigid_hill"]])
         self.virtual = lines_mark(ta, "dashed", 1.5, colors=[FORMULATION_COLOURS["evolution"]],
                               labels=["virtual activation FT/FM"])
+        self.inverse = lines_mark(ta, "dotted", 2.0, colors=[FORMULATION_COLOURS["evolution"]],
+                                  labels=[INVERSE_LABEL])
         marks = [*verticals, self.bounds, self.activations, self.required, self.virtual,
-                 self.points]
+                 self.inverse, self.points]
         axes = [time_axis(st), bq.Axis(scale=sa, label="activation", side="left",
                                         grid_lines="dashed", tick_format=".1f")]
         self._init("ml-fig-activation", title, marks, axes, height)
-        self.legend = Legend([self.activations, self.required, self.virtual], from_marks=False,
+        self.legend = Legend([self.activations, self.required, self.virtual, self.inverse],
+                             from_marks=False,
                              extra=self._styles())
         self._shade = None
 
@@ -55,6 +63,7 @@ class ActivationFigure(ComparisonAxes):
                 (line_swatch(rigid, "dash_dotted", 2.0),
                  "φ3E: what the rigid-tendon model needs"),
                 (line_swatch(evolution, "dashed", 1.5), "virtual activation FT/FM"),
+                (line_swatch(evolution, "dotted", 2.0), INVERSE_LABEL),
                 (f"<rect x='1' y='1' width='24' height='10' fill='{rigid}' fill-opacity='0.25'/>",
                  "φ3E outside [0, 1] (shaded)")]
 
@@ -63,8 +72,10 @@ class ActivationFigure(ComparisonAxes):
         t_end = max(float(t[-1]), 1e-6)
         with self.hold_sync():
             set_scale(self.scale_time, 0.0, t_end)
+            inverse = snap.evolution_activation
+            shown = [] if inverse is None else [inverse]
             lo, hi = padded(snap.activation, snap.required_activation, snap.virtual_activation,
-                            include=[0.0, 1.0])
+                            *shown, include=[0.0, 1.0])
             set_scale(self.scale_activation, lo, hi + TOP_ROOM * (hi - lo))
             set_xy(self.bounds, [[0.0, t_end], [0.0, t_end]], [[0.0, 0.0], [1.0, 1.0]])
             self._dots = []
@@ -84,6 +95,11 @@ class ActivationFigure(ComparisonAxes):
             virtual.thin(hi - lo)
             virtual.send(self.virtual)
             self._dots.append((t, snap.virtual_activation, FORMULATION_COLOURS["evolution"]))
+            inverted = LineSet()
+            if inverse is not None:
+                inverted.add(t, inverse, FORMULATION_COLOURS["evolution"], label=INVERSE_LABEL)
+                inverted.thin(hi - lo)
+            inverted.send(self.inverse)
             outside = np.zeros(t.size, dtype=bool)
             for start, end in snap.outside:
                 outside |= (t >= start) & (t <= end)
