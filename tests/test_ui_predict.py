@@ -177,6 +177,33 @@ def test_turned_on_the_run_is_hidden_and_the_setting_stays(lab):
         assert control.description and control.tooltip
 
 
+def test_it_reaches_vmax_waits_for_a_time_typed(lab):
+    """"It reaches −vmax" with no time typed is no answer (it was taken as 0 s): Show me
+    waits, and the panel asks when; a time typed, 0 s included, is one."""
+    lab.predict_first = True
+    panel = lab.predict_panel
+    panel.mark(30.0, 300.0)
+    assert not panel.show_button.disabled
+    panel.reaches.value = True
+    assert panel.show_button.disabled and "When will it first reach −vmax" in \
+        panel.feedback.value
+    panel.show_button.click()
+    assert panel.verdict is None and panel.asking  # nothing shown
+    panel.time.value = 0.0  # at once
+    assert not panel.show_button.disabled and panel.feedback.value == ""
+    panel.show_button.click()
+    assert panel.verdict is not None and panel.prediction().vmax_time == 0.0
+    assert any("you said 0.000 s" in w for w in panel.verdict.words)
+    # a new setting asks again, for a new time too
+    lab.configure(activation=0.5)
+    assert panel.asking and not panel.time_given
+    panel.mark(30.0, 300.0)
+    panel.reaches.value = True
+    assert panel.show_button.disabled
+    panel.reaches.value = False  # it never reaches it: no time needed
+    assert not panel.show_button.disabled
+
+
 def test_a_prediction_by_the_entries_then_show_me(lab):
     lab.predict_first = True
     panel = lab.predict_panel

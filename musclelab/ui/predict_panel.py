@@ -29,6 +29,9 @@ VMAX_OPTIONS = (("it reaches −vmax", True), ("it never reaches −vmax", False
 HINT = ("<b>Predict first.</b> Where will the muscle settle? Click on the force–length plane, "
         "or type its length and force below. Then say whether the contraction speed will "
         "reach −vmax, and when; press <i>Show me</i>.")
+#: Said while "it reaches −vmax" waits for its time.
+WHEN = ("<div style='padding:4px 0;line-height:1.35'>When will it first reach −vmax? Type "
+        "the time in s (0 for at once), then press <i>Show me</i>.</div>")
 ENTRY_STYLE = {"description_width": "210px"}
 
 
@@ -77,6 +80,9 @@ class PredictPanel:
         self.time = _entry("reaches −vmax at t [s]", "ml-predict-time",
                            "when the contraction speed will first reach −vmax, in s", 0.005)
         self.time.disabled = True
+        # every keystroke reaches the kernel: Show me is enabled by the time typed before the
+        # Tab away from the entry would pass it by
+        self.time.continuous_update = True
         self.show_button = widgets.Button(
             description="Show me", icon="eye", disabled=True,
             tooltip="show the run beside your prediction (mark a point first)")
@@ -94,6 +100,9 @@ class PredictPanel:
         self.snapshot = None
         self.marked = False
         self.verdict = None
+        #: a time typed since "it reaches −vmax" was asked (the entry's starting value is no
+        #: answer: Show me waits for one)
+        self.time_given = False
         self._quiet = False
         for entry in (self.length, self.force):
             entry.observe(self._on_entry, "value")
@@ -117,9 +126,11 @@ class PredictPanel:
             lo, hi = base.x_range
             _bounds(self.length, lo, hi, float(base.muscle_length[0]))
             _bounds(self.force, 0.0, base.force_range[1], float(base.tendon_force[0]))
-            _bounds(self.time, 0.0, float(base.t[-1]), 0.0)
+            # the end of the run: a time typed (0 s, at the start, included) is a change
+            _bounds(self.time, 0.0, float(base.t[-1]), float(base.t[-1]))
             self.reaches.value = None
             self.time.disabled = True
+            self.time_given = False
         finally:
             self._quiet = False
         view = self.view
@@ -173,9 +184,17 @@ class PredictPanel:
             self._quiet = False
         self._enable()
 
+    @property
+    def ready(self) -> bool:
+        """A run is asked about, a point is marked, and a time typed if it reaches −vmax."""
+        waiting_time = self.reaches.value is True and not self.time_given
+        return self.asking and self.marked and not waiting_time
+
     def _enable(self) -> None:
-        waiting_time = self.reaches.value is True and self.time.disabled
-        self.show_button.disabled = not (self.asking and self.marked) or waiting_time
+        self.show_button.disabled = not self.ready
+        if self.asking:
+            self.feedback.value = WHEN if self.reaches.value is True and not self.time_given \
+                else ""
 
     def _on_entry(self, change) -> None:
         if not self._quiet and self.asking:
@@ -196,6 +215,8 @@ class PredictPanel:
         self._enable()
 
     def _on_time(self, change) -> None:
+        if not self._quiet:
+            self.time_given = True
         self._enable()
 
     def prediction(self) -> Prediction:
@@ -210,7 +231,7 @@ class PredictPanel:
 
     def show(self) -> None:
         """Show the run beside the prediction, say how far off it was, and play the run."""
-        if not (self.asking and self.marked):
+        if not self.ready:
             return
         snap = self.snapshot
         base = evolution_snapshot(snap)
