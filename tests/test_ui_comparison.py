@@ -18,7 +18,8 @@ from musclelab.ui.batch import widget_tree
 from musclelab.ui.comparison import FORMULATIONS, shown_activation
 from musclelab.ui.figures.activation import INVERSE_LABEL
 from musclelab.ui.figures.style import FORMULATION_COLOURS as COLOURS
-from musclelab.ui.figures.style import RED
+from musclelab.ui.figures.style import FORMULATION_MARKERS as MARKERS
+from musclelab.ui.figures.style import RED, TAGS_PER_LINE
 from musclelab.ui.readout import describe_comparison
 
 MM = 1e3
@@ -117,6 +118,62 @@ def test_the_figures_show_the_three_runs_of_the_core(lab):
     assert_drawn(x, tf.series(tf.rerun, COLOURS["evolution"]), t, rerun.tendon_force,
                  tf.scale_force.max - tf.scale_force.min)
     assert_figures_finite(lab)
+
+
+def distance_to_path(point, path) -> float:
+    """The distance of ``point`` from the polyline through the rows of ``path``."""
+    a, b = path[:-1], path[1:]
+    d = b - a
+    length = np.maximum(np.einsum("ij,ij->i", d, d), 1e-300)
+    u = np.clip(np.einsum("ij,ij->i", point - a, d) / length, 0.0, 1.0)
+    return float(np.min(np.hypot(*(a + u[:, None] * d - point).T)))
+
+
+def test_no_figure_tells_the_formulations_apart_by_colour_alone(lab):
+    """Each formulation has its marker shape (●, ■, ▲) along each of its lines, on the line
+    and in its colour, and beside its name in every key (WCAG 1.4.1: not colour alone); a
+    formulation that did not run has none."""
+    fl, tf, sf, af, ef = lab.figures()
+    c, _ = core(lab)
+    shapes = set(MARKERS.values())
+    assert len(shapes) == len(FORMULATIONS)
+    lines = {tf: [tf.forces, tf.lengths], sf: [sf.speeds, sf.tendon_speeds],
+             ef: [ef.dissipation, ef.stored]}
+    for fig in (fl, tf, sf, ef):
+        tags = fig.tags
+        assert tags.visible
+        text, colours = list(tags.text), list(tags.colors)
+        x, y = np.asarray(tags.x, dtype=float), np.asarray(tags.y, dtype=float)
+        for name in FORMULATIONS:
+            mine = np.array([t == MARKERS[name] for t in text])
+            run = c.results[name]
+            still = np.ptp(run.muscle_length) == 0.0 and np.ptp(run.tendon_force) == 0.0
+            # a path that does not move (the rigid model at rest at A) has one, at its place
+            expected = 1 if fig is fl and still else TAGS_PER_LINE
+            assert mine.sum() >= expected, (fig.title, name)
+            assert {colours[i] for i in np.flatnonzero(mine)} == {COLOURS[name]}
+            if fig is fl:  # on its path through the run's samples (LM [mm], FT [N])
+                path = np.column_stack([run.muscle_length * MM, run.tendon_force])
+                for point in zip(x[mine], y[mine]):
+                    assert distance_to_path(np.array(point), path) < 1e-6, (name, point)
+                continue
+            # on one of its lines, as drawn (within DRAWN of the samples it is drawn from)
+            scale = lines[fig][0].scales["y"]
+            allowed = DRAWN * (scale.max - scale.min) * (1 + 1e-9)
+            for a, b in zip(x[mine], y[mine]):
+                near = []
+                for mark in lines[fig]:
+                    lx, ly = lines_by_colour(mark)[COLOURS[name]]
+                    near.append(abs(np.interp(a, lx, ly) - b))
+                assert min(near) <= allowed, (fig.title, name, a, b)
+        html = fig.legend.widget.value
+        for name in FORMULATIONS:
+            assert f">{MARKERS[name]}</text>" in html, (fig.title, name)
+    # the elastic-tendon Hill model refused at a step from 0: no markers of its own
+    lab.configure(activation_mode="step", step_time=0.1)
+    assert lab.snapshot.runs["elastic_hill"].refused
+    for fig in (fl, tf, sf, ef):
+        assert MARKERS["elastic_hill"] not in list(fig.tags.text)
 
 
 def test_one_colour_per_formulation_in_every_figure(lab):
@@ -319,9 +376,10 @@ def test_a_change_touches_few_marks(lab, sent):
     fl = lab.fig_force_length
     touched = {id(w) for w, *_ in sent}
     assert {id(m) for m in fl.marks} & touched == {id(fl.load), id(fl.trajectory),
-                                                  id(fl.points)}
+                                                  id(fl.points), id(fl.tags)}
     for fig in lab.secondary_figures():
-        assert len({id(m) for m in fig.marks} & touched) <= 5, fig.title
+        # a mark per line style, the cursor, the state dots and the formulations' markers
+        assert len({id(m) for m in fig.marks} & touched) <= 6, fig.title
         assert id(fig) not in touched
 
 

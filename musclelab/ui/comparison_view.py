@@ -13,22 +13,27 @@ from .comparison import analyse
 from .figures.activation import ActivationFigure
 from .figures.comparison import ComparisonPlane, ComparisonSpeedFigure, ComparisonTimeFigure
 from .figures.energy import EnergyFigure
-from .figures.style import FORMULATION_COLOURS
+from .figures.style import FORMULATION_COLOURS, FORMULATION_MARKERS
 from .readout import ComparisonReadout, describe_comparison
 from .view import LabView, pair, with_legend
 
 #: A formulation's name in the help, underlined in its colour (text in that colour would fall
-#: below WCAG AA's contrast).
-_NAMED = "<span style='border-bottom:3px solid {}'>{}</span>"
+#: below WCAG AA's contrast), after its marker.
+_NAMED = "<span style='color:{0}'>{2}</span> <span style='border-bottom:3px solid {0}'>{1}</span>"
+
+
+def _named(name: str, words: str) -> str:
+    return _NAMED.format(FORMULATION_COLOURS[name], words, FORMULATION_MARKERS[name])
+
 
 HELP = """
 <div style="font-size:12.5px;line-height:1.4">
-<b>Colours</b> are formulations, the same in every figure: """ + _NAMED.format(
-    FORMULATION_COLOURS["evolution"], "evolution law") + """ (the tendon elastic, the muscle
-speed from the state), """ + _NAMED.format(
-    FORMULATION_COLOURS["elastic_hill"], "classic Hill with an elastic tendon") + """ (the
-speed from Hill's force–velocity relation), """ + _NAMED.format(
-    FORMULATION_COLOURS["rigid_hill"], "classic Hill with a rigid tendon") + """
+<b>Colours and markers</b> are formulations, the same in every figure (the markers ●, ■, ▲
+along each line): """ + _named("evolution", "evolution law") + """ (the tendon elastic, the
+muscle speed from the state), """ + _named(
+    "elastic_hill", "classic Hill with an elastic tendon") + """ (the
+speed from Hill's force–velocity relation), """ + _named(
+    "rigid_hill", "classic Hill with a rigid tendon") + """
 (dLT/dt = 0: all of dL/dt goes to the muscle; AnyBody's 3-element muscle).<br>
 <b>Force–length plane.</b> The curves and the points A, B, C as in the other labs, in grey;
 each formulation's path (LM(t), FT(t)) and its state at the scrubber's time.<br>
@@ -37,9 +42,9 @@ dotted: the evolution law re-run with φ3E, the activation the rigid model needs
 comparison).<br>
 <b>Activations.</b> φ (solid) is the input of the run; φ3E = (FT − FPE)/(F0M·fL·fV(dL/dt))
 (dash-dotted) is the activation the rigid-tendon model needs to make the same force at the same
-total length; FT/FM (dashed) is the virtual activation (force needed over force available).
-Shaded: φ3E outside
-[0, 1], where the rigid model cannot follow the run.<br>
+total length; FT/FM (dashed) is the virtual activation (force needed over force available);
+dotted, the other way round: the activation the evolution law needs to follow the rigid
+model's run. Shaded: φ3E outside [0, 1], where the rigid model cannot follow the run.<br>
 <b>Energy.</b> D = P_int − dΨ/dt, the power dissipated (the second law asks D ≥ 0), and
 dΨ/dt, the power stored in tendon and parallel element. Tick <i>without the clamp</i> to see
 the evolution law's D with FCE = k (v + vmax) also below −vmax (eq. 2.9 clamps it to 0).<br>

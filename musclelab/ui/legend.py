@@ -35,6 +35,14 @@ def line_swatch(colour: str, style: str = "solid", width: float = 2.0,
             f"stroke-width='{max(width, 1.0):g}' stroke-opacity='{opacity:g}'{dash_attr}/>")
 
 
+def line_marker_swatch(colour: str, marker: str, width: float = 3.0) -> str:
+    """SVG of a short line in ``colour`` with its marker glyph (●, ■, ▲) in the middle: a
+    formulation's key, its colour and its shape (not colour alone)."""
+    return (line_swatch(colour, "solid", width)
+            + f"<text x='{SWATCH_W / 2}' y='{SWATCH_H / 2}' fill='{colour}' font-size='13' "
+              f"text-anchor='middle' dominant-baseline='central'>{marker}</text>")
+
+
 def dot_swatch(colour: str, filled: bool = True, size: float = 60.0) -> str:
     """SVG of a dot in ``colour``, filled or hollow, of a Scatter's ``size`` (area, px²)."""
     r = min(max(size ** 0.5 / 2, 2.0), SWATCH_H / 2 - 1.5)

@@ -30,6 +30,8 @@ class ActivationFigure(ComparisonAxes):
     leaves [0, 1]."""
 
     CONTEXT_MARKS = ("bounds",)
+    #: its lines are told apart by their dashes (each its own key), not by formulation
+    TAGGED = False
 
     def __init__(self, height: str = HEIGHT,
                  title: str = "Activations: the run's, required (φ3E), virtual (FT/FM)"):
@@ -78,7 +80,7 @@ class ActivationFigure(ComparisonAxes):
                             *shown, include=[0.0, 1.0])
             set_scale(self.scale_activation, lo, hi + TOP_ROOM * (hi - lo))
             set_xy(self.bounds, [[0.0, t_end], [0.0, t_end]], [[0.0, 0.0], [1.0, 1.0]])
-            self._dots = []
+            self._start_lines()
             lines = LineSet()
             lines.add(t, snap.activation, BLACK, label="activation φ of the run")
             self._dots.append((t, snap.activation, BLACK))

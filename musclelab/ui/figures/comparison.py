@@ -13,8 +13,12 @@ figure takes a :class:`~..comparison.ComparisonSnapshot`:
 * :mod:`.activation` and :mod:`.energy` (``ml-fig-activation``, ``ml-fig-energy``) on the
   shared base here, :class:`ComparisonAxes`.
 
+Each formulation also has one marker shape (:data:`~.style.FORMULATION_MARKERS`), set a few
+times along each of its lines (:func:`formulation_tags`, :func:`send_tags`: one Label mark per
+figure) and in its key: no figure tells the formulations apart by colour alone.
+
 Per figure a slider move changes one Lines mark per line style, the vertical lines (the time
-cursor, a shaded stretch) and one Scatter of state dots.
+cursor, a shaded stretch) and one Scatter of state dots; a new run also the markers.
 """
 
 from __future__ import annotations
@@ -23,7 +27,7 @@ import bqplot as bq
 import numpy as np
 
 from ..comparison import FORMULATIONS, TITLES
-from ..legend import Legend, dot_swatch, line_swatch
+from ..legend import Legend, dot_swatch, line_marker_swatch, line_swatch
 from .factories import figure_init
 from .force_length import ForceLengthFigure, equilibrium_points
 from .geometry import fraction_of, padded, thinned_path, value_of
@@ -32,9 +36,12 @@ from .style import (
     DARK,
     EQ_SIZE,
     FORMULATION_COLOURS,
+    FORMULATION_MARKERS,
     GREY,
     RED,
     STATE_SIZE,
+    TAG_SIZE,
+    TAGS_PER_LINE,
     TIME_DOT_SIZE,
 )
 from .time import TimeAxes
@@ -60,8 +67,59 @@ def formulation_key(snap=None, what: str = "") -> list:
             label = f"{TITLES[name]}: refused (see the status line)"
         elif run is not None and run.stopped:
             label += " (stopped early)"
-        items.append((line_swatch(FORMULATION_COLOURS[name], "solid", 3.0), label))
+        items.append((line_marker_swatch(FORMULATION_COLOURS[name], FORMULATION_MARKERS[name]),
+                      label))
     return items
+
+
+def formulation_tags(scales) -> bq.Label:
+    """The markers of every formulation, one Label mark of glyphs (its shape, in its colour),
+    for :func:`send_tags`."""
+    # the glyph's middle on the point: text sits on its baseline, about 0.35 em below it
+    return bq.Label(x=[], y=[], text=[], scales=scales, colors=[DARK], align="middle",
+                    default_size=TAG_SIZE, font_unit="px", y_offset=round(0.35 * TAG_SIZE),
+                    enable_hover=False, visible=False)
+
+
+def tag_positions(x, y, order: int, spans=None) -> tuple[np.ndarray, np.ndarray]:
+    """TAGS_PER_LINE points on the line ``(x, y)`` (non-finite points left out), spread
+    evenly along its samples (a line against time), or along its length on the plot where
+    the axes' ``spans`` are given (a path, whose samples crowd where it slows down), and
+    shifted by the formulation's ``order`` (0, 1, 2), so that the markers of lines that lie
+    on each other do not hide each other."""
+    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    keep = np.isfinite(x) & np.isfinite(y)
+    x, y = x[keep], y[keep]
+    if x.size == 0:
+        return x, y
+    where = (np.arange(TAGS_PER_LINE) + (order + 1) / (len(FORMULATIONS) + 1)) / TAGS_PER_LINE
+    if spans is None:
+        at = (where * (x.size - 1)).astype(int)
+        return x[at], y[at]
+    arc = np.concatenate([[0.0], np.cumsum(np.hypot(np.diff(x) / spans[0],
+                                                    np.diff(y) / spans[1]))])
+    if arc[-1] <= 0.0:  # a path that does not move: one point
+        return x[:1], y[:1]
+    return np.interp(where * arc[-1], arc, x), np.interp(where * arc[-1], arc, y)
+
+
+def send_tags(tags, lines: dict, spans=None) -> None:
+    """Put each formulation's markers on its lines: ``lines`` maps a formulation to its
+    lines' ``(x, y)`` as drawn (none: no markers; none at all: the mark hidden); ``spans``:
+    see :func:`tag_positions`."""
+    xs, ys, text, colours = [], [], [], []
+    for k, name in enumerate(FORMULATIONS):
+        for x, y in lines.get(name, ()):
+            x, y = tag_positions(x, y, k, spans)
+            xs.append(x)
+            ys.append(y)
+            text += [FORMULATION_MARKERS[name]] * x.size
+            colours += [FORMULATION_COLOURS[name]] * x.size
+    if not text:
+        set_attrs(tags, visible=False)
+        return
+    set_xy(tags, np.concatenate(xs), np.concatenate(ys), text=text, colors=colours,
+           visible=True)
 
 
 def style_key(*styles) -> list:
@@ -82,8 +140,9 @@ def time_axis(st) -> bq.Axis:
 
 
 class ComparisonPlane(ForceLengthFigure):
-    """The force–length plane with one path (solid, ``trajectory``: a multi-line mark) and one
-    state dot per formulation; the muscle curves in greys, so that colour means formulation."""
+    """The force–length plane with one path (solid, ``trajectory``: a multi-line mark, with
+    each formulation's markers along it, ``tags``) and one state dot per formulation; the
+    muscle curves in greys, so that colour means formulation."""
 
     def __init__(self, height: str = "470px",
                  title: str = "Force–length plane: the three formulations"):
@@ -92,6 +151,11 @@ class ComparisonPlane(ForceLengthFigure):
                   colors=[FORMULATION_COLOURS[n] for n in FORMULATIONS],
                   labels=[f"path of the {TITLES[n]}" for n in FORMULATIONS])
         set_attrs(self.legend_only[-1], labels=["state at time t (in each formulation's colour)"])
+        # each formulation's markers along its path, under the state dots
+        self.tags = formulation_tags(self.trajectory.scales)
+        marks = list(self.marks)
+        marks.insert(marks.index(self.points), self.tags)
+        self.marks = marks
         self.legend = Legend([self.passive, self.active, self.muscle, self.load,
                               self.final_load, *self.legend_only[:-1]],
                              extra=self._key(None))
@@ -106,6 +170,10 @@ class ComparisonPlane(ForceLengthFigure):
         """Show the comparison ``snap``: the evolution law's plane, and the key of which
         formulation ran."""
         super().draw(snap.base)
+        base = snap.base
+        send_tags(self.tags, {run.name: [(run.muscle_length, run.tendon_force)]
+                              for run in snap.ran()},
+                  spans=(np.ptp(base.x_range), np.ptp(base.force_range)))
         self.legend.set_extra(self._key(snap))
 
     @staticmethod
@@ -157,11 +225,18 @@ class ComparisonPlane(ForceLengthFigure):
 
 
 class ComparisonAxes(TimeAxes):
-    """A figure against time with a time cursor, no events, and one state dot per line."""
+    """A figure against time with a time cursor, no events, one state dot per line, and each
+    formulation's markers along its lines (``TAGGED``)."""
+
+    TAGGED = True
 
     def _init(self, css, title, marks, axes, height, **kw):
+        # the markers on the state dots' scales
+        self.tags = formulation_tags(marks[-1].scales) if self.TAGGED else None
+        marks = [*marks[:-1], *([self.tags] if self.tags is not None else []), marks[-1]]
         figure_init(self, css, title, marks, axes, height, legend_location="top", **kw)
         self._dots = []  # (t, y-values on the points' scale, colour) per line, for show_state
+        self._tagged = {}  # formulation -> its lines' (t, y), for send_tags
 
     def show_state(self, snap, index: int) -> None:
         self._send_verticals(snap, index, **self._band())
@@ -176,8 +251,17 @@ class ComparisonAxes(TimeAxes):
 
     def _line(self, lines, run_t, y, name, label, dot=True):
         lines.add(run_t, y, FORMULATION_COLOURS[name], label=label)
+        self._tagged.setdefault(name, []).append((run_t, y))
         if dot and run_t.size:
             self._dots.append((run_t, y, FORMULATION_COLOURS[name]))
+
+    def _start_lines(self) -> None:
+        """A new draw: no lines yet (state dots, markers)."""
+        self._dots, self._tagged = [], {}
+
+    def _send_tags(self) -> None:
+        if self.tags is not None:
+            send_tags(self.tags, self._tagged)
 
     def line_values(self, mark) -> dict:
         """Colour -> y of each line of ``mark`` as drawn (on its own scale)."""
@@ -228,7 +312,7 @@ class ComparisonTimeFigure(ComparisonAxes):
             set_scale(self.scale_force, min(lo, 0.0), hi + TOP_ROOM * (hi - min(lo, 0.0)))
             lo, hi = padded(*(r.muscle_length for r in runs))
             set_scale(self.scale_length, lo, hi + TOP_ROOM * (hi - lo))
-            self._dots = []
+            self._start_lines()
             forces, lengths = LineSet(), LineSet()
             for r in runs:
                 self._line(forces, r.t, fraction_of(self.scale_force, r.tendon_force), r.name,
@@ -245,6 +329,7 @@ class ComparisonTimeFigure(ComparisonAxes):
                           label="FT of the evolution law re-run with φ3E")
                 again.thin(1.0)
             again.send(self.rerun)
+            self._send_tags()
         self.legend.set_extra(formulation_key(snap) + self._styles())
 
     def series(self, mark, colour: str) -> np.ndarray:
@@ -296,7 +381,7 @@ class ComparisonSpeedFigure(ComparisonAxes):
             lo, hi = max(lo, -cap), min(hi, cap)
             set_scale(self.scale_speed, lo, hi + TOP_ROOM * (hi - lo))
             set_xy(self.limit, [0.0, t_end], [-vmax, -vmax])
-            self._dots = []
+            self._start_lines()
             speeds, tendon = LineSet(), LineSet()
             for r in runs:
                 self._line(speeds, r.t, r.contraction_speed, r.name, f"v, {r.title}")
@@ -304,6 +389,7 @@ class ComparisonSpeedFigure(ComparisonAxes):
             for lines, mark in ((speeds, self.speeds), (tendon, self.tendon_speeds)):
                 lines.thin(hi - lo)
                 lines.send(mark)
+            self._send_tags()
         self.legend.set_extra(formulation_key(snap) + self._styles(vmax))
 
 

@@ -72,7 +72,7 @@ class EnergyFigure(ComparisonAxes):
                 arrays.append(free.dissipation)
             lo, hi = padded(*arrays, include=[0.0])
             set_scale(self.scale_power, lo, hi + TOP_ROOM * (hi - lo))
-            self._dots = []
+            self._start_lines()
             dissipation, stored = LineSet(), LineSet()
             for r in runs:
                 self._line(dissipation, r.t, r.audit.dissipation, r.name, f"D, {r.title}")
@@ -89,6 +89,7 @@ class EnergyFigure(ComparisonAxes):
                                 (unclamped, self.unclamped)):
                 lines.thin(hi - lo)
                 lines.send(mark)
+            self._send_tags()
         self.legend.set_extra(formulation_key(snap) + self._styles(free is not None))
 
     def _band(self) -> dict:

@@ -14,6 +14,12 @@ PREDICTION = "#ad1457"
 #: One colour per formulation, the same in every figure of the rigid-versus-elastic lab
 #: (the palette's blue, orange and reddish purple).
 FORMULATION_COLOURS = {"evolution": BLUE, "elastic_hill": ORANGE, "rigid_hill": PURPLE}
+#: And one marker shape each, set along its lines and in its legend swatch, so that no
+#: figure tells the formulations apart by colour alone (WCAG 1.4.1): a circle, a square, a
+#: triangle (text glyphs, all in one Label mark per figure).
+FORMULATION_MARKERS = {"evolution": "●", "elastic_hill": "■", "rigid_hill": "▲"}
+#: The markers' font size [px] and how many each line carries, spread along it.
+TAG_SIZE, TAGS_PER_LINE = 13, 5
 EVENT_COLOURS = {"tendon_taut": RED, "tendon_slack": "#5E3C99",
                  "speed_limit_reached": PURPLE, "domain_reached": BLACK}
 MARGIN = {"top": 40, "bottom": 56, "left": 64, "right": 24}
