@@ -169,6 +169,12 @@ def test_no_figure_tells_the_formulations_apart_by_colour_alone(lab):
         html = fig.legend.widget.value
         for name in FORMULATIONS:
             assert f">{MARKERS[name]}</text>" in html, (fig.title, name)
+    # Predict first hides them with the run (they would show its path), the run shown
+    # brings them back
+    lab.predict_first = True
+    assert not any(fig.tags.visible for fig in (fl, tf, sf, ef))
+    lab.predict_first = False
+    assert all(fig.tags.visible for fig in (fl, tf, sf, ef))
     # the elastic-tendon Hill model refused at a step from 0: no markers of its own
     lab.configure(activation_mode="step", step_time=0.1)
     assert lab.snapshot.runs["elastic_hill"].refused
@@ -375,6 +381,7 @@ def test_a_change_touches_few_marks(lab, sent):
     lab.total_length.value = 410.0
     fl = lab.fig_force_length
     touched = {id(w) for w, *_ in sent}
+    # the plane's markers of the formulations come with the other figures, later
     assert {id(m) for m in fl.marks} & touched == {id(fl.load), id(fl.trajectory),
                                                   id(fl.points), id(fl.tags)}
     for fig in lab.secondary_figures():
@@ -400,7 +407,8 @@ def test_a_slider_move_is_two_messages_the_plane_first(sent):
     assert {fl.load.model_id, fl.trajectory.model_id, fl.points.model_id,
             lab.status.model_id} <= ids[0]
     assert {lab.fig_time.forces.model_id, lab.fig_energy.dissipation.model_id,
-            lab.fig_activation.required.model_id, lab.readout.widget.model_id} <= ids[1]
+            lab.fig_activation.required.model_id, lab.readout.widget.model_id,
+            fl.tags.model_id} <= ids[1]
     # the status line again in the second (the re-run's lag, computed with those figures)
     assert ids[0] & ids[1] == {lab.status.model_id}
     assert "Re-run with the rigid model's activation" in lab.status_line.text

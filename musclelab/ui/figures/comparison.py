@@ -170,11 +170,20 @@ class ComparisonPlane(ForceLengthFigure):
         """Show the comparison ``snap``: the evolution law's plane, and the key of which
         formulation ran."""
         super().draw(snap.base)
+        self.legend.set_extra(self._key(snap))
+
+    def draw_tags(self, snap) -> None:
+        """Each formulation's markers along its path (with the other figures, after the
+        plane's own update: a slider move's first message stays the load line, the paths and
+        the points)."""
         base = snap.base
         send_tags(self.tags, {run.name: [(run.muscle_length, run.tendon_force)]
                               for run in snap.ran()},
                   spans=(np.ptp(base.x_range), np.ptp(base.force_range)))
-        self.legend.set_extra(self._key(snap))
+
+    def answer_marks(self) -> tuple:
+        """The plane's marks that give the run away, the formulations' markers among them."""
+        return (*super().answer_marks(), self.tags)
 
     @staticmethod
     def payload(snap, index: int):
