@@ -381,7 +381,6 @@ def test_a_change_touches_few_marks(lab, sent):
     lab.total_length.value = 410.0
     fl = lab.fig_force_length
     touched = {id(w) for w, *_ in sent}
-    # the plane's markers of the formulations come with the other figures, later
     assert {id(m) for m in fl.marks} & touched == {id(fl.load), id(fl.trajectory),
                                                   id(fl.points), id(fl.tags)}
     for fig in lab.secondary_figures():
@@ -404,11 +403,10 @@ def test_a_slider_move_is_two_messages_the_plane_first(sent):
         channel.ready = False
     ids = [{u["id"] for u in b["updates"]} for b in (first, second)]
     fl = lab.fig_force_length
-    assert {fl.load.model_id, fl.trajectory.model_id, fl.points.model_id,
+    assert {fl.load.model_id, fl.trajectory.model_id, fl.points.model_id, fl.tags.model_id,
             lab.status.model_id} <= ids[0]
     assert {lab.fig_time.forces.model_id, lab.fig_energy.dissipation.model_id,
-            lab.fig_activation.required.model_id, lab.readout.widget.model_id,
-            fl.tags.model_id} <= ids[1]
+            lab.fig_activation.required.model_id, lab.readout.widget.model_id} <= ids[1]
     # the status line again in the second (the re-run's lag, computed with those figures)
     assert ids[0] & ids[1] == {lab.status.model_id}
     assert "Re-run with the rigid model's activation" in lab.status_line.text

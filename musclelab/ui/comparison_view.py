@@ -93,10 +93,6 @@ class ComparisonView(LabView):
     def _redraw(self, snap, index: int) -> None:
         analyse(snap)
         super()._redraw(snap, index)
-        plane = self.fig_force_length
-        plane.draw_tags(snap)  # the plane's markers come with the other figures
-        if self.concealed:
-            self._hide([plane.tags])
         self.readout.show(snap, unclamped=self.fig_energy.show_unclamped)
         described = self._described
         # the status of this run still showing (not a later setting's error): now with the

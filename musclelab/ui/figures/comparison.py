@@ -170,12 +170,12 @@ class ComparisonPlane(ForceLengthFigure):
         """Show the comparison ``snap``: the evolution law's plane, and the key of which
         formulation ran."""
         super().draw(snap.base)
+        self.draw_tags(snap)
         self.legend.set_extra(self._key(snap))
 
     def draw_tags(self, snap) -> None:
-        """Each formulation's markers along its path (with the other figures, after the
-        plane's own update: a slider move's first message stays the load line, the paths and
-        the points)."""
+        """Each formulation's markers along its path, with the plane's own update (in the
+        browser they cost no measurable time there: bench_ui.py)."""
         base = snap.base
         send_tags(self.tags, {run.name: [(run.muscle_length, run.tendon_force)]
                               for run in snap.ran()},
