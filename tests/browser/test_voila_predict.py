@@ -116,10 +116,10 @@ def test_predict_then_see_by_keyboard_and_by_a_click(page, page_log, voila_app_u
     expect(time_entry).to_be_enabled(timeout=REDRAW_TIMEOUT_MS)
     tab_to(page, time_entry)  # past the second answer: ipywidgets' radios are tab stops each
     type_into(page, "0.1")
-    page.keyboard.press("Tab")
+    # the time typed enables "Show me" (the entry updates as it is typed): wait for it before
+    # moving on, or a Tab pressed first skips the still disabled button
     expect(show).to_be_enabled(timeout=REDRAW_TIMEOUT_MS)
-    if not focused(show):
-        tab_to(page, show)  # it was enabled after the focus had moved on
+    tab_to(page, show)
     page.keyboard.press("Enter")
 
     expect(feedback).to_contain_text("You predicted 30.5 mm and 300 N",
