@@ -20,6 +20,19 @@ from .experiments import EXPERIMENTS, Generic, Isometric, Isotonic, QuickRelease
 from .force_velocity import ForceVelocity, force_velocity
 from .formulations import ElasticHill, EvolutionLaw, Formulation, RigidHill
 from .inverse import RequiredActivation, required_activation
+from .joint import (
+    Ankle,
+    HoldingLine,
+    JointResult,
+    MovementActivation,
+    Posture,
+    TorqueCurves,
+    holding_activations,
+    movement_activation,
+    simulate_joint,
+    static_postures,
+    torque_curves,
+)
 from .parameters import (
     PRESETS,
     MuscleParameters,
@@ -53,15 +66,16 @@ def __getattr__(name):
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 __all__ = [
-    "COLUMNS", "EXPERIMENTS", "PRESETS", "Comparison", "ComparisonSummary", "ElasticHill",
+    "Ankle", "COLUMNS", "Comparison", "ComparisonSummary", "EXPERIMENTS", "ElasticHill",
     "EnergyAudit", "Equilibrium", "Event", "EvolutionLaw", "ForceVelocity", "Formulation",
-    "Generic",
-    "Isometric", "Isotonic", "Measure", "ModelDomainError", "MuscleParameters", "QuickRelease",
-    "RequiredActivation", "Result", "RigidHill", "RigidTendonAnalysis", "Sweep", "io",
+    "Generic", "HoldingLine", "Isometric", "Isotonic", "JointResult", "Measure",
+    "ModelDomainError", "MovementActivation", "MuscleParameters", "PRESETS", "Posture",
+    "QuickRelease", "RequiredActivation", "Result", "RigidHill", "RigidTendonAnalysis", "Sweep",
+    "TorqueCurves",
     "compare", "constant_activation", "energy_audit", "equilibria", "exponential_length",
-    "force_velocity",
-    "gastrocnemius_medialis", "parameter_info", "passive_equilibrium", "preset",
-    "ramp_activation", "required_activation", "rigid_tendon_analysis", "sampled_activation",
-    "sampled_length", "simulate", "soleus", "soleus_delp1990", "step_activation", "sweep",
-    "tibialis_anterior",
+    "force_velocity", "gastrocnemius_medialis", "holding_activations", "io", "movement_activation",
+    "parameter_info", "passive_equilibrium", "preset", "ramp_activation", "required_activation",
+    "rigid_tendon_analysis", "sampled_activation", "sampled_length", "simulate", "simulate_joint",
+    "soleus", "soleus_delp1990", "static_postures", "step_activation", "sweep",
+    "tibialis_anterior", "torque_curves",
 ]

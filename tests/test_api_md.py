@@ -51,11 +51,19 @@ def objects():
     return {"res": res, "e": ml.equilibria(ml.Isotonic(1300.0, 0.025), p)[0], "c": c,
             "s": c.summary, "r": ml.rigid_tendon_analysis(res), "a": ml.energy_audit(res),
             "p": p, "d": ml.EXPERIMENTS["isometric"], "q": ml.required_activation(res),
-            "fv": ml.force_velocity(p, 0.4349, 0.04, 0.3, loads=[0.0, 849.0])}
+            "fv": ml.force_velocity(p, 0.4349, 0.04, 0.3, loads=[0.0, 849.0]), **_joint()}
+
+
+def _joint():
+    j = ml.Ankle()
+    jr = ml.simulate_joint(j, 0.3, 0.1, duration=0.2)
+    return {"j": j, "jr": jr, "po": ml.static_postures(j, 0.3, 0.1)[0],
+            "tc": ml.torque_curves(j, 0.3, 0.1), "hl": ml.holding_activations(j, 0.2),
+            "mv": ml.movement_activation(j, jr.t, jr.angle, 0.1)}
 
 
 #: Whose public attributes must all be on the page (the others: what is written must exist).
-BOTH_WAYS = ("res", "e", "c", "s", "r", "a", "q", "fv")
+BOTH_WAYS = ("res", "e", "c", "s", "r", "a", "q", "fv", "j", "jr", "po", "tc", "hl", "mv")
 
 
 def _public_attributes(obj) -> set[str]:
@@ -67,7 +75,8 @@ def _public_attributes(obj) -> set[str]:
     return names
 
 
-@pytest.mark.parametrize("var", ["res", "e", "c", "s", "r", "a", "p", "d", "q", "fv"])
+@pytest.mark.parametrize("var", ["res", "e", "c", "s", "r", "a", "p", "d", "q", "fv", "j", "jr",
+                                 "po", "tc", "hl", "mv"])
 def test_the_attributes_written_exist_and_all_are_written(objects, var):
     obj = objects[var]
     written = set(re.findall(rf"(?<![\w.]){var}\.(\w+)", CODE))

@@ -15,6 +15,8 @@ import musclelab as ml
 
 CORE_MODULES = [m.name for m in pkgutil.iter_modules(ml.__path__, "musclelab.")
                 if m.name not in ("musclelab.__main__",) and not m.ispkg]
+# the joint's modules too (a subpackage of the solver, no widgets)
+CORE_MODULES += [m.name for m in pkgutil.iter_modules(ml.joint.__path__, "musclelab.joint.")]
 
 
 @pytest.mark.parametrize("name", ["musclelab", *CORE_MODULES])

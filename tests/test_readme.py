@@ -21,3 +21,5 @@ def test_readme_python_example(tmp_path):
     assert "0.007249 m: the step in total length at the release" in out
     assert "['A', 'A', 'A', 'A', 'A', 'A']" in out
     assert (tmp_path / "sweep.csv").exists()
+    assert "0.433 rad" in out and "[(0.445, 'stable')]" in out
+    assert "activation pairs hold the ankle at 11.5 deg" in out

@@ -23,8 +23,14 @@ Modules: :mod:`.tableaux` (the coefficients), :mod:`.steps` (the explicit steps)
 :mod:`.radau` (the implicit steps), :mod:`.stiffness` (when to switch), :mod:`.crossings`
 (kinks and stops on the dense output), :mod:`.assembly` (the trajectory of the accepted
 steps) and :mod:`.driver` (``integrate``).
+
+A state of a few components (the ankle's four, model.md §12) has its own driver,
+:func:`.vector.integrate_vector`: the same Dormand–Prince pair per component, with kinks,
+stops and breakpoints, and no stiff switch (the joint's modes are oscillatory, not stiff: its
+steps are set by accuracy).
 """
 
 from .driver import MAX_STEPS, integrate
+from .vector import integrate_vector
 
-__all__ = ["MAX_STEPS", "integrate"]
+__all__ = ["MAX_STEPS", "integrate", "integrate_vector"]
