@@ -20,6 +20,9 @@ from ..simulation import simulate
 from ..validation import check_range
 from .ankle import Ankle
 
+#: A tendon force asked of the soleus below -PUSH_TOLERANCE F0M counts as a push.
+PUSH_TOLERANCE = 1e-6
+
 
 @dataclass(frozen=True)
 class MovementActivation:
@@ -115,7 +118,8 @@ def movement_activation(ankle, t, angle, tibialis_activation=0.0, *,
     needed = (ankle.inertia * alpha + ankle.damping * omega - ankle.passive_torque(theta)
               - ankle.gravity_torque(theta) + torque_ta)
     FT_sol = needed / ankle.soleus_moment_arm_at(theta)
-    pushing = _spans(t, FT_sol < 0.0)
+    # below -PUSH_TOLERANCE F0M: a push, not the spline's rounding at a slack tendon's zero
+    pushing = _spans(t, FT_sol < -PUSH_TOLERANCE * ankle.soleus.max_isometric_force)
     soleus = required_activation(ankle.soleus, t, tendon_force=np.maximum(FT_sol, 0.0),
                                  total_length=np.asarray(ankle.soleus_length(theta)))
     words = [soleus.message]

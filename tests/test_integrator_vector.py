@@ -1,0 +1,69 @@
+"""The small-vector integrator (musclelab/integrator/vector.py) on problems with known
+solutions: accuracy, a kink no step straddles, a stop located on the dense output, the domain."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from musclelab.domain import StateOutOfDomain
+from musclelab.integrator import integrate_vector
+from musclelab.trajectory import Kink, Stop, StopReason
+
+
+def oscillator(t, y):
+    return (y[1], -y[0])
+
+
+def test_harmonic_oscillator_to_its_tolerance_on_the_dense_output():
+    traj = integrate_vector(oscillator, 0.0, (1.0, 0.0), 10.0, rtol=1e-9, atol=1e-12)
+    assert traj.ok
+    t = np.linspace(0.0, 10.0, 777)  # between the steps: the continuous extension
+    y = traj(t)
+    assert np.max(np.abs(y[:, 0] - np.cos(t))) < 1e-7
+    assert np.max(np.abs(y[:, 1] + np.sin(t))) < 1e-7
+
+
+def test_a_kink_is_crossed_on_it_and_reported_once():
+    """y' = -1 above 0.5, -3 below (a kink at y = 0.5, crossed at t = 0.5)."""
+    def f(t, y):
+        return (-1.0 if y[0] > 0.5 else -3.0,)
+    traj = integrate_vector(f, 0.0, (1.0,), 0.6, rtol=1e-10, atol=1e-12,
+                            kinks=(Kink("half", lambda t, y: y[0] - 0.5),))
+    (crossing,) = traj.crossings
+    assert crossing.name == "half" and crossing.sign == -1
+    # located on the dense output of the step that straddled it, redone to end there: within
+    # a few 1e-9 s (the stages of the straddling step saw both sides)
+    assert crossing.time == pytest.approx(0.5, abs=1e-8)
+    # piecewise linear, so exact if no step straddles the kink
+    assert traj.y_end[0] == pytest.approx(0.5 - 3.0 * 0.1, abs=1e-8)
+    assert any(abs(t0 - 0.5) < 1e-8 for t0 in traj.t0)  # a step starts on it
+
+
+def test_a_stop_ends_the_run_where_it_is_reached():
+    stop = Stop(StopReason.ZERO_MUSCLE_LENGTH, lambda t, y: -y[0])
+    traj = integrate_vector(oscillator, 0.0, (1.0, 0.0), 5.0, rtol=1e-10, atol=1e-12,
+                            stops=(stop,))
+    assert traj.reason is StopReason.ZERO_MUSCLE_LENGTH and traj.stop is stop
+    assert traj.t_end == pytest.approx(math.pi / 2, abs=1e-8)
+
+
+def test_a_right_hand_side_that_leaves_its_domain_stops_the_run_there():
+    """y' = 1 until y reaches 1, where the model has no speed: the run stops near t = 1."""
+    def f(t, y):
+        if y[0] >= 1.0:
+            raise StateOutOfDomain
+        return (1.0,)
+    traj = integrate_vector(f, 0.0, (0.0,), 5.0)
+    assert traj.reason is StopReason.DOMAIN
+    assert traj.t_end == pytest.approx(1.0, abs=1e-6)
+
+
+def test_a_breakpoint_is_a_step_end():
+    """An input that jumps at t = 0.3: y' = 0 before, 1 after; exact with a step ending there."""
+    def f(t, y):
+        return (0.0 if t < 0.3 else 1.0, 0.0)
+    traj = integrate_vector(f, 0.0, (0.0, 0.0), 1.0, breakpoints=(0.3,))
+    assert traj.y_end[0] == pytest.approx(0.7, abs=1e-12)
