@@ -26,6 +26,8 @@ from .dynamics import JointDynamics
 CURVE_RANGE, CURVE_POINTS = (0.3, 2.0), 800
 #: And this many within KINK_SPREAD (relative) of L0M.
 KINK_POINTS, KINK_SPREAD = 801, 0.02
+#: Segments per run when the two curves are searched for crossings (:func:`_crossings`).
+CHUNK = 32
 #: Newton on the two curves' meeting: iterations and the tolerance on the angle [rad].
 NEWTON_ITERATIONS, ANGLE_TOLERANCE = 40, 1e-12
 
@@ -159,6 +161,35 @@ def _plane(ankle, phi_sol, phi_ta):
                   _level("tibialis_activation", phi_ta))
 
 
+def _crossings(x1, y1, x2, y2, chunk: int = CHUNK):
+    """:func:`_segment_crossings` of the two polylines, tried only between runs of ``chunk``
+    segments whose bounding boxes overlap (the curves meet in a few places: a few pairs of
+    runs instead of every pair of segments)."""
+    def boxes(x, y):
+        starts = np.arange(0, max(x.size - 1, 1), chunk)
+        ends = np.minimum(starts + chunk, x.size - 1)
+        box = np.array([[x[a:b + 1].min(), x[a:b + 1].max(), y[a:b + 1].min(),
+                         y[a:b + 1].max()] for a, b in zip(starts, ends)])
+        return starts, ends, box
+
+    if x1.size < 2 or x2.size < 2:
+        return (np.zeros(0, int),) * 2 + (np.zeros(0),) * 2
+    s1, e1, b1 = boxes(x1, y1)
+    s2, e2, b2 = boxes(x2, y2)
+    overlap = ((b1[:, None, 0] <= b2[None, :, 1]) & (b2[None, :, 0] <= b1[:, None, 1])
+               & (b1[:, None, 2] <= b2[None, :, 3]) & (b2[None, :, 2] <= b1[:, None, 3]))
+    found = [[], [], [], []]
+    for c1, c2 in zip(*np.nonzero(overlap)):
+        a1, z1, a2, z2 = s1[c1], e1[c1], s2[c2], e2[c2]
+        i, j, u, w = _segment_crossings(x1[a1:z1 + 1], y1[a1:z1 + 1], x2[a2:z2 + 1],
+                                        y2[a2:z2 + 1])
+        for part, values in zip(found, (i + a1, j + a2, u, w)):
+            part.append(values)
+    if not found[0]:
+        return (np.zeros(0, int),) * 2 + (np.zeros(0),) * 2
+    return tuple(np.concatenate(part) for part in found)
+
+
 def _segment_crossings(x1, y1, x2, y2):
     """Index pairs (i, j) and fractions where segment i of curve 1 crosses segment j of
     curve 2 (both polylines, NaN points dropped by the caller)."""
@@ -169,7 +200,10 @@ def _segment_crossings(x1, y1, x2, y2):
     with np.errstate(divide="ignore", invalid="ignore"):
         u = ((cx - ax) * sy - (cy - ay) * sx) / den
         w = ((cx - ax) * ry - (cy - ay) * rx) / den
-    hit = (den != 0) & (u >= 0) & (u < 1) & (w >= 0) & (w < 1)
+    # closed at both ends (a posture on a shared vertex, two passive muscles just taut at the
+    # same angle, is found from any pair of segments there; the duplicates are dropped later)
+    edge = 1e-12
+    hit = (den != 0) & (u >= -edge) & (u <= 1 + edge) & (w >= -edge) & (w <= 1 + edge)
     i, j = np.nonzero(hit)
     return i, j, u[i, j], w[i, j]
 
@@ -234,7 +268,7 @@ def static_postures(ankle, soleus_activation, tibialis_activation) -> list[Postu
     # each curve is kept where it lies in the span; the soleus's runs out at short lengths
     # (its tendon slack, no force): it goes on as zero torque to the span's end
     xs, ys, ls_kept = _extend_slack(th_s[ok_s], T_s[ok_s], ls[ok_s], low, high)
-    i, j, u, w = _segment_crossings(xs, ys / 100.0, th_t[ok_t], T_t[ok_t] / 100.0)
+    i, j, u, w = _crossings(xs, ys / 100.0, th_t[ok_t], T_t[ok_t] / 100.0)
     lt_kept = lt[ok_t]
     found = []
     for a, b, fu, fw in zip(i, j, u, w):
