@@ -88,6 +88,27 @@ def bench_lab(lab, timer, control, steps):
     return times, redraws, per_update_kb, per_update_messages, scrub
 
 
+def bench_ankle(lab, steps):
+    """The Ankle lab (one block: run, postures, holding line, figures): wall time of each move
+    of the tibialis's activation slider, the messages and kB it sends, and the time cursor."""
+    control = lab.tibialis.level
+    EncodingComm.messages = EncodingComm.sent_bytes = 0
+    times = []
+    for value in _drag_values(control, steps):
+        t0 = time.perf_counter()
+        control.value = float(value)
+        times.append((time.perf_counter() - t0) * 1e3)
+    n = len(times)
+    kb = EncodingComm.sent_bytes / max(n, 1) / 1024
+    messages = EncodingComm.messages / max(n, 1)
+    scrub = []
+    for i in np.linspace(0, lab.snapshot.run.t.size - 1, 100).astype(int):
+        t0 = time.perf_counter()
+        lab.scrubber.index.value = int(i)
+        scrub.append((time.perf_counter() - t0) * 1e3)
+    return np.array(times), kb, messages, scrub
+
+
 def load_average() -> str:
     """The machine's load average, as /proc/loadavg gives it (timings depend on it)."""
     try:
@@ -148,6 +169,14 @@ def main():
               f"{median:9.2f} /{np.percentile(times, 90):6.2f} /{times.max():6.2f} "
               f"{statistics.median(redraws):12.2f} /{redraws.max():7.2f} {total:12.2f} "
               f"{messages:5.1f} {kb:6.1f} {statistics.median(scrub):9.2f} {kept:8.2f}")
+    ankle = app.ankle
+    times, kb, messages, scrub = bench_ankle(ankle, args.steps)
+    median = statistics.median(times)
+    worst = max(worst, median)
+    print(f"{'ankle (one block)':22s} {'ml-tibialis-act':16s} {len(times):7d} "
+          f"{median:9.2f} /{np.percentile(times, 90):6.2f} /{times.max():6.2f} "
+          f"{'-':>12s} /{'-':>7s} {median:12.2f} {messages:5.1f} {kb:6.1f} "
+          f"{statistics.median(scrub):9.2f} {'-':>8s}")
     verdict = "within" if worst < BUDGET_MS else "OVER"
     print(f"worst median block {worst:.2f} ms: {verdict} the {BUDGET_MS:.0f} ms budget")
     print(f"load average (1, 5, 15 min): {load_average()}")

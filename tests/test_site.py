@@ -155,17 +155,21 @@ def test_the_app_page_shows_every_lab_in_its_tab(exported_site):
     labs = models.refs(tab.get("children"))
     assert [lab.dom_classes for lab in labs] == [
         ("ml-lab-isometric",), ("ml-lab-isotonic",), ("ml-lab-generic",),
-        ("ml-lab-quick_release",), ("ml-lab-comparison",)]
+        ("ml-lab-quick_release",), ("ml-lab-comparison",), ("ml-lab-ankle",)]
     for lab in labs:
         figures = _reachable_figures(models, lab)
         # three figures per lab; the comparison lab adds the activations and the energy, the
-        # quick-release lab its force-velocity section (unfolded on a page without a kernel)
-        extra = {("ml-lab-comparison",): 2, ("ml-lab-quick_release",): 1}
+        # quick-release lab its force-velocity section (unfolded on a page without a kernel);
+        # the ankle lab has six of its own
+        extra = {("ml-lab-comparison",): 2, ("ml-lab-quick_release",): 1,
+                 ("ml-lab-ankle",): 3}
         assert len(figures) == 3 + extra.get(lab.dom_classes, 0)
         for figure in figures:
             lines = [m for m in models.refs(figure.get("marks"))
                      if m.name == "LinesModel" and m.get("visible")]
-            assert any(np.isfinite(array(m.get("y"))).sum() > 10 for m in lines), \
+            # the ankle's drawing: a few segments, each a handful of points
+            least = 2 if "ml-fig-ankle-drawing" in (figure.get("_dom_classes") or ()) else 10
+            assert any(np.isfinite(array(m.get("y"))).sum() > least for m in lines), \
                 f"{lab.dom_classes}: a figure without data"
             if "Activations" in figure.get("title"):  # the rigid-tendon analysis was drawn
                 (required,) = [m for m in lines if "φ3E, required by the rigid-tendon model"

@@ -126,15 +126,17 @@ def test_app_is_a_widget_with_a_tab_per_experiment_and_the_comparison(app):
     assert isinstance(app.tabs, widgets.Tab)
     assert app.tabs in app.children
     assert tuple(app.tabs.titles) == ("Isometric", "Isotonic", "Generic", "Quick release",
-                                      "Rigid vs elastic")
+                                      "Rigid vs elastic", "Ankle")
     app.labs  # noqa: B018 - builds every lab (the module's App may have built them already)
     assert list(app.tabs.children) == [app.isometric, app.isotonic, app.generic,
-                                       app.quick_release, app.comparison]
+                                       app.quick_release, app.comparison, app.ankle]
     for lab, kind in zip(app.labs, ("isometric", "isotonic", "generic", "quick_release",
-                                    "comparison"),
+                                    "comparison", "ankle"),
                          strict=True):
         assert f"ml-lab-{kind}" in lab._dom_classes
     assert isinstance(app.comparison, mui.ComparisonLab)
+    assert isinstance(app.ankle, mui.AnkleLab)
+    assert app.experiment_labs == app.labs[:-1]
 
 
 def test_only_the_first_lab_is_built_until_its_tab_is_chosen():
@@ -146,7 +148,7 @@ def test_only_the_first_lab_is_built_until_its_tab_is_chosen():
     assert app.built() == ("isometric", "isotonic")
     assert app.tabs.children[1] is app.isotonic and app.tabs.selected_index == 1
     assert tuple(app.tabs.titles) == ("Isometric", "Isotonic", "Generic", "Quick release",
-                                      "Rigid vs elastic")
+                                      "Rigid vs elastic", "Ankle")
     assert app.isotonic.status_line.level == "ok"
     app.tabs.selected_index = 0
     assert app.tabs.children[0] is app.isometric
@@ -162,11 +164,13 @@ def test_build_all_builds_every_lab_at_once(monkeypatch):
     """What the HTML export asks for: every tab holds its lab, no placeholder is left."""
     monkeypatch.delenv(app_module.BUILD_ALL_ENV, raising=False)
     app = mui.App(build_all=True)
-    assert app.built() == ("isometric", "isotonic", "generic", "quick_release", "comparison")
+    assert app.built() == ("isometric", "isotonic", "generic", "quick_release", "comparison",
+                           "ankle")
     assert list(app.tabs.children) == [app.isometric, app.isotonic, app.generic,
-                                       app.quick_release, app.lab("comparison")]
+                                       app.quick_release, app.lab("comparison"), app.ankle]
     assert app.tabs.selected_index == 0
-    for lab in app.labs:
+    assert app.ankle.status_line.level == "ok"
+    for lab in app.experiment_labs:
         assert lab.status_line.level == "ok"
         # a page without a kernel cannot build the folded parts later: they are there
         assert lab.parameter_panel.built and lab.parameter_panel.body.children
@@ -174,7 +178,7 @@ def test_build_all_builds_every_lab_at_once(monkeypatch):
 
 
 @pytest.mark.parametrize(("value", "built"), [("1", ("isometric", "isotonic", "generic",
-                                                      "quick_release", "comparison")),
+                                                      "quick_release", "comparison", "ankle")),
                                               ("0", ("isometric",)), ("", ("isometric",))])
 def test_the_environment_asks_for_every_lab(monkeypatch, value, built):
     monkeypatch.setenv(app_module.BUILD_ALL_ENV, value)
@@ -216,7 +220,7 @@ def test_a_lab_that_cannot_be_built_says_so_in_its_tab(monkeypatch):
 
 
 def test_controls_and_figures_carry_their_css_classes(app):
-    for lab in app.labs:
+    for lab in app.experiment_labs:
         assert "ml-initial-length" in lab.initial_length._dom_classes
         assert "ml-activation" in lab.activation._dom_classes
         assert "ml-status" in lab.status._dom_classes
@@ -239,7 +243,7 @@ def test_controls_and_figures_carry_their_css_classes(app):
 
 
 def test_defaults_are_the_thesis_cases(app):
-    iso, ton, gen, quick, comparison = app.labs
+    iso, ton, gen, quick, comparison = app.experiment_labs
     assert (iso.total_length.value, iso.initial_length.value, iso.activation.value) == \
         (407.0, 52.0, 1.0)
     assert (ton.load.value, ton.initial_length.value, ton.activation.value) == (1300.0, 25.0, 1.0)
@@ -249,7 +253,7 @@ def test_defaults_are_the_thesis_cases(app):
             quick.load.value) == (434.9, 40.0, 0.3, 849.0)
     assert (comparison.experiment_kind.value, comparison.total_length.value,
             comparison.initial_length.value) == ("isometric", 407.0, 52.0)
-    for lab in app.labs:
+    for lab in app.experiment_labs:
         assert lab.status_line.level == "ok"
         assert lab.status_line.text.startswith("Steady state at A:")
 

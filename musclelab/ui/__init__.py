@@ -4,7 +4,8 @@
 ``ml.EXPERIMENTS`` and one that compares the formulations. The labs can also be shown one at a
 time: ``<Name>Lab()`` for every experiment (``IsometricLab()``, ``IsotonicLab()``,
 ``GenericLab()``, ...: :class:`~.labs.ExperimentLab` built from its description) and
-``ComparisonLab()`` (rigid vs elastic tendon). Importing this package is cheap: the widget
+``ComparisonLab()`` (rigid vs elastic tendon) and ``AnkleLab()`` (two muscles on a joint,
+:mod:`.ankle`). Importing this package is cheap: the widget
 libraries are imported on first use of one of these names.
 
 Modules: ``defaults`` (units shown, samples, shared ranges), ``form`` (an experiment's
@@ -30,6 +31,7 @@ _LAZY = {
     "Lab": "labs",
     "ExperimentLab": "labs",
     "ComparisonLab": "labs",
+    "AnkleLab": "ankle",
 }
 
 

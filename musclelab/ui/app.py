@@ -10,24 +10,29 @@ import ipywidgets as widgets
 
 import musclelab as ml
 
+from .ankle import AnkleLab
 from .labs import ComparisonLab, lab_class
 
-#: The last tab's lab, after one per experiment of ``ml.EXPERIMENTS``.
+#: The tabs after one per experiment of ``ml.EXPERIMENTS``: the comparison, then the ankle.
 COMPARISON = "comparison"
 COMPARISON_TITLE = "Rigid vs elastic"
+ANKLE, ANKLE_TITLE = "ankle", "Ankle"
 #: Set to "1" in the environment, ``App()`` builds every lab at once (see ``build_all``): the
 #: HTML export sets it for the kernels it runs, so that every tab of an exported page has its lab.
 BUILD_ALL_ENV = "MUSCLELAB_BUILD_ALL_LABS"
 
 
 def build_lab(name: str, preset: str):
-    """The lab called ``name`` (an experiment of ``ml.EXPERIMENTS``, or "comparison")."""
+    """The lab called ``name`` (an experiment of ``ml.EXPERIMENTS``, "comparison" or
+    "ankle")."""
+    if name == ANKLE:
+        return AnkleLab(preset)
     return ComparisonLab(preset) if name == COMPARISON else lab_class(name)(preset)
 
 
 class App(widgets.VBox):
     """``ml.ui.App()``: a VBox holding a Tab with one lab per experiment of
-    ``ml.EXPERIMENTS`` (in its order) and the rigid-versus-elastic comparison last.
+    ``ml.EXPERIMENTS`` (in its order), the rigid-versus-elastic comparison and the ankle.
 
     ``app.lab(name)`` is the lab of an experiment (``app.lab("isometric")``, also
     ``app.isometric``) or ``app.comparison``; the Tab is ``app.tabs``. Only the first lab is
@@ -50,8 +55,8 @@ class App(widgets.VBox):
     def __init__(self, preset: str = "soleus", *, build_all: bool | None = None):
         self.preset = preset
         #: the labs' names, in tab order
-        self.names = (*ml.EXPERIMENTS, COMPARISON)
-        titles = (*(d.title for d in ml.EXPERIMENTS.values()), COMPARISON_TITLE)
+        self.names = (*ml.EXPERIMENTS, COMPARISON, ANKLE)
+        titles = (*(d.title for d in ml.EXPERIMENTS.values()), COMPARISON_TITLE, ANKLE_TITLE)
         self._labs: dict = {}
         self._placeholders = [_placeholder(title) for title in titles]
         self.tabs = widgets.Tab(children=list(self._placeholders), titles=titles)
@@ -88,6 +93,15 @@ class App(widgets.VBox):
     @property
     def comparison(self):
         return self.lab(COMPARISON)
+
+    @property
+    def ankle(self):
+        return self.lab(ANKLE)
+
+    @property
+    def experiment_labs(self) -> tuple:
+        """The labs of one muscle (every experiment's and the comparison), built if needed."""
+        return tuple(self.lab(name) for name in self.names if name != ANKLE)
 
     @property
     def labs(self) -> tuple:
