@@ -89,24 +89,40 @@ def bench_lab(lab, timer, control, steps):
 
 
 def bench_ankle(lab, steps):
-    """The Ankle lab (one block: run, postures, holding line, figures): wall time of each move
-    of the tibialis's activation slider, the messages and kB it sends, and the time cursor."""
+    """The Ankle lab, each of its two blocks timed (the run and its figures; the statics: the
+    postures, the plane, the holding line, the words) over moves of the tibialis's activation
+    slider; the messages and kB per move; the time cursor."""
+    sched = lab.scheduler
+    blocks = {"run": [], "statics": []}
+
+    def timed(block, name):
+        def wrapper(*args):
+            t0 = time.perf_counter()
+            try:
+                return block(*args)
+            finally:
+                blocks[name].append((time.perf_counter() - t0) * 1e3)
+        return wrapper
+
+    run_block, statics_block = sched.update_block, sched.redraw_block
+    sched.update_block, sched.redraw_block = timed(run_block, "run"), timed(statics_block,
+                                                                            "statics")
     control = lab.tibialis.level
     EncodingComm.messages = EncodingComm.sent_bytes = 0
-    times = []
-    for value in _drag_values(control, steps):
-        t0 = time.perf_counter()
-        control.value = float(value)
-        times.append((time.perf_counter() - t0) * 1e3)
-    n = len(times)
+    try:
+        for value in _drag_values(control, steps):
+            control.value = float(value)
+    finally:
+        sched.update_block, sched.redraw_block = run_block, statics_block
+    n = len(blocks["run"])
     kb = EncodingComm.sent_bytes / max(n, 1) / 1024
     messages = EncodingComm.messages / max(n, 1)
     scrub = []
-    for i in np.linspace(0, lab.snapshot.run.t.size - 1, 100).astype(int):
+    for i in np.linspace(0, lab.run.t.size - 1, 100).astype(int):
         t0 = time.perf_counter()
         lab.scrubber.index.value = int(i)
         scrub.append((time.perf_counter() - t0) * 1e3)
-    return np.array(times), kb, messages, scrub
+    return np.array(blocks["run"]), np.array(blocks["statics"]), kb, messages, scrub
 
 
 def load_average() -> str:
@@ -169,14 +185,16 @@ def main():
               f"{median:9.2f} /{np.percentile(times, 90):6.2f} /{times.max():6.2f} "
               f"{statistics.median(redraws):12.2f} /{redraws.max():7.2f} {total:12.2f} "
               f"{messages:5.1f} {kb:6.1f} {statistics.median(scrub):9.2f} {kept:8.2f}")
-    ankle = app.ankle
-    times, kb, messages, scrub = bench_ankle(ankle, args.steps)
+    times, redraws, kb, messages, scrub = bench_ankle(app.ankle, args.steps)
     median = statistics.median(times)
-    worst = max(worst, median)
-    print(f"{'ankle (one block)':22s} {'ml-tibialis-act':16s} {len(times):7d} "
+    worst = max(worst, median, statistics.median(redraws))
+    print(f"{'ankle':22s} {'ml-tibialis-act':16s} {len(times):7d} "
           f"{median:9.2f} /{np.percentile(times, 90):6.2f} /{times.max():6.2f} "
-          f"{'-':>12s} /{'-':>7s} {median:12.2f} {messages:5.1f} {kb:6.1f} "
-          f"{statistics.median(scrub):9.2f} {'-':>8s}")
+          f"{statistics.median(redraws):12.2f} /{redraws.max():7.2f} "
+          f"{statistics.median(np.concatenate([times, redraws])):12.2f} {messages:5.1f} "
+          f"{kb:6.1f} {statistics.median(scrub):9.2f} {'-':>8s}")
+    print("  (ankle: update = the run and its figures, redraw = the postures, the plane, the "
+          "holding line and the words)")
     verdict = "within" if worst < BUDGET_MS else "OVER"
     print(f"worst median block {worst:.2f} ms: {verdict} the {BUDGET_MS:.0f} ms budget")
     print(f"load average (1, 5, 15 min): {load_average()}")

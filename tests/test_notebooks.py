@@ -11,7 +11,7 @@ from notebook_run import run_notebook
 
 NOTEBOOKS = sorted((pathlib.Path(__file__).parent.parent / "notebooks").glob("*.ipynb"))
 TUTORIALS = ("01-isometric.ipynb", "02-isotonic.ipynb", "03-generic.ipynb",
-             "04-rigid-vs-elastic.ipynb", "05-quick-release.ipynb")
+             "04-rigid-vs-elastic.ipynb", "05-quick-release.ipynb", "06-ankle.ipynb")
 
 
 def test_the_notebooks_are_there():
@@ -54,6 +54,7 @@ def test_tutorials_explain_with_equations_and_hold_no_physics(name):
     code = "\n".join(c.source for c in nb.cells if c.cell_type == "code")
     assert "$$" in markdown and "\\frac" in markdown  # display equations
     assert "## Questions" in markdown
-    assert re.search(r"mui\.(Isometric|Isotonic|Generic|QuickRelease|Comparison)Lab\(\)", code)
+    assert re.search(r"mui\.(Isometric|Isotonic|Generic|QuickRelease|Comparison|Ankle)Lab\(\)",
+                     code)
     for physics in ("simulate", "equilibria", "numpy", "scipy", "curves", "def "):
         assert physics not in code, f"{name}: notebook code should only show the lab"

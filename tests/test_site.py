@@ -273,13 +273,15 @@ def test_model_page_is_the_markdown_with_its_math_for_mathjax(exported_site):
 
 def test_the_export_takes_one_kernel_per_notebook_and_reports_it(exported_site):
     pages = {p.file: p for p in exported_site.pages}
-    # four labs of three figures, the quick release's force-velocity section, the comparison's five
-    assert pages["app.html"].figures == 18
+    # four labs of three figures, the quick release's force-velocity section, the comparison's
+    # five, the ankle's six
+    assert pages["app.html"].figures == 24
     for nb in NOTEBOOKS:
         if nb.stem != "app":
             # the comparison lab's five; the quick-release lab's three and its force-velocity
-            # section, which the tutorial opens
-            expected = {"04-rigid-vs-elastic": 5, "05-quick-release": 4}.get(nb.stem, 3)
+            # section, which the tutorial opens; the ankle lab's six
+            expected = {"04-rigid-vs-elastic": 5, "05-quick-release": 4,
+                        "06-ankle": 6}.get(nb.stem, 3)
             assert pages[f"{nb.stem}.html"].figures == expected
     assert exported_site.size_bytes > 5e6  # the JavaScript alone is ~7 MB
     # every notebook page shows a lab, whose batch channel and accessible names (two

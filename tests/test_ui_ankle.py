@@ -4,6 +4,7 @@ words."""
 
 from __future__ import annotations
 
+import asyncio
 import math
 
 import bqplot as bq
@@ -97,11 +98,39 @@ def test_an_error_is_said_in_words_and_the_last_picture_stays(monkeypatch):
     def refuse(setting, samples=0):
         raise ValueError("initial_angle must be within the range, got 3 rad")
 
-    monkeypatch.setattr("musclelab.ui.ankle.lab.take_ankle", refuse)
+    monkeypatch.setattr("musclelab.ui.ankle.lab.run_setting", refuse)
     lab.initial_angle.value = 10.0
     assert lab.status_line.level == "error"
     assert "outside the model" in lab.status_line.text and "Traceback" not in lab.status.value
     np.testing.assert_array_equal(lab.figs.angle_line.y, shown)
+
+
+def test_configure_sets_several_controls_and_runs_once():
+    lab = mui.AnkleLab()
+    lab.configure(soleus=0.5, tibialis=0.5, tibialis_step=0.2, gravity=False, duration=2.0)
+    setting = lab.snapshot.setting
+    assert setting == AnkleSetting(0.5, 0.5, None, 0.2, False, 0.0, 2.0)
+    assert lab.run.t[-1] == pytest.approx(2.0)
+    with pytest.raises(ValueError, match="soleus activation"):
+        lab.configure(soleus=1.5)
+
+
+def test_the_statics_follow_the_run_as_a_block_of_their_own():
+    """In an event loop (as in a kernel) the run is drawn at once and the plane waits for its
+    own block; flush draws it."""
+    lab = mui.AnkleLab(defer=10.0)
+    plane_before = np.array(lab.figs.curve_sol.y)
+
+    async def move():
+        lab.soleus.level.value = 0.9
+        assert lab.run.soleus.activation[-1] == pytest.approx(0.9)
+        assert lab.snapshot.setting.soleus_level == 0.3  # the statics not yet redrawn
+        assert lab.scheduler.redraw_pending
+        lab.flush()
+
+    asyncio.run(move())
+    assert lab.snapshot.setting.soleus_level == 0.9
+    assert not np.array_equal(lab.figs.curve_sol.y, plane_before)
 
 
 def test_no_stable_rest_is_said_when_the_foot_still_moves():

@@ -222,9 +222,12 @@ def integrate_vector(f, t_start, y_start, t_stop, *, rtol=1e-7, atol=1e-10, kink
                 continue
             # the first kink crossed: the step is redone to end on it
             q = None
-            crossed = [i for i, g in enumerate(kink_fns)
-                       if kink_signs[i] != 0.0 and g(t + h, y_new) != 0.0
-                       and math.copysign(1.0, g(t + h, y_new)) != kink_signs[i]]
+            # each kink's function at the step's end, once (reused below unless the step is
+            # redone)
+            g_ends = [g(t + h, y_new) for g in kink_fns]
+            crossed = [i for i, g_end in enumerate(g_ends)
+                       if kink_signs[i] != 0.0 and g_end != 0.0
+                       and math.copysign(1.0, g_end) != kink_signs[i]]
             redone_to, h_tried = None, h
             if crossed:
                 q = _dense(k)
@@ -263,10 +266,11 @@ def integrate_vector(f, t_start, y_start, t_stop, *, rtol=1e-7, atol=1e-10, kink
             hs.append(h)
             y0s.append(y)
             ks.append(k)  # the dense output's coefficients are made from them at the end
+            if redone_to is not None:  # the step was shortened: its end moved
+                g_ends = [g(t + h, y_new) for g in kink_fns]
             t = t + h if (seg_end - (t + h)) > 0 else seg_end
             y = y_new
-            for i, g in enumerate(kink_fns):
-                g_now = g(t, y)
+            for i, g_now in enumerate(g_ends):
                 if i == redone_to and kink_signs[i] != 0.0:
                     sign = -kink_signs[i]  # the step ends on the kink: it is crossed here
                 else:

@@ -143,12 +143,19 @@ class JointDynamics:
     def kinks(self) -> tuple[Kink, ...]:
         """Where the right-hand side has a kink: each tendon and parallel element going taut
         or slack, and the ends of the range of motion."""
+        j = self.ankle
+        # L_m(theta) written out (the float path of Ankle.soleus_length/tibialis_length)
+        lengths = {2: (j.soleus_neutral_length, -j.soleus_moment_arm,
+                       -0.5 * j.soleus_moment_arm_slope),
+                   3: (j.tibialis_neutral_length, j.tibialis_moment_arm,
+                       0.5 * j.tibialis_moment_arm_slope)}
         out = []
         for i, m in enumerate(self.muscles, start=2):
-            slack, L0M, length_of = (m.parameters.tendon_slack_length,
-                                     m.parameters.resting_muscle_length, m.length_of)
+            slack, L0M = m.parameters.tendon_slack_length, m.parameters.resting_muscle_length
+            L0, r0, half_r1 = lengths[i]
             out.append(Kink(f"{m.key}:tendon",
-                            lambda t, y, i=i, s=slack, L=length_of: L(y[0]) - y[i] - s))
+                            lambda t, y, i=i, s=slack + 0.0, L0=L0, r0=r0, r1=half_r1:
+                            L0 + y[0] * (r0 + r1 * y[0]) - y[i] - s))
             out.append(Kink(f"{m.key}:parallel", lambda t, y, i=i, r=L0M: y[i] - r))
         low, high = self.ankle.range_of_motion
         out.append(Kink("joint:plantarflexion_end", lambda t, y, h=high: y[0] - h))

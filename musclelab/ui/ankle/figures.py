@@ -149,7 +149,8 @@ class AnkleFigures:
                     [self.full, self.hold_line, self.hold_now],
                     _axes(x, y, "soleus activation φ_sol", "tibialis activation φ_ta"),
                     HEIGHT)
-        self.snapshot = None
+        self.snapshot = None  # the last snapshot drawn (its statics)
+        self.run = None  # the run on screen
 
     @property
     def all(self) -> tuple:
@@ -159,8 +160,13 @@ class AnkleFigures:
     # --- drawing a snapshot -----------------------------------------------------------------
     def draw(self, snap) -> None:
         """Every figure from ``snap`` (:class:`~.snapshot.AnkleSnapshot`)."""
-        self.snapshot = snap
-        run, a = snap.run, snap.ankle
+        self.draw_run(snap.ankle, snap.run)
+        self.draw_statics(snap)
+
+    def draw_run(self, a, run) -> None:
+        """The figures of the run itself: the angle, the forces, the speeds (the first
+        block; the foot and the dots follow the time cursor, :meth:`show_time`)."""
+        self.run = run
         t, deg = run.t, np.degrees(run.angle)
         t_end = float(t[-1]) if t[-1] > 0 else 1.0
         for scales in (self.angle_scales, self.force_scales, self.speed_scales):
@@ -185,6 +191,10 @@ class AnkleFigures:
         low = min(float(finite.min()) if finite.size else 0.0, -max(vmax_s, vmax_t))
         high = max(float(finite.max()) if finite.size else 0.0, 0.05)
         set_scale(self.speed_scales["y"], 1.1 * low, 1.1 * high, sticky=False)
+
+    def draw_statics(self, snap) -> None:
+        """The torque–angle plane and the activation plane (the second block)."""
+        self.snapshot = snap
         self._draw_plane(snap)
         line = snap.holding
         set_xy(self.hold_line, line.soleus_activation, line.tibialis_activation)
@@ -212,18 +222,16 @@ class AnkleFigures:
             y = np.array([float(a.soleus_moment_arm_at(p.angle)) * p.soleus_force
                           for p in group])
             set_xy(mark, x, y, names=[f"{v:.1f}°" for v in x])
-        run = snap.run
-        torque = np.concatenate([run.soleus.torque, ts[inside_s], to[inside_o]])
+        torque = np.concatenate([snap.run.soleus.torque, ts[inside_s], to[inside_o]])
         top = float(np.nanmax(np.abs(torque))) if torque.size else 1.0
         set_scale(self.plane_scales["x"], span[0], span[1], sticky=False)
         set_scale(self.plane_scales["y"], -1.1 * top, 1.1 * top, sticky=False)
 
     def show_time(self, index: int) -> None:
         """The time cursor at sample ``index``: the foot, the dots, the plane's state point."""
-        snap = self.snapshot
-        if snap is None:
+        run = self.run
+        if run is None:
             return
-        run = snap.run
         i = min(max(int(index), 0), run.t.size - 1)
         theta = float(run.angle[i])
         heel, toe = rotate(HEEL, theta), rotate(TOE, theta)

@@ -1,8 +1,11 @@
 """The Ankle tab (model.md §12): controls, status line, time cursor and figures, wired.
 
-Any control change computes the setting's snapshot (:func:`~.snapshot.take_ankle`) and draws
-it; the time cursor (play, scrub) moves the foot and the state points. Every callback is
-guarded: an exception becomes a sentence in the status line and the last valid picture stays.
+Any control change runs the setting (:func:`~.snapshot.run_setting`) and draws the run at
+once; its statics (:func:`~.snapshot.complete`: the postures, the plane, the holding line, the
+words) follow a moment later as a block of their own (:class:`~..schedule.Scheduler`, as the
+other labs' secondary figures), each block's changes one message (:mod:`..batch`). The time
+cursor (play, scrub) moves the foot and the state points. Every callback is guarded: an
+exception becomes a sentence in the status line and the last valid picture stays.
 """
 
 from __future__ import annotations
@@ -10,11 +13,13 @@ from __future__ import annotations
 import ipywidgets as widgets
 
 from ..access import front_end
+from ..batch import channel, widget_tree
 from ..controls import Scrubber, slider
 from ..defaults import ACTIVATION_RANGE, ACTIVATION_TIME_RANGE, DURATION_RANGE, Range
+from ..schedule import Scheduler
 from ..status import Status, StatusLine
 from .figures import AnkleFigures
-from .snapshot import AnkleSetting, take_ankle
+from .snapshot import AnkleSetting, complete, run_setting
 
 ANGLE_RANGE = Range(-20.0, 50.0, 1.0)  # initial angle [deg]: the range of motion
 INTRO = ("<b>Ankle.</b> The soleus (blue, solid) lifts the heel and turns the toes down; the "
@@ -63,13 +68,17 @@ class AnkleLab(widgets.VBox):
     preset : str, optional
         Not used: the ankle's two muscles are its own (``ml.Ankle()``'s presets); accepted so
         that the app builds every lab alike.
+    defer : float or None, optional
+        Seconds the statics wait after a change (None: a short delay in a running kernel, 0
+        elsewhere).
     """
 
     kind = "ankle"
     title = "Ankle"
 
-    def __init__(self, preset: str | None = None):
+    def __init__(self, preset: str | None = None, *, defer: float | None = None):
         super().__init__()
+        self._quiet = False
         self.soleus = MuscleActivation("soleus", "soleus", 0.3)
         self.tibialis = MuscleActivation("tibialis", "tibialis anterior", 0.1)
         self.gravity = widgets.Checkbox(value=True, indent=False,
@@ -113,12 +122,18 @@ class AnkleLab(widgets.VBox):
                                                             width="100%"))]
         self.add_class("ml-lab-ankle")
         self.snapshot = None
+        #: the run on screen (its statics may still be on their way: ``snapshot`` is theirs)
+        self.run = None
+        self.batch, self.members = channel(), widget_tree(right)
+        self.scheduler = Scheduler(self._run_block, self._statics_block, lambda control: None,
+                                   self.status_line.show_error, defer=defer)
         for c in (*self.soleus.controls, *self.tibialis.controls, self.gravity,
                   self.initial_angle, self.duration):
             c.observe(self._on_setting, "value")
         self.scrubber.index.observe(self._on_time, "value")
         self.reset_button.on_click(lambda _: self.reset())
         self.update()
+        self.flush()  # the first picture is complete at once
 
     # --- the setting and its picture ------------------------------------------------------
     def setting(self) -> AnkleSetting:
@@ -133,42 +148,92 @@ class AnkleLab(widgets.VBox):
         return self.figs.all
 
     def update(self) -> bool:
-        """Compute and draw the current setting; False (and words) if it cannot be run."""
+        """Run and draw the current setting; False (and words) if it cannot be run."""
+        return self.scheduler.update()
+
+    def flush(self) -> None:
+        """Draw the statics still waiting now (tests, exports)."""
+        self.scheduler.flush()
+
+    def _run_block(self) -> bool:
+        setting = self.setting()
         try:
-            snap = take_ankle(self.setting())
+            ankle, run = run_setting(setting)
         except Exception as exc:  # noqa: BLE001 - a callback: never a traceback on the page
             self.status_line.show_error(exc)
             return False
-        self.snapshot = snap
-        self.figs.draw(snap)
-        n = snap.run.t.size
-        self.scrubber.set_samples(n, n - 1)
-        self.figs.show_time(n - 1)
-        self.scrubber.label.value = f"t = {snap.run.t[-1]:.3f} s"
-        self.status_line.caption = snap.setting.describe()
-        self.status_line.show(Status(*snap.status_text()))
+        self.run = run
+        n = run.t.size
+        with self.batch.hold(self.members):
+            self.figs.draw_run(ankle, run)
+            self.scrubber.set_samples(n, n - 1)
+            self.figs.show_time(n - 1)
+            self.scrubber.label.value = f"t = {run.t[-1]:.3f} s"
+        self.scheduler.pending = (setting, ankle, run)
         return True
 
+    def _statics_block(self, setting, ankle, run) -> None:
+        snap = complete(setting, ankle, run)
+        self.snapshot = snap
+        with self.batch.hold(self.members):
+            self.figs.draw_statics(snap)
+            self.figs.show_time(int(self.scrubber.index.value))
+            self.status_line.caption = setting.describe()
+            self.status_line.show(Status(*snap.status_text()))
+
     def _on_setting(self, change) -> None:
-        self.update()
+        if not self._quiet:
+            self.update()
 
     def _on_time(self, change) -> None:
         try:
             index = int(change["new"])
-            self.figs.show_time(index)
-            if self.snapshot is not None:
-                t = self.snapshot.run.t
-                self.scrubber.label.value = f"t = {t[min(index, t.size - 1)]:.3f} s"
+            with self.batch.hold(self.members):
+                self.figs.show_time(index)
+                if self.run is not None:
+                    t = self.run.t
+                    self.scrubber.label.value = f"t = {t[min(index, t.size - 1)]:.3f} s"
         except Exception as exc:  # noqa: BLE001 - a callback: never a traceback on the page
             self.status_line.show_error(exc)
 
     def reset(self) -> None:
         """Back to the starting setting."""
-        with self.hold_trait_notifications():
-            for muscle, level in ((self.soleus, 0.3), (self.tibialis, 0.1)):
-                muscle.mode.value, muscle.level.value, muscle.step.value = "constant", level, 0.1
-            self.gravity.value, self.initial_angle.value, self.duration.value = True, 0.0, 1.0
+        self.configure(soleus=0.3, tibialis=0.1, soleus_step=None, tibialis_step=None,
+                       gravity=True, initial_angle=0.0, duration=1.0)
+
+    def configure(self, *, soleus=None, tibialis=None, soleus_step=..., tibialis_step=...,
+                  gravity=None, initial_angle=None, duration=None) -> None:
+        """Set several controls at once and run the result once (a tutorial's cell, reset).
+
+        ``soleus``/``tibialis``: activation levels; ``*_step``: the time of a step from 0 [s],
+        or None for a constant; ``gravity``: bool; ``initial_angle`` [deg]; ``duration`` [s].
+        Values out of a slider's range are refused in words."""
+        changes = []
+        for muscle, level, step in ((self.soleus, soleus, soleus_step),
+                                    (self.tibialis, tibialis, tibialis_step)):
+            if level is not None:
+                changes.append((muscle.level, float(level)))
+            if step is None:
+                changes.append((muscle.mode, "constant"))
+            elif step is not ...:
+                changes += [(muscle.mode, "step"), (muscle.step, float(step))]
+        for control, value in ((self.gravity, gravity), (self.initial_angle, initial_angle),
+                               (self.duration, duration)):
+            if value is not None:
+                changes.append((control, value if control is self.gravity else float(value)))
+        for control, value in changes:
+            if isinstance(value, float) and not control.min <= value <= control.max:
+                raise ValueError(f"{control.description} must be within {control.min:g} to "
+                                 f"{control.max:g}, got {value:g}")
+        self._quiet = True
+        try:
+            for control, value in changes:
+                control.value = value
+        finally:
+            self._quiet = False
         self.update()
+        self.flush()
 
     def unfold(self) -> None:
-        """Nothing is folded in this lab (the app calls it for a page without a kernel)."""
+        """A page without a kernel (the HTML export): the statics drawn now."""
+        self.flush()

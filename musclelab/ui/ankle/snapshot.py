@@ -85,14 +85,21 @@ class AnkleSnapshot:
                                                            else "")
 
 
-def take_ankle(setting: AnkleSetting, samples: int = LIVE_SAMPLES) -> AnkleSnapshot:
-    """Compute the snapshot of ``setting`` (raises ValueError in words for a bad one)."""
+def run_setting(setting: AnkleSetting, samples: int = LIVE_SAMPLES):
+    """The joint and its run for ``setting`` (raises ValueError in words for a bad one): what
+    the lab's first block draws."""
     ankle = ml.Ankle(gravity=9.81 if setting.gravity else 0.0)
     soleus = setting.activation(setting.soleus_level, setting.soleus_step)
     tibialis = setting.activation(setting.tibialis_level, setting.tibialis_step)
     run = ml.simulate_joint(ankle, soleus, tibialis, duration=setting.duration,
                             samples=samples,
                             initial_angle=math.radians(setting.initial_angle_deg))
+    return ankle, run
+
+
+def complete(setting: AnkleSetting, ankle, run) -> AnkleSnapshot:
+    """The statics of a run: the postures and the plane at its final activations, the posture
+    it comes to rest at, the line that holds it (the lab's second block)."""
     phi_s, phi_t = float(run.soleus.activation[-1]), float(run.tibialis.activation[-1])
     postures = ml.static_postures(ankle, phi_s, phi_t)
     curves = ml.torque_curves(ankle, phi_s, phi_t)
@@ -103,3 +110,8 @@ def take_ankle(setting: AnkleSetting, samples: int = LIVE_SAMPLES) -> AnkleSnaps
     angle = settled.angle if settled is not None else float(np.clip(end, *ankle.angle_span))
     holding = ml.holding_activations(ankle, angle, points=120)
     return AnkleSnapshot(setting, ankle, run, postures, curves, settled, holding)
+
+
+def take_ankle(setting: AnkleSetting, samples: int = LIVE_SAMPLES) -> AnkleSnapshot:
+    """Compute the snapshot of ``setting`` (raises ValueError in words for a bad one)."""
+    return complete(setting, *run_setting(setting, samples))
