@@ -162,6 +162,10 @@ def required_activation(tendon_force, lm, v, P=SOLEUS):
     return (tau - v * (tau + P.A) / P.B) / (P.F0M * fl(lm, P))
 
 
+class TightSolveFailed(AssertionError):
+    """Neither DOP853 nor Radau reached the end at the tight tolerances (scipy's message)."""
+
+
 class _TooStiff(Exception):
     """DOP853 spent its evaluation budget: the stretch is stiff."""
 
@@ -189,7 +193,8 @@ def _integrate(rhs, span, y0, events):
     if sol is None or not sol.success:
         sol = solve_ivp(rhs, span, [y0], method="Radau", rtol=TIGHT_RTOL, atol=TIGHT_ATOL,
                         dense_output=True, events=list(events))
-    assert sol.success, sol.message
+    if not sol.success:
+        raise TightSolveFailed(sol.message)
     return sol
 
 

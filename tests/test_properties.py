@@ -153,6 +153,13 @@ FOUND_EVOLUTION = [
      ml.MuscleParameters(100.0, 0.005, 0.01, 0.045, 0.036, 0.268, 0.053, 3.0,
                          11.249999999999998, 1.5, 10.0, name="soleus (Delp 1990) (modified)"),
      1.03125, 401),
+    # an isotonic run across a force-length Gaussian only 1.3 mm wide: the speed constant on
+    # both sides of the equilibrium between, so the error control let 7-mm steps cross it
+    # (18.7 mm past it at the end); a step now moves LM by at most sigma
+    (ml.Isotonic(3.0, 0.125, 1.0),
+     ml.MuscleParameters(100.0, 0.0625, 0.14453125, 0.1484375, 0.1875, 0.5, 0.125, 1.0, 1.0,
+                         1.0, 3.0, name="soleus (modified)"),
+     3.0, 401),
 ]
 #: A passive start at -vmax, where the first step of Hairer's size had an embedded error
 #: estimate 800 times too small (error 2.3e-6 m before the integrator's START_FRACTION).
@@ -167,7 +174,21 @@ FOUND_ELASTIC = [(ml.Generic(ml.exponential_length(0.4305, 0.395, rate=0.5), 0.8
                          [0.10000000000000009, 0.030640490622932268, -0.004459713490645334,
                           -1.0699241216910576e-252, 0.0, 0.0, 0.0], clip=True))),
                   dataclasses.replace(ml.gastrocnemius_medialis(), tendon_slack_length=0.408,
-                                      fibre_twitch=10.0), 1.5021533900391637, 401)]
+                                      fibre_twitch=10.0), 1.5021533900391637, 401),
+                 # a run that stops in words (no muscle speed at 0.551 s) whose tight solve
+                 # fails from its start ("step size less than spacing", a slack tendon at
+                 # F0M = 100 N); its accuracy is checked before its activation first falls
+                 # below the margin, between samples as well
+                 (ml.QuickRelease(0.395, 0.04123741050800388, 0.9131714012319883, 0.0,
+                                  activation=ml.sampled_activation(
+                     [0.0, 0.07495070213634672, 0.32952943581754357, 0.5502592613991191,
+                      0.5505389281981353, 0.8058786275164597, 1.0604126458981145,
+                      1.2213730740865754, 1.4695854317114827, 1.7439850683413873,
+                      1.9160999602951343],
+                     [0.33194193205705985, 0.5320418201777973, 0.02, 0.7181032669478081,
+                      9.422487571433969e-181, 2.225073858507e-311, 0.0, 0.0, 0.0, 0.0, 0.0])),
+                  dataclasses.replace(ml.soleus(), max_isometric_force=100.0),
+                  2.2303767972755564, 401)]
 #: Below this fraction of F0M of active force (phi F0M fL) the elastic Hill model's speed is
 #: ill-conditioned: a run that stops at the activation guard is checked up to there.
 HILL_ACTIVE_MARGIN = 1e-3
@@ -222,6 +243,7 @@ SAMPLED = [
 @example(FOUND_EVOLUTION[0])
 @example(FOUND_EVOLUTION[1])
 @example(FOUND_EVOLUTION[2])
+@example(FOUND_EVOLUTION[3])
 @example(SAMPLED[0])
 @example(SAMPLED[1])
 @example(SAMPLED[2])
@@ -277,6 +299,7 @@ def test_evolution_law_is_finite_accurate_and_consistent(setting):
 @given(settings())
 @example(FOUND_ELASTIC[0])
 @example(FOUND_ELASTIC[1])
+@example(FOUND_ELASTIC[2])
 def test_elastic_hill_is_finite_accurate_and_physical(setting):
     experiment, p, duration, samples = setting
     res = run(experiment, p, duration, samples, model="elastic_hill")
@@ -296,8 +319,25 @@ def test_elastic_hill_is_finite_accurate_and_physical(setting):
         active = res.activation * P.F0M * ind.fl(res.muscle_length, P)
         weak = np.flatnonzero(active < HILL_ACTIVE_MARGIN * P.F0M)
         upto = int(weak[0]) if weak.size else None
+        # and before the output interval in which the activation itself first falls below
+        # the margin (a sampled profile can collapse between two samples)
+        fine = np.linspace(0.0, float(res.t[-1]), 50 * res.t.size)
+        phi = ml.profiles.as_activation(experiment.activation)(fine)
+        lm = np.interp(fine, res.t, res.muscle_length)
+        low = np.flatnonzero(phi * P.F0M * ind.fl(lm, P) < HILL_ACTIVE_MARGIN * P.F0M)
+        if low.size:
+            before = int(np.searchsorted(res.t, fine[low[0]], side="right")) - 1
+            upto = before if upto is None else min(upto, before)
         assume(upto is None or upto >= 2)
-    assert_accurate(res, p, law="elastic_hill", upto=upto)
+    try:
+        assert_accurate(res, p, law="elastic_hill", upto=upto)
+    except ind.TightSolveFailed as failed:
+        # a run the model stopped in words, whose tight solve (DOP853, then Radau) gives up
+        # too: nothing independent to compare with (FOUND_ELASTIC[2], a slack tendon at
+        # F0M = 100 N); an ok run must always have its tight solve
+        if res.ok:
+            raise
+        note(f"the tight solve failed: {failed}")
     # Hill's relation inverted (model.md §9), from independent formulas and the run's state
     np.testing.assert_allclose(
         res.contraction_speed,

@@ -131,7 +131,7 @@ def test_an_experiment_registered_later_gets_a_tab_a_lab_and_a_comparison(monkey
     monkeypatch.setitem(ml.EXPERIMENTS, description.name, description)
     app = mui.App()
     titles = tuple(app.tabs.titles)
-    assert titles == (*(d.title for d in ml.EXPERIMENTS.values()), "Rigid vs elastic")
+    assert titles == (*(d.title for d in ml.EXPERIMENTS.values()), "Rigid vs elastic", "Ankle")
     assert "Hanging weight" in titles
     index = titles.index("Hanging weight")
     app.tabs.selected_index = index  # a click on its tab builds its lab

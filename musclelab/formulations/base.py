@@ -39,6 +39,11 @@ from ..trajectory import Kink, Stop, StopReason, Trajectory
 #: Integrator tolerances: every muscle length within 2e-6 m of an rtol = 1e-11 solve on every
 #: in-range setting (tests/test_accuracy.py, tests/test_properties.py), with room to spare.
 RTOL, ATOL = 1e-7, 1e-10
+#: A step moves the muscle length by at most this many widths sigma of the force-length
+#: Gaussian (model.md §4), the narrowest feature of every right-hand side: error control
+#: alone stepped over a steep, narrow fL (sigma = 1.3 mm, tests/test_properties.py) in 7-mm
+#: steps where the speed was constant on both sides of the equilibrium between them.
+MAX_CHANGE_SIGMAS = 1.0
 #: An available force below this fraction of F0M counts as none for the virtual activation.
 NO_FORCE = 1e-12
 
@@ -156,6 +161,7 @@ class OdeFormulation:
             breakpoints=tuple(activation.breakpoints) + tuple(loading.breakpoints),
             corners=tuple(activation.corners) + tuple(loading.corners),
             stops=self.stops + loading.stops(force_limit(self.parameters)),
+            max_change=MAX_CHANGE_SIGMAS * self.curves.force_length.sigma,
         )
 
     def speed_function(self, loading, activation, traj):

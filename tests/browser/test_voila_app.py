@@ -107,7 +107,7 @@ def test_isotonic_tab_load_moves_labels(page, page_log, voila_app_url):
     isotonic = page.locator(".ml-lab-isotonic")
     expect(isotonic.locator(".ml-fig-force-length svg.svg-figure")).to_be_hidden()
     # the isotonic lab is built when its tab is first chosen: a placeholder until then
-    expect(page.locator(".ml-lab-placeholder")).to_have_count(4)  # every tab but the first
+    expect(page.locator(".ml-lab-placeholder")).to_have_count(5)  # every tab but the first
 
     page.locator(".widget-tab .lm-TabBar-tab", has_text=re.compile("isotonic", re.I)).click()
     expect_figures_drawn(isotonic)

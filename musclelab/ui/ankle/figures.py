@@ -145,7 +145,7 @@ class AnkleFigures:
                                    default_size=90, labels=["this setting"],
                                    display_legend=True)
         self.holding = bq.Figure()
-        figure_init(self.holding, "ml-fig-holding", "Activations that hold it",
+        figure_init(self.holding, "ml-fig-holding", "The pairs of activations that hold it",
                     [self.full, self.hold_line, self.hold_now],
                     _axes(x, y, "soleus activation φ_sol", "tibialis activation φ_ta"),
                     HEIGHT)
@@ -200,9 +200,9 @@ class AnkleFigures:
         set_xy(self.hold_line, line.soleus_activation, line.tibialis_activation)
         phi_s, phi_t = snap.final_activations
         set_xy(self.hold_now, np.array([phi_s]), np.array([phi_t]))
-        self.holding.title = (f"Activations that hold {math.degrees(line.angle):.1f}°"
+        self.holding.title = (f"The pairs of activations that hold {math.degrees(line.angle):.1f}°"
                               if line.soleus_activation.size else
-                              f"No activations hold {math.degrees(line.angle):.1f}°")
+                              f"No pair of activations holds {math.degrees(line.angle):.1f}°")
 
     def _draw_plane(self, snap) -> None:
         c, a = snap.curves, snap.ankle
