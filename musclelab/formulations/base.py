@@ -39,11 +39,13 @@ from ..trajectory import Kink, Stop, StopReason, Trajectory
 #: Integrator tolerances: every muscle length within 2e-6 m of an rtol = 1e-11 solve on every
 #: in-range setting (tests/test_accuracy.py, tests/test_properties.py), with room to spare.
 RTOL, ATOL = 1e-7, 1e-10
-#: A step moves the muscle length by at most this many widths sigma of the force-length
-#: Gaussian (model.md §4), the narrowest feature of every right-hand side: error control
-#: alone stepped over a steep, narrow fL (sigma = 1.3 mm, tests/test_properties.py) in 7-mm
-#: steps where the speed was constant on both sides of the equilibrium between them.
-MAX_CHANGE_SIGMAS = 1.0
+#: A step whose muscle lengths come within CHANGE_WINDOW_SIGMAS of the force-length Gaussian's
+#: peak (model.md §4; fL = 4e-6 there), the narrowest feature of every right-hand side, moves
+#: the muscle length by at most MAX_CHANGE_SIGMAS widths sigma: error control alone stepped
+#: over a steep, narrow fL (sigma = 1.3 mm, tests/test_properties.py) in 7-mm steps where the
+#: speed was constant on both sides of the equilibrium between them. Away from the peak no
+#: step is held (a set whose sigma is microns would otherwise crawl everywhere).
+MAX_CHANGE_SIGMAS, CHANGE_WINDOW_SIGMAS = 1.0, 5.0
 #: An available force below this fraction of F0M counts as none for the virtual activation.
 NO_FORCE = 1e-12
 
@@ -162,6 +164,7 @@ class OdeFormulation:
             corners=tuple(activation.corners) + tuple(loading.corners),
             stops=self.stops + loading.stops(force_limit(self.parameters)),
             max_change=MAX_CHANGE_SIGMAS * self.curves.force_length.sigma,
+            change_window=change_window(self.curves.force_length),
         )
 
     def speed_function(self, loading, activation, traj):
@@ -217,6 +220,12 @@ def output_columns(curves, F0M, t, LM, loading, activation, v, FCE) -> dict:
         "activation": activation(t),
         "virtual_activation": virtual,
     }
+
+
+def change_window(fl) -> tuple[float, float]:
+    """The muscle lengths within CHANGE_WINDOW_SIGMAS widths of the force-length peak."""
+    half = CHANGE_WINDOW_SIGMAS * fl.sigma
+    return fl.mu - half, fl.mu + half
 
 
 def hill_rhs(formulation, loading, activation, *, scaled_a: bool):

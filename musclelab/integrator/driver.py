@@ -44,7 +44,8 @@ def _left_of(seg_end: float, t_stop: float, *functions):
 
 def integrate(f, t_start, y_start, t_stop, *, rtol=1e-7, atol=1e-10, jac=None,
               f_and_jac=None, kinks=(), breakpoints=(), corners=(), stops=(),
-              max_step=math.inf, first_step=None, max_change=math.inf) -> DenseTrajectory:
+              max_step=math.inf, first_step=None, max_change=math.inf,
+              change_window=(-math.inf, math.inf)) -> DenseTrajectory:
     """Integrate ``dy/dt = f(t, y)`` from ``t_start`` to ``t_stop`` (scalar ``y``).
 
     Parameters
@@ -75,10 +76,11 @@ def integrate(f, t_start, y_start, t_stop, *, rtol=1e-7, atol=1e-10, jac=None,
         Stop conditions; the run ends where one reaches zero, with its reason.
     max_step, first_step : float, optional
         Longest step; first step (default: estimated).
-    max_change : float, optional
-        Largest change of ``y`` in one step: a step that changes it more is rejected as if its
-        error were ``|dy| / max_change`` (the error control alone can step over a feature of
-        ``f`` narrower than a step, where ``f`` is nearly constant on both sides of it).
+    max_change, change_window : float and (float, float), optional
+        Largest change of ``y`` in one step whose span of ``y`` meets ``change_window``: such
+        a step that changes it more is read as an error ``|dy| / max_change`` (rejected, or a
+        shorter next step). The error control alone can step over a feature of ``f`` that is
+        narrower than a step, where ``f`` is nearly constant on both sides of it.
 
     Returns
     -------
@@ -87,6 +89,7 @@ def integrate(f, t_start, y_start, t_stop, *, rtol=1e-7, atol=1e-10, jac=None,
     """
     restarts = {b for b in breakpoints if t_start < b < t_stop}
     seg_ends = sorted(restarts | {c for c in corners if t_start < c < t_stop} | {t_stop})
+    window_lo, window_hi = change_window
     log = StepLog()
     log_explicit = log.explicit
     watch = Watch(kinks, stops)
@@ -131,7 +134,8 @@ def integrate(f, t_start, y_start, t_stop, *, rtol=1e-7, atol=1e-10, jac=None,
                     k, y_new, err, hl = dopri_step(fs, t, y, h, k1, rtol, atol)
                     n_rhs += 6
                     q = None
-                if abs(y_new - y) > max_change:  # read as an error: rejected, or a shorter next
+                if abs(y_new - y) > max_change and min(y, y_new) <= window_hi and \
+                        max(y, y_new) >= window_lo:  # read as an error: rejected, or shorter
                     err = max(err, abs(y_new - y) / max_change)
             except NoConvergence as failed:
                 n_rhs += failed.calls

@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..formulations.base import MAX_CHANGE_SIGMAS
+from ..formulations.base import CHANGE_WINDOW_SIGMAS, MAX_CHANGE_SIGMAS
 from ..integrator.driver import KINK_PASSES, MAX_FACTOR, MAX_STEPS, MIN_FACTOR, SAFETY
 from ..integrator.radau import MAX_FACTOR as R_MAX_FACTOR
 from ..integrator.radau import MAX_ITERATIONS
@@ -504,10 +504,12 @@ def _integrate(model, t, y, t_stop, breaks, rtol, atol, keep_log, near_speed, ta
         status = np.where(live, a[0], SKIP)
         y_new, err, q, k, hj, hl, f1, calls = a[1:]
         # the state's change in a step read as an error, as integrate(max_change=...) does
-        cap = MAX_CHANGE_SIGMAS / np.sqrt(2.0 * m.inv_two_var)  # m: the lanes of idx
+        sigma = 1.0 / np.sqrt(2.0 * m.inv_two_var)  # m: the lanes of idx
+        cap, half = MAX_CHANGE_SIGMAS * sigma, CHANGE_WINDOW_SIGMAS * sigma
         with np.errstate(invalid="ignore"):
             change = np.abs(y_new - yi)
-            over = live & (status == OK) & (change > cap)
+            near = (np.minimum(yi, y_new) <= m.mu + half) & (np.maximum(yi, y_new) >= m.mu - half)
+            over = live & (status == OK) & (change > cap) & near
         if over.any():
             err = np.where(over, np.maximum(err, change / cap), err)
         z.n_rhs[idx] += np.where(live, calls, 0)
