@@ -197,7 +197,9 @@ def test_every_figure_has_a_static_svg_with_its_lines_data(exported_site):
             width, height = float(plot.get("width")), float(plot.get("height"))
             axis_labels = {t.text for t in svg.iter(f"{SVG_NS}text")
                            if t.get("class") == "axislabel"}
-            assert axis_labels == {models.ref(a).get("label") for a in figure.get("axes")}
+            # the labels of the axes shown (the ankle's drawing hides its axes)
+            shown = [models.ref(a) for a in figure.get("axes")]
+            assert axis_labels == {a.get("label") for a in shown if a.get("visible", True)}
             drawn = 0
             for mark in models.refs(figure.get("marks")):
                 if mark.name != "LinesModel" or not mark.get("visible"):

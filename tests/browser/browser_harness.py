@@ -476,6 +476,25 @@ def open_lab(page, url: str, experiment: str = "isometric"):
     return lab
 
 
+def open_tab(page, url: str, kind: str, tab, figures):
+    """Load the app, choose the tab whose title matches ``tab`` (its lab, ``ml-lab-<kind>``,
+    is built when first chosen) and return the lab once each of ``figures`` (CSS classes) is
+    drawn."""
+    from playwright.sync_api import expect
+
+    open_lab(page, url)
+    lab = page.locator(f".ml-lab-{kind}")
+    expect(lab).to_have_count(0)  # built when its tab is first chosen
+    page.locator(".widget-tab .lm-TabBar-tab", has_text=tab).click()
+    for css_class in figures:
+        figure = lab.locator(f".{css_class}")
+        expect(figure.locator("svg.svg-figure")).to_be_visible()
+        expect_plot_area(figure)
+        # the marks are drawn after the figure's frame: wait for a drawn line
+        expect(figure.locator("svg.svg-figure path.line").first).to_be_attached()
+    return lab
+
+
 def expect_figures_drawn(lab) -> None:
     from playwright.sync_api import expect
 

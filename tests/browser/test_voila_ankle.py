@@ -10,14 +10,14 @@ import re
 
 from axe_check import expect_no_violations
 from browser_harness import (
-    expect_plot_area,
     keep_pressing_until_changed,
     line_paths,
     move_slider,
+    open_tab,
     slider_handle,
 )
 from playwright.sync_api import expect
-from test_voila_app import LABEL_TIMEOUT_S, open_lab
+from test_voila_app import LABEL_TIMEOUT_S
 
 FIGURES = ("ml-fig-ankle-drawing", "ml-fig-angle", "ml-fig-tendon-forces",
            "ml-fig-ankle-speeds", "ml-fig-torque-angle", "ml-fig-holding")
@@ -26,16 +26,7 @@ TAB = re.compile("^ankle$", re.IGNORECASE)
 
 def open_ankle(page, url):
     """Load the app, choose the Ankle tab, and return the lab once its figures are drawn."""
-    open_lab(page, url)
-    lab = page.locator(".ml-lab-ankle")
-    expect(lab).to_have_count(0)  # built when its tab is first chosen
-    page.locator(".widget-tab .lm-TabBar-tab", has_text=TAB).click()
-    for css_class in FIGURES:
-        figure = lab.locator(f".{css_class}")
-        expect(figure.locator("svg.svg-figure")).to_be_visible()
-        expect_plot_area(figure)
-        expect(figure.locator("svg.svg-figure path.line").first).to_be_attached()
-    return lab
+    return open_tab(page, url, "ankle", TAB, FIGURES)
 
 
 def test_the_ankle_tab_renders_its_figures_without_errors(page, page_log, voila_app_url):

@@ -10,14 +10,14 @@ import re
 
 from axe_check import expect_no_violations
 from browser_harness import (
-    expect_plot_area,
     keep_pressing_until_changed,
     line_paths,
     move_slider,
+    open_tab,
     slider_handle,
 )
 from playwright.sync_api import expect
-from test_voila_app import LABEL_TIMEOUT_S, REDRAW_TIMEOUT_MS, open_lab
+from test_voila_app import LABEL_TIMEOUT_S, REDRAW_TIMEOUT_MS
 
 FIGURES = ("ml-fig-force-length", "ml-fig-time", "ml-fig-speed", "ml-fig-activation",
            "ml-fig-energy")
@@ -26,17 +26,7 @@ TAB = re.compile("rigid vs elastic", re.IGNORECASE)
 
 def open_comparison(page, url):
     """Load the app, choose its tab, and return the lab once its figures are drawn."""
-    open_lab(page, url)
-    lab = page.locator(".ml-lab-comparison")
-    expect(lab).to_have_count(0)  # built when its tab is first chosen
-    page.locator(".widget-tab .lm-TabBar-tab", has_text=TAB).click()
-    for css_class in FIGURES:
-        figure = lab.locator(f".{css_class}")
-        expect(figure.locator("svg.svg-figure")).to_be_visible()
-        expect_plot_area(figure)
-        # the marks are drawn after the figure's frame: wait for a drawn line
-        expect(figure.locator("svg.svg-figure path.line").first).to_be_attached()
-    return lab
+    return open_tab(page, url, "comparison", TAB, FIGURES)
 
 
 def test_the_fourth_tab_renders_its_figures_without_errors(page, page_log, voila_app_url):
