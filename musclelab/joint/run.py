@@ -8,7 +8,7 @@ from numbers import Integral
 
 import numpy as np
 
-from ..domain import ModelDomainError
+from ..domain import ModelDomainError, StateOutOfDomain
 from ..integrator.vector import integrate_vector
 from ..profiles import as_activation
 from ..result import Event
@@ -304,7 +304,7 @@ def _events(ankle, dyn, traj, t, histories) -> list[Event]:
                 return f(tt, [float(v) for v in traj(tt)[0]])[i] + m.vmax
             try:
                 when = brentq(g, float(t[k]), float(t[k + 1]), xtol=1e-12)
-            except (NoBracket, ArithmeticError, Exception):  # a sample's sign is enough
+            except (NoBracket, ArithmeticError, StateOutOfDomain):  # a sample's sign will do
                 when = float(t[k + 1])
             reached = gap[k + 1] < 0
             text = (f"at t = {when:.3f} s the {m.words} shortens at its speed limit -vmax = "
