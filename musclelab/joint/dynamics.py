@@ -44,22 +44,16 @@ class MuscleOnJoint:
             phi = self.activation.scalar(t)
         return FT, tau, phi * self.F0M * c.force_length.scalar(LM)
 
-    def speed(self, t: float, L: float, LM: float) -> tuple[float, float]:
-        """``(FT, dLM/dt)``; raises StateOutOfDomain where ``tau + a <= 0``."""
-        FT, tau, tau0 = self.terms(t, L, LM)
-        den = tau + self.a
-        if not den > 0.0:
-            raise StateOutOfDomain
-        return FT, self.b * (tau - tau0) / den
-
     def margin(self, t: float, L: float, LM: float) -> float:
         """``tau + a`` [N]: the law is valid where it is positive."""
         return self.terms(t, L, LM)[1] + self.a
 
 
 def _inline_speed(m: MuscleOnJoint):
-    """:meth:`MuscleOnJoint.speed` with the tendon, the parallel element and the force-length
-    curve written out (the formulas of :mod:`musclelab.curves`)."""
+    """``(FT, dLM/dt)`` of one muscle at ``(t, L, LM)``, the evolution law (model.md §5) on
+    :meth:`MuscleOnJoint.terms` with the tendon, the parallel element and the force-length
+    curve written out (the formulas of :mod:`musclelab.curves`); raises StateOutOfDomain where
+    ``tau + a <= 0``."""
     c = m.curves
     pe, fl, tendon = c.parallel, c.force_length, c.tendon
     L0M, inv_L0M, k_pe, c2 = pe.resting_length, 1.0 / pe.resting_length, pe._k, pe.c2
