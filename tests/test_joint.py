@@ -559,3 +559,22 @@ def test_tendon_going_slack_is_reported(which):
         ([(e.time, e.description) for e in slack], expected)
     for e in res.events:
         assert isinstance(e, ml.Event) and e.description
+
+
+def test_a_tendon_at_the_force_limit_stops_the_run_in_words():
+    """A foot thrown into plantarflexion at 100 rad/s (the largest starting speed allowed)
+    stretches the tibialis anterior's tendon to 10 F0M in about 6 ms: the run stops there, at
+    the time the independent solve ends by the same rule, and says so (it raised an internal
+    ValueError before: the stop was looked up among new copies of the stops)."""
+    ankle = ml.Ankle()
+    t = np.linspace(0.0, 0.02, 201)
+    ref = tight(ankle, 0.0, 0.0, t, initial_angular_velocity=100.0)
+    assert ref.status == "force_ta", ref.status
+    res = ml.simulate_joint(ankle, 0.0, 0.0, duration=0.02, samples=201,
+                            initial_angular_velocity=100.0)
+    assert not res.ok
+    assert abs(res.t[-1] - ref.end) <= 1e-7, (res.t[-1], ref.end)
+    assert "tibialis anterior" in res.message and "force limit" in res.message, res.message
+    assert res.tibialis.tendon_force[-1] == pytest.approx(10 * ankle.tibialis.max_isometric_force,
+                                                          rel=1e-9)
+    assert res.events[-1].name == "force_limit_reached"

@@ -103,6 +103,7 @@ class JointDynamics:
             MuscleOnJoint("tibialis", "tibialis anterior", ankle.tibialis, tibialis_activation,
                           ankle.tibialis_length, ankle.tibialis_moment_arm_at),
         )
+        self._stops = None
 
     def rhs(self):
         """``f(t, y)`` for :func:`~musclelab.integrator.vector.integrate_vector`: model.md
@@ -134,22 +135,24 @@ class JointDynamics:
 
         return f
 
+    def _tendon_lengths(self):
+        """``(i, m, LT)`` per muscle: its state index, the muscle and ``LT(t, y) = L_m(theta)
+        - LM`` [m] written out (the float path of Ankle.soleus_length/tibialis_length)."""
+        j = self.ankle
+        lengths = ((j.soleus_neutral_length, -j.soleus_moment_arm,
+                    -0.5 * j.soleus_moment_arm_slope),
+                   (j.tibialis_neutral_length, j.tibialis_moment_arm,
+                    0.5 * j.tibialis_moment_arm_slope))
+        return [(i, m, lambda t, y, i=i, L0=L0, r0=r0, r1=r1: L0 + y[0] * (r0 + r1 * y[0]) - y[i])
+                for i, (m, (L0, r0, r1)) in enumerate(zip(self.muscles, lengths), start=2)]
+
     def kinks(self) -> tuple[Kink, ...]:
         """Where the right-hand side has a kink: each tendon and parallel element going taut
         or slack, and the ends of the range of motion."""
-        j = self.ankle
-        # L_m(theta) written out (the float path of Ankle.soleus_length/tibialis_length)
-        lengths = {2: (j.soleus_neutral_length, -j.soleus_moment_arm,
-                       -0.5 * j.soleus_moment_arm_slope),
-                   3: (j.tibialis_neutral_length, j.tibialis_moment_arm,
-                       0.5 * j.tibialis_moment_arm_slope)}
         out = []
-        for i, m in enumerate(self.muscles, start=2):
+        for i, m, LT in self._tendon_lengths():
             slack, L0M = m.parameters.tendon_slack_length, m.parameters.resting_muscle_length
-            L0, r0, half_r1 = lengths[i]
-            out.append(Kink(f"{m.key}:tendon",
-                            lambda t, y, i=i, s=slack + 0.0, L0=L0, r0=r0, r1=half_r1:
-                            L0 + y[0] * (r0 + r1 * y[0]) - y[i] - s))
+            out.append(Kink(f"{m.key}:tendon", lambda t, y, LT=LT, s=slack: LT(t, y) - s))
             out.append(Kink(f"{m.key}:parallel", lambda t, y, i=i, r=L0M: y[i] - r))
         low, high = self.ankle.range_of_motion
         out.append(Kink("joint:plantarflexion_end", lambda t, y, h=high: y[0] - h))
@@ -158,21 +161,23 @@ class JointDynamics:
 
     def stops(self) -> tuple[Stop, ...]:
         """What ends a run: a muscle or tendon length reaching zero, a tendon force reaching
-        the force limit (model.md §5)."""
-        out = []
-        for i, m in enumerate(self.muscles, start=2):
-            length_of, tendon, limit = m.length_of, m.curves.tendon.scalar, m.force_limit
-            out.append(Stop(StopReason.ZERO_MUSCLE_LENGTH, lambda t, y, i=i: -y[i]))
-            out.append(Stop(StopReason.ZERO_TENDON_LENGTH,
-                            lambda t, y, i=i, L=length_of: y[i] - L(y[0])))
-            out.append(Stop(StopReason.FORCE_LIMIT,
-                            lambda t, y, i=i, L=length_of, F=tendon, lim=limit:
-                            F(L(y[0]) - y[i]) - lim))
-        return tuple(out)
+        the force limit (model.md §5; met where the tendon reaches the length that carries it,
+        the tendon's force being monotonic in its length). The same objects on every call
+        (:meth:`muscle_of_stop` finds a run's stop among them)."""
+        if self._stops is None:
+            out = []
+            for i, m, LT in self._tendon_lengths():
+                LT_limit = float(m.curves.tendon.length(m.force_limit))
+                out.append(Stop(StopReason.ZERO_MUSCLE_LENGTH, lambda t, y, i=i: -y[i]))
+                out.append(Stop(StopReason.ZERO_TENDON_LENGTH, lambda t, y, LT=LT: -LT(t, y)))
+                out.append(Stop(StopReason.FORCE_LIMIT,
+                                lambda t, y, LT=LT, lim=LT_limit: LT(t, y) - lim))
+            self._stops = tuple(out)
+        return self._stops
 
-    def muscle_of_stop(self, index: int):
-        """The muscle a stop (by its index in :meth:`stops`) belongs to."""
-        return self.muscles[index // 3]
+    def muscle_of_stop(self, stop: Stop):
+        """The muscle a stop of :meth:`stops` belongs to."""
+        return self.muscles[self.stops().index(stop) // 3]
 
     def jacobian(self, y, t: float = 0.0, step: float = 1e-7) -> np.ndarray:
         """``df/dy`` at ``(t, y)`` by central differences (relative step ``step``), 4 x 4."""

@@ -154,8 +154,7 @@ def _stop_words(dyn, traj) -> str:
                 f"evolution law gives no physical speed).")
     if traj.reason is StopReason.MAX_STEPS:
         return f"Stopped at t = {t:.3f} s: the solver needed too many steps."
-    index = [s for s in dyn.stops()].index(traj.stop) if traj.stop is not None else 0
-    m = dyn.muscle_of_stop(index)
+    m = dyn.muscle_of_stop(traj.stop)
     what = {StopReason.ZERO_MUSCLE_LENGTH: "muscle length reached zero",
             StopReason.ZERO_TENDON_LENGTH: "tendon length reached zero",
             StopReason.FORCE_LIMIT: f"tendon force reached the force limit of "
