@@ -7,9 +7,11 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from musclelab.domain import StateOutOfDomain
-from musclelab.integrator import integrate_vector
+from musclelab.integrator import integrate_vector, vector
 from musclelab.trajectory import Kink, Stop, StopReason
 
 
@@ -67,3 +69,25 @@ def test_a_breakpoint_is_a_step_end():
         return (0.0 if t < 0.3 else 1.0, 0.0)
     traj = integrate_vector(f, 0.0, (0.0, 0.0), 1.0, breakpoints=(0.3,))
     assert traj.y_end[0] == pytest.approx(0.7, abs=1e-12)
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.lists(st.floats(-10.0, 10.0), min_size=9, max_size=9), st.floats(1e-6, 0.1))
+def test_the_four_component_step_is_the_general_step(numbers, h):
+    """The written-out step for four components (the joint's) gives the general step's stages,
+    new state and error estimate, on a right-hand side that mixes the components."""
+    y, k1, t = numbers[:4], numbers[4:8], numbers[8]
+
+    def f(t, y):
+        return (y[1] + 0.3 * t, -y[0] + y[3] ** 2 / 50.0, math.sin(y[2]) * y[1],
+                y[0] - 2.0 * y[3] + t * t)
+
+    k_general, y_general = vector._dopri(f, t, y, h, k1)
+    k_four, y_four = vector._dopri4(f, t, y, h, k1)
+    np.testing.assert_allclose(y_four, y_general, rtol=1e-13, atol=1e-13)
+    np.testing.assert_allclose(np.array(k_four), np.array(k_general), rtol=1e-12, atol=1e-12)
+    atol = (1e-9, 1e-7, 1e-10, 1e-10)
+    # the estimate is a difference of nearly equal stages: equal to rounding, which the step
+    # controller (comparing it with 1) cannot tell apart
+    assert vector._error4(k_four, y, y_four, h, 1e-7, atol) == pytest.approx(
+        vector._error(k_general, y, y_general, h, 1e-7, atol), rel=1e-9, abs=1e-9)

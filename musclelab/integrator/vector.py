@@ -100,6 +100,57 @@ def _error(k, y, y_new, h, rtol, atol):
     return math.sqrt(total / len(y))
 
 
+def _dopri4(f, t, y, h, k1):
+    """:func:`_dopri` written out for four components (the joint's state: a comprehension
+    per stage costs more than the stage's arithmetic at this size)."""
+    y0, y1, y2, y3 = y
+    p0, p1, p2, p3 = k1
+    c = h * A2[0]
+    k2 = q0, q1, q2, q3 = f(t + C[1] * h, (y0 + c * p0, y1 + c * p1, y2 + c * p2, y3 + c * p3))
+    a, b = h * A3[0], h * A3[1]
+    k3 = r0, r1, r2, r3 = f(t + C[2] * h, (y0 + a * p0 + b * q0, y1 + a * p1 + b * q1,
+                                           y2 + a * p2 + b * q2, y3 + a * p3 + b * q3))
+    a, b, c = h * A4[0], h * A4[1], h * A4[2]
+    k4 = s0, s1, s2, s3 = f(t + C[3] * h, (
+        y0 + a * p0 + b * q0 + c * r0, y1 + a * p1 + b * q1 + c * r1,
+        y2 + a * p2 + b * q2 + c * r2, y3 + a * p3 + b * q3 + c * r3))
+    a, b, c, d = h * A5[0], h * A5[1], h * A5[2], h * A5[3]
+    k5 = u0, u1, u2, u3 = f(t + C[4] * h, (
+        y0 + a * p0 + b * q0 + c * r0 + d * s0, y1 + a * p1 + b * q1 + c * r1 + d * s1,
+        y2 + a * p2 + b * q2 + c * r2 + d * s2, y3 + a * p3 + b * q3 + c * r3 + d * s3))
+    a, b, c, d, e = h * A6[0], h * A6[1], h * A6[2], h * A6[3], h * A6[4]
+    k6 = w0, w1, w2, w3 = f(t + h, (
+        y0 + a * p0 + b * q0 + c * r0 + d * s0 + e * u0,
+        y1 + a * p1 + b * q1 + c * r1 + d * s1 + e * u1,
+        y2 + a * p2 + b * q2 + c * r2 + d * s2 + e * u2,
+        y3 + a * p3 + b * q3 + c * r3 + d * s3 + e * u3))
+    a, c, d, e, g = h * B[0], h * B[2], h * B[3], h * B[4], h * B[5]
+    y_new = (y0 + a * p0 + c * r0 + d * s0 + e * u0 + g * w0,
+             y1 + a * p1 + c * r1 + d * s1 + e * u1 + g * w1,
+             y2 + a * p2 + c * r2 + d * s2 + e * u2 + g * w2,
+             y3 + a * p3 + c * r3 + d * s3 + e * u3 + g * w3)
+    return (k1, k2, k3, k4, k5, k6, f(t + h, y_new)), y_new
+
+
+def _error4(k, y, y_new, h, rtol, atol):
+    """:func:`_error` written out for four components."""
+    e1, _, e3, e4, e5, e6, e7 = E
+    (p0, p1, p2, p3), _, (r0, r1, r2, r3), (s0, s1, s2, s3), (u0, u1, u2, u3), \
+        (w0, w1, w2, w3), (z0, z1, z2, z3) = k
+    y0, y1, y2, y3 = y
+    n0, n1, n2, n3 = y_new
+    a0, a1, a2, a3 = atol
+    d0 = h * (e1 * p0 + e3 * r0 + e4 * s0 + e5 * u0 + e6 * w0 + e7 * z0) / (
+        a0 + rtol * max(abs(y0), abs(n0)))
+    d1 = h * (e1 * p1 + e3 * r1 + e4 * s1 + e5 * u1 + e6 * w1 + e7 * z1) / (
+        a1 + rtol * max(abs(y1), abs(n1)))
+    d2 = h * (e1 * p2 + e3 * r2 + e4 * s2 + e5 * u2 + e6 * w2 + e7 * z2) / (
+        a2 + rtol * max(abs(y2), abs(n2)))
+    d3 = h * (e1 * p3 + e3 * r3 + e4 * s3 + e5 * u3 + e6 * w3 + e7 * z3) / (
+        a3 + rtol * max(abs(y3), abs(n3)))
+    return math.sqrt(0.25 * (d0 * d0 + d1 * d1 + d2 * d2 + d3 * d3))
+
+
 def _dense(k):
     """The continuous extension's coefficients: four rows, one entry per component."""
     rows = []
@@ -178,6 +229,7 @@ def integrate_vector(f, t_start, y_start, t_stop, *, rtol=1e-7, atol=1e-10, kink
     atol = [float(atol)] * n if np.ndim(atol) == 0 else [float(a) for a in atol]
     restarts = {b for b in breakpoints if t_start < b < t_stop}
     seg_ends = sorted(restarts | {c for c in corners if t_start < c < t_stop} | {t_stop})
+    step, error = (_dopri4, _error4) if n == 4 else (_dopri, _error)
     kink_fns = [k.function for k in kinks]
     stop_fns = [s.function for s in stops]
     t0s, hs, y0s, ks, crossings = [], [], [], [], []
@@ -204,7 +256,7 @@ def integrate_vector(f, t_start, y_start, t_stop, *, rtol=1e-7, atol=1e-10, kink
             if seg_end - (t + h) < 1e-12 * max(1.0, abs(seg_end)):
                 h = seg_end - t
             try:
-                k, y_new = _dopri(fs, t, y, h, k1)
+                k, y_new = step(fs, t, y, h, k1)
                 n_rhs += 6
             except DOMAIN_ERRORS:
                 n_rhs += 6
@@ -213,7 +265,7 @@ def integrate_vector(f, t_start, y_start, t_stop, *, rtol=1e-7, atol=1e-10, kink
                     reason = StopReason.DOMAIN
                     break
                 continue
-            err = _error(k, y, y_new, h, rtol, atol)
+            err = error(k, y, y_new, h, rtol, atol)
             if not err <= 1.0:
                 h *= max(MIN_FACTOR, SAFETY * err**-0.2) if err == err else MIN_FACTOR
                 if h < 1e-14 * max(1.0, abs(t)):
@@ -237,7 +289,7 @@ def integrate_vector(f, t_start, y_start, t_stop, *, rtol=1e-7, atol=1e-10, kink
                         break
                     h_k = x * h
                     try:
-                        k_k, y_k = _dopri(fs, t, y, h_k, k1)
+                        k_k, y_k = step(fs, t, y, h_k, k1)
                     except DOMAIN_ERRORS:
                         break
                     n_rhs += 6
