@@ -402,16 +402,21 @@ def holding_activations(ankle, angle, *, points: int = 400) -> HoldingLine:
     if hi <= lo:  # the soleus is slack at any length: one pair at most
         lo = hi = max(min(L_s - sol_p.tendon_slack_length, hi), 1e-6)
     # a fine pass finds the soleus lengths with both activations in [0, 1], the ends of that
-    # span are refined by bisection, and the line is drawn with ``points`` lengths across it
+    # span are narrowed together, and the line is drawn with ``points`` lengths across it
     def inside(LM):
-        return bool(_holding(ankle, sol, ta, theta, L_s, L_t, np.array([LM]))[-1][0])
+        return _holding(ankle, sol, ta, theta, L_s, L_t, LM)[-1]
 
     grid = np.linspace(lo, hi, 20 * points) if hi > lo else np.array([hi])
-    keep = _holding(ankle, sol, ta, theta, L_s, L_t, grid)[-1]
+    keep = inside(grid)
     if keep.any():
         first, last = np.flatnonzero(keep)[[0, -1]]
-        a = grid[first] if first == 0 else _edge(inside, grid[first - 1], grid[first])
-        b = grid[last] if last == grid.size - 1 else _edge(inside, grid[last + 1], grid[last])
+        ends = grid[[first, last]].copy()
+        # the ends with a length outside the span beside them (not the grid's own ends)
+        open_ = np.array([first > 0, last < grid.size - 1])
+        if open_.any():
+            outside = grid[[max(first - 1, 0), min(last + 1, grid.size - 1)]]
+            ends[open_] = _edges(inside, outside[open_], ends[open_])
+        a, b = ends
         grid = np.linspace(a, b, points) if b > a else np.array([a])
     LM_s, F_s, phi_s, F_t, phi_t, keep = _holding(ankle, sol, ta, theta, L_s, L_t, grid)
     # along the line: in order of the soleus's force (its length falling)
@@ -420,17 +425,21 @@ def holding_activations(ankle, angle, *, points: int = 400) -> HoldingLine:
                        F_t[keep][order])
 
 
-def _edge(inside, outside_point, inside_point, iterations: int = 60):
-    """Bisection between a length outside the line's span and one inside it: the span's end."""
-    out, inn = outside_point, inside_point
-    for _ in range(iterations):
-        mid = 0.5 * (out + inn)
-        if mid in (out, inn):
-            break
-        if inside(mid):
-            inn = mid
-        else:
-            out = mid
+def _edges(inside, outside, inner, passes: int = 5, points: int = 64):
+    """Each bracket from a length ``outside`` the line's span to one ``inner`` narrowed to the
+    span's end: ``points`` lengths across every bracket in one call of ``inside`` per pass
+    (each pass shrinks a bracket ``points - 1`` times; five take 2400 grid spacings of a
+    soleus's range below 1e-12 m)."""
+    out, inn = np.array(outside, dtype=float), np.array(inner, dtype=float)
+    x = np.linspace(0.0, 1.0, points)
+    rows = np.arange(out.size)
+    for _ in range(passes):
+        across = out[:, None] + (inn - out)[:, None] * x
+        keep = inside(across.ravel()).reshape(across.shape)
+        keep[:, -1] = True  # the inner end is inside (rounding aside)
+        j = np.argmax(keep, axis=1)  # the first length inside, from the outer end
+        out = np.where(j > 0, across[rows, np.maximum(j - 1, 0)], out)
+        inn = across[rows, j]
     return inn
 
 
