@@ -472,7 +472,8 @@ def _sample_speeds(phases, kept) -> np.ndarray:
             s = np.clip(np.searchsorted(t0, times, side="right") - 1, 0, t0.size - 1)
             LM = _dense_at(t0[s], h[s], y0[s], q[s].T, times)
         with np.errstate(all="ignore"):
-            v[inside], _ = jobs.model.take(np.full(times.size, j)).rhs(times, LM)
+            # the lane's constants (arrays of one) broadcast against its samples
+            v[inside], _ = jobs.model.take(np.array([j])).rhs(times, LM)
     return v
 
 
