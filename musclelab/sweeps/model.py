@@ -25,6 +25,10 @@ from ..curves import MAX_EXPONENT
 CONSTANTS = ("held", "L", "load", "slack", "ft_scale", "ft_rate", "L0M", "inv_L0M", "k_pe",
              "c2", "mu", "inv_two_var", "a", "b", "A", "least", "steady", "scaled", "vmax",
              "F0M", "phi0", "phi1", "ts", "te", "clamp")
+#: Kept apart: the flags (boolean per lane) and the clamp (the kernel sets it at each pass);
+#: the others are the rows of one table, which :meth:`LaneModel.take` gathers in one call.
+APART = ("held", "scaled", "clamp")
+NUMBERS = tuple(name for name in CONSTANTS if name not in APART)
 
 
 class LaneModel:
@@ -44,11 +48,20 @@ class LaneModel:
     """
 
     def __init__(self, constants: dict, kinks, stops):
-        for name in CONSTANTS:
-            setattr(self, name, constants[name])
+        self.held = np.asarray(constants["held"], dtype=bool)
+        self.scaled = np.asarray(constants["scaled"], dtype=bool)
+        self.clamp = np.asarray(constants["clamp"], dtype=float)
+        self._set_numbers(np.array([np.asarray(constants[name], dtype=float)
+                                    for name in NUMBERS]).reshape(len(NUMBERS), -1))
         self.kinks = kinks
         self.stops = stops
         self._kinds()
+
+    def _set_numbers(self, table):
+        """The numeric constants as views of the rows of ``table``."""
+        self._table = table
+        for name, row in zip(NUMBERS, table):
+            setattr(self, name, row)
 
     def _kinds(self):
         """Whether all lanes, or none, hold a length, or are the elastic Hill model (the
@@ -74,11 +87,14 @@ class LaneModel:
 
     def take(self, idx) -> LaneModel:
         """The model of the lanes ``idx`` (an index array or a boolean mask)."""
+        if getattr(idx, "dtype", None) == bool:
+            idx = np.flatnonzero(idx)
         sub = object.__new__(LaneModel)
-        for name in CONSTANTS:
+        for name in APART:
             setattr(sub, name, getattr(self, name)[idx])
-        sub.kinks = (self.kinks[0][idx], self.kinks[1][idx])
-        sub.stops = (self.stops[0][idx], self.stops[1][idx])
+        sub._set_numbers(np.take(self._table, idx, axis=1))
+        sub.kinks = tuple(np.take(c, idx, axis=0) for c in self.kinks)
+        sub.stops = tuple(np.take(c, idx, axis=0) for c in self.stops)
         sub._kinds()
         return sub
 
