@@ -578,3 +578,26 @@ def test_a_tendon_at_the_force_limit_stops_the_run_in_words():
     assert res.tibialis.tendon_force[-1] == pytest.approx(10 * ankle.tibialis.max_isometric_force,
                                                           rel=1e-9)
     assert res.events[-1].name == "force_limit_reached"
+
+
+@pytest.mark.parametrize("omega0", [20.0, -20.0])
+def test_a_muscle_touching_its_speed_limit_is_reported_when_the_independent_solve_does(omega0):
+    """A fully active soleus on a foot thrown at +-20 rad/s: with its tendon slack its speed
+    touches -vmax (v = -vmax fL phi at LM = LM_opt, phi = 1; model.md §5) without crossing it.
+    The run reports "speed_limit_reached" for the soleus at the time the independent solve's
+    speed is closest to -vmax (found on a 1-us grid); before, only sign changes between
+    samples were looked for, and the touch went unreported."""
+    ankle = ml.Ankle()
+    J = numbers(ankle)
+    t = np.linspace(0.0, 0.1, 100_001)
+    ref = ij.solve_joint(J, 1.0, 0.0, 0.1, ij.initial_state(J, 0.0, omega0, None), t)
+    v = np.array([ij.rhs(J, ref.y[:, k], 1.0, 0.0)[2] for k in range(t.size)])
+    k = int(np.argmin(v))
+    vmax = ankle.soleus.max_contraction_speed
+    assert v[k] == pytest.approx(-vmax, rel=1e-6)  # the setting does touch the limit
+    res = ml.simulate_joint(ankle, 1.0, 0.0, duration=0.1, samples=1001,
+                            initial_angular_velocity=omega0)
+    reached = [e for e in res.events if e.name == "speed_limit_reached"]
+    assert len(reached) == 1, [(e.name, e.time) for e in res.events]
+    assert "soleus" in reached[0].description and "-vmax" in reached[0].description
+    assert abs(reached[0].time - t[k]) <= 5e-6, (reached[0].time, t[k])

@@ -8,11 +8,11 @@ from numbers import Integral
 
 import numpy as np
 
-from ..domain import ModelDomainError, StateOutOfDomain
+from ..domain import ModelDomainError
 from ..integrator.vector import integrate_vector
 from ..profiles import as_activation
 from ..result import Event
-from ..roots import NoBracket, brentq
+from ..simulation import speed_events
 from ..statics import passive_equilibrium
 from ..trajectory import StopReason
 from ..validation import check_range
@@ -298,22 +298,22 @@ def _events(ankle, dyn, traj, t, histories) -> list[Event]:
                 events.append(Event("range_end_left", c.time, text, f"inside {end} range"))
     f = dyn.rhs()
     for i, (m, hist) in enumerate(zip(dyn.muscles, histories), start=2):
-        gap = hist.contraction_speed + m.vmax  # negative beyond the speed limit
-        finite = np.isfinite(gap)
-        for k in np.flatnonzero(finite[:-1] & finite[1:] & ((gap[:-1] >= 0) != (gap[1:] >= 0))):
-            def g(tt, i=i, m=m):
-                return f(tt, [float(v) for v in traj(tt)[0]])[i] + m.vmax
-            try:
-                when = brentq(g, float(t[k]), float(t[k + 1]), xtol=1e-12)
-            except (NoBracket, ArithmeticError, StateOutOfDomain):  # a sample's sign will do
-                when = float(t[k + 1])
-            reached = gap[k + 1] < 0
-            text = (f"at t = {when:.3f} s the {m.words} shortens at its speed limit -vmax = "
+        def speed_at(tt, i=i):
+            return f(tt, [float(v) for v in traj(tt)[0]])[i]
+
+        finite = np.isfinite(hist.contraction_speed)
+        # the crossings of -vmax and its touches, as simulate finds them (model.md §5)
+        for e in speed_events(t[finite], hist.contraction_speed[finite], m.vmax, speed_at,
+                              traj.ok):
+            if e.name not in ("speed_limit_reached", "speed_limit_left"):
+                continue
+            reached = e.name == "speed_limit_reached"
+            text = (f"at t = {e.time:.3f} s the {m.words} shortens at its speed limit -vmax = "
                     f"{-m.vmax:.3g} m/s: its contractile element cannot provide any force"
                     if reached else
-                    f"at t = {when:.3f} s the {m.words} shortens slower than -vmax again")
-            events.append(Event("speed_limit_reached" if reached else "speed_limit_left",
-                                when, text, f"{m.words}: v {'=' if reached else '>'} -vmax"))
+                    f"at t = {e.time:.3f} s the {m.words} shortens slower than -vmax again")
+            events.append(Event(e.name, float(e.time), text,
+                                f"{m.words}: v {'=' if reached else '>'} -vmax"))
     if not traj.ok:
         events.append(Event("domain_reached" if traj.reason is StopReason.DOMAIN
                             else "force_limit_reached" if traj.reason is StopReason.FORCE_LIMIT
