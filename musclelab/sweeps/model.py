@@ -87,7 +87,7 @@ class LaneModel:
 
     def take(self, idx) -> LaneModel:
         """The model of the lanes ``idx`` (an index array or a boolean mask)."""
-        if getattr(idx, "dtype", None) == bool:
+        if isinstance(idx, np.ndarray) and idx.dtype == np.bool_:
             idx = np.flatnonzero(idx)
         sub = object.__new__(LaneModel)
         for name in APART:
