@@ -13,13 +13,15 @@ import math
 import bqplot as bq
 import numpy as np
 
-from ..figures.factories import figure_init
+from ..figures.factories import figure_init, legend_line
 from ..figures.marks import set_scale, set_xy
-from ..figures.style import BLACK, BLUE, DARK, GREEN, GREY, ORANGE
+from ..figures.style import BLACK, BLUE, DARK, GREEN, GREY, LEGEND_ROOM, ORANGE
 
 SOLEUS, TIBIALIS = {"colors": [BLUE], "line_style": "solid"}, \
     {"colors": [ORANGE], "line_style": "dashed"}
 HEIGHT = "300px"
+#: The torque-angle plane reaches this far beyond the range of motion [deg].
+PLANE_MARGIN_DEG = 10.0
 #: The drawing [m]: knee above the ankle, the heel behind it and the toes in front (the foot
 #: horizontal at theta = 0), where each muscle's line meets the shank and the foot.
 KNEE, HEEL, TOE = (0.0, 0.40), (-0.05, -0.02), (0.17, -0.03)
@@ -36,6 +38,12 @@ def _time_figure(css, title, ylabel):
     x, y = bq.LinearScale(min=0.0, max=1.0), bq.LinearScale()
     fig = bq.Figure()
     return fig, {"x": x, "y": y}, _axes(x, y, "time t [s]", ylabel)
+
+
+def _set_range(scale, lo: float, hi: float) -> None:
+    """A data range ``[lo, hi]`` with the room above it the legend takes (the labs' legends sit
+    at the top, over no data, as in :mod:`..figures.speed`)."""
+    set_scale(scale, lo, hi + LEGEND_ROOM * (hi - lo), sticky=False)
 
 
 def rotate(point, theta: float):
@@ -75,11 +83,15 @@ class AnkleFigures:
         axes[1].label = "ankle angle θ [deg] (plantarflexion +)"
         self.angle_line = bq.Lines(x=[], y=[], scales=sc, colors=[DARK], stroke_width=2.5,
                                    labels=["θ(t)"], display_legend=True)
-        self.range_lines = bq.Lines(x=[], y=[], scales=sc, colors=[GREY], line_style="dotted",
-                                    labels=["range of motion"], display_legend=True)
+        # two lines (its ends) and one legend entry for both
+        self.range_lines = bq.Lines(x=[], y=[], scales=sc, colors=[GREY], line_style="dotted")
+        self.range_legend = legend_line(sc, GREY, "range of motion", line_style="dotted",
+                                        display_legend=True)
         self.angle_dot = bq.Scatter(x=[], y=[], scales=sc, colors=[BLACK], default_size=50)
         figure_init(self.angle_fig, "ml-fig-angle", "Ankle angle",
-                    [self.range_lines, self.angle_line, self.angle_dot], axes, HEIGHT)
+                    [self.range_lines, self.range_legend, self.angle_line, self.angle_dot],
+                    axes, HEIGHT,
+                    legend_location="top")
         # --- the tendon forces -------------------------------------------------------------
         self.force_fig, sc, axes = _time_figure("ml-fig-tendon-forces", "", "")
         self.force_scales = sc
@@ -90,7 +102,8 @@ class AnkleFigures:
                                  labels=["tibialis anterior"], display_legend=True, **TIBIALIS)
         self.force_dots = bq.Scatter(x=[], y=[], scales=sc, colors=[BLACK], default_size=40)
         figure_init(self.force_fig, "ml-fig-tendon-forces", "Tendon forces",
-                    [self.force_sol, self.force_ta, self.force_dots], axes, HEIGHT)
+                    [self.force_sol, self.force_ta, self.force_dots], axes, HEIGHT,
+                    legend_location="top")
         # --- the speeds --------------------------------------------------------------------
         self.speed_fig, sc, axes = _time_figure("ml-fig-ankle-speeds", "", "")
         self.speed_scales = sc
@@ -99,15 +112,18 @@ class AnkleFigures:
                                   labels=["soleus"], display_legend=True, **SOLEUS)
         self.speed_ta = bq.Lines(x=[], y=[], scales=sc, stroke_width=2.5,
                                  labels=["tibialis anterior"], display_legend=True, **TIBIALIS)
-        self.vmax_sol = bq.Lines(x=[], y=[], scales=sc, colors=[BLUE], line_style="dotted",
-                                 labels=["−vmax, soleus"], display_legend=True)
+        # each -vmax line named where it ends (the legend keeps to the two speeds)
+        self.vmax_sol = bq.Lines(x=[], y=[], scales=sc, colors=[BLUE], line_style="dotted")
         self.vmax_ta = bq.Lines(x=[], y=[], scales=sc, colors=[ORANGE],
-                                line_style="dash_dotted", labels=["−vmax, tibialis"],
-                                display_legend=True)
+                                line_style="dash_dotted")
+        self.vmax_labels = bq.Label(x=[], y=[], text=["−vmax soleus", "−vmax tibialis"],
+                                    scales=sc, colors=[DARK], default_size=11, align="end",
+                                    font_weight="normal", enable_hover=False, y_offset=-7)
         self.speed_dots = bq.Scatter(x=[], y=[], scales=sc, colors=[BLACK], default_size=40)
         figure_init(self.speed_fig, "ml-fig-ankle-speeds", "Muscle speeds and −vmax",
-                    [self.vmax_sol, self.vmax_ta, self.speed_sol, self.speed_ta,
-                     self.speed_dots], axes, HEIGHT)
+                    [self.vmax_sol, self.vmax_ta, self.vmax_labels, self.speed_sol,
+                     self.speed_ta, self.speed_dots], axes, HEIGHT,
+                    legend_location="top")
         # --- the torque-angle plane --------------------------------------------------------
         x, y = bq.LinearScale(), bq.LinearScale()
         sc = {"x": x, "y": y}
@@ -131,10 +147,11 @@ class AnkleFigures:
         self.plane = bq.Figure()
         figure_init(self.plane, "ml-fig-torque-angle", "Torque–angle plane: postures",
                     [self.curve_other, self.curve_sol, self.stable, self.unstable, self.state],
-                    _axes(x, y, "ankle angle θ [deg]", "torque [N m]"), HEIGHT)
+                    _axes(x, y, "ankle angle θ [deg]", "torque [N m]"), HEIGHT,
+                    legend_location="top")
         # --- the activation plane ----------------------------------------------------------
         x = bq.LinearScale(min=0.0, max=1.05)
-        y = bq.LinearScale(min=0.0, max=1.05)
+        y = bq.LinearScale(min=0.0, max=1.05 * (1.0 + LEGEND_ROOM))
         sc = {"x": x, "y": y}
         self.hold_line = bq.Lines(x=[], y=[], scales=sc, colors=[GREEN], stroke_width=3,
                                   labels=["pairs that hold the posture"], display_legend=True)
@@ -148,7 +165,8 @@ class AnkleFigures:
         figure_init(self.holding, "ml-fig-holding", "The pairs of activations that hold it",
                     [self.full, self.hold_line, self.hold_now],
                     _axes(x, y, "soleus activation φ_sol", "tibialis activation φ_ta"),
-                    HEIGHT)
+                    HEIGHT,
+                    legend_location="top")
         self.snapshot = None  # the last snapshot drawn (its statics)
         self.run = None  # the run on screen
 
@@ -175,22 +193,23 @@ class AnkleFigures:
         set_xy(self.angle_line, t, deg)
         set_xy(self.range_lines, np.array([[0.0, t_end], [0.0, t_end]]),
                np.array([[lo, lo], [hi, hi]]))
-        set_scale(self.angle_scales["y"], min(lo, float(deg.min())) - 5,
-                  max(hi, float(deg.max())) + 5, sticky=False)
+        _set_range(self.angle_scales["y"], min(lo, float(deg.min())) - 5,
+                   max(hi, float(deg.max())) + 5)
         set_xy(self.force_sol, t, run.soleus.tendon_force)
         set_xy(self.force_ta, t, run.tibialis.tendon_force)
         top = float(max(run.soleus.tendon_force.max(), run.tibialis.tendon_force.max(), 1.0))
-        set_scale(self.force_scales["y"], 0.0, 1.1 * top, sticky=False)
+        _set_range(self.force_scales["y"], 0.0, 1.1 * top)
         vs, vt = run.soleus.contraction_speed, run.tibialis.contraction_speed
         set_xy(self.speed_sol, t, vs)
         set_xy(self.speed_ta, t, vt)
         vmax_s, vmax_t = (p.max_contraction_speed for p in (a.soleus, a.tibialis))
         set_xy(self.vmax_sol, np.array([0.0, t_end]), np.array([-vmax_s, -vmax_s]))
         set_xy(self.vmax_ta, np.array([0.0, t_end]), np.array([-vmax_t, -vmax_t]))
+        set_xy(self.vmax_labels, np.array([t_end, t_end]), np.array([-vmax_s, -vmax_t]))
         finite = np.concatenate([vs[np.isfinite(vs)], vt[np.isfinite(vt)]])
         low = min(float(finite.min()) if finite.size else 0.0, -max(vmax_s, vmax_t))
         high = max(float(finite.max()) if finite.size else 0.0, 0.05)
-        set_scale(self.speed_scales["y"], 1.1 * low, 1.1 * high, sticky=False)
+        _set_range(self.speed_scales["y"], 1.1 * low, 1.1 * high)
 
     def draw_statics(self, snap) -> None:
         """The torque–angle plane and the activation plane (the second block)."""
@@ -222,10 +241,21 @@ class AnkleFigures:
             y = np.array([float(a.soleus_moment_arm_at(p.angle)) * p.soleus_force
                           for p in group])
             set_xy(mark, x, y, names=[f"{v:.1f}°" for v in x])
-        torque = np.concatenate([snap.run.soleus.torque, ts[inside_s], to[inside_o]])
+        # the plane shows the range of motion and a margin, and the run and postures: beyond
+        # the range the passive torque grows exponentially (thousands of N m at the span's
+        # ends), which would flatten every curve inside it to a line
+        low, high = (math.degrees(v) for v in a.range_of_motion)
+        angles = np.concatenate([np.degrees(snap.run.angle),
+                                 [math.degrees(p.angle) for p in snap.postures]])
+        x_lo = max(span[0], min(low - PLANE_MARGIN_DEG, float(np.nanmin(angles))))
+        x_hi = min(span[1], max(high + PLANE_MARGIN_DEG, float(np.nanmax(angles))))
+        within_s, within_o = (ds >= low) & (ds <= high), (do >= low) & (do <= high)
+        torque = np.concatenate([snap.run.soleus.torque, ts[within_s], to[within_o],
+                                 [float(a.soleus_moment_arm_at(p.angle)) * p.soleus_force
+                                  for p in snap.postures]])
         top = float(np.nanmax(np.abs(torque))) if torque.size else 1.0
-        set_scale(self.plane_scales["x"], span[0], span[1], sticky=False)
-        set_scale(self.plane_scales["y"], -1.1 * top, 1.1 * top, sticky=False)
+        set_scale(self.plane_scales["x"], x_lo, x_hi, sticky=False)
+        _set_range(self.plane_scales["y"], -1.15 * top, 1.15 * top)
 
     def show_time(self, index: int) -> None:
         """The time cursor at sample ``index``: the foot, the dots, the plane's state point."""
