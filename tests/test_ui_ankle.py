@@ -10,10 +10,12 @@ import math
 import bqplot as bq
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import musclelab as ml
 import musclelab.ui as mui
-from musclelab.ui.ankle.figures import HEEL, TOE, rotate
+from musclelab.ui.ankle.figures import HEEL, TOE, AnkleFigures, rotate
 from musclelab.ui.ankle.snapshot import AnkleSetting, take_ankle
 
 
@@ -137,3 +139,30 @@ def test_no_stable_rest_is_said_when_the_foot_still_moves():
     snap = take_ankle(AnkleSetting(duration=0.2, initial_angle_deg=40.0))
     level, words = snap.status_text()
     assert snap.settled is None and "still moving" in words
+
+
+@settings(max_examples=12, deadline=None)
+@given(st.floats(0.0, 1.0), st.floats(0.0, 1.0), st.booleans())
+def test_the_torque_angle_plane_shows_its_postures_and_curves_in_the_range(phi_s, phi_t,
+                                                                          gravity):
+    """The plane spans the range of motion (and the postures, and the run), and its torque
+    scale is what the curves reach inside that range, not the thousands of N m of the passive
+    torque at the plane's ends (which drew every curve inside the range flat at 0): every
+    posture is inside the view, and the curves inside the range fill at least a tenth of it."""
+    snap = take_ankle(AnkleSetting(soleus_level=phi_s, tibialis_level=phi_t, gravity=gravity))
+    figs = AnkleFigures()  # the figures alone, drawn from the snapshot
+    figs.draw(snap)
+    x, y = figs.plane_scales["x"], figs.plane_scales["y"]
+    low, high = (math.degrees(v) for v in snap.ankle.range_of_motion)
+    assert x.min <= low and x.max >= high
+    for p in snap.postures:
+        torque = float(snap.ankle.soleus_moment_arm_at(p.angle)) * p.soleus_force
+        assert x.min <= math.degrees(p.angle) <= x.max
+        assert y.min <= torque <= y.max
+    c = snap.curves
+    inside = [np.abs(torque[(np.degrees(angle) >= low) & (np.degrees(angle) <= high)])
+              for angle, torque in ((c.soleus_angle, c.soleus_torque),
+                                    (c.other_angle, c.other_torque))]
+    reach = max(float(np.nanmax(part)) if part.size else 0.0 for part in inside)
+    reach = max(reach, float(np.max(np.abs(snap.run.soleus.torque))))
+    assert reach >= 0.1 * (y.max - y.min), (reach, y.min, y.max)
