@@ -90,8 +90,7 @@ class AnkleFigures:
         self.angle_dot = bq.Scatter(x=[], y=[], scales=sc, colors=[BLACK], default_size=50)
         figure_init(self.angle_fig, "ml-fig-angle", "Ankle angle",
                     [self.range_lines, self.range_legend, self.angle_line, self.angle_dot],
-                    axes, HEIGHT,
-                    legend_location="top")
+                    axes, HEIGHT, legend_location="top")
         # --- the tendon forces -------------------------------------------------------------
         self.force_fig, sc, axes = _time_figure("ml-fig-tendon-forces", "", "")
         self.force_scales = sc
@@ -165,8 +164,7 @@ class AnkleFigures:
         figure_init(self.holding, "ml-fig-holding", "The pairs of activations that hold it",
                     [self.full, self.hold_line, self.hold_now],
                     _axes(x, y, "soleus activation φ_sol", "tibialis activation φ_ta"),
-                    HEIGHT,
-                    legend_location="top")
+                    HEIGHT, legend_location="top")
         self.snapshot = None  # the last snapshot drawn (its statics)
         self.run = None  # the run on screen
 
@@ -234,25 +232,23 @@ class AnkleFigures:
         inside_o = (do >= span[0]) & (do <= span[1])
         set_xy(self.curve_sol, ds[inside_s], ts[inside_s])
         set_xy(self.curve_other, do[inside_o], to[inside_o])
-        stable = [p for p in snap.postures if p.stable]
-        unstable = [p for p in snap.postures if not p.stable]
-        for mark, group in ((self.stable, stable), (self.unstable, unstable)):
-            x = np.array([math.degrees(p.angle) for p in group])
-            y = np.array([float(a.soleus_moment_arm_at(p.angle)) * p.soleus_force
-                          for p in group])
+        # each posture at its angle [deg] and the soleus's torque there [N m]
+        at = [(math.degrees(p.angle), float(a.soleus_moment_arm_at(p.angle)) * p.soleus_force,
+               p.stable) for p in snap.postures]
+        for mark, stable in ((self.stable, True), (self.unstable, False)):
+            x = np.array([deg for deg, _, s in at if s is stable])
+            y = np.array([torque for _, torque, s in at if s is stable])
             set_xy(mark, x, y, names=[f"{v:.1f}°" for v in x])
         # the plane shows the range of motion and a margin, and the run and postures: beyond
         # the range the passive torque grows exponentially (thousands of N m at the span's
         # ends), which would flatten every curve inside it to a line
         low, high = (math.degrees(v) for v in a.range_of_motion)
-        angles = np.concatenate([np.degrees(snap.run.angle),
-                                 [math.degrees(p.angle) for p in snap.postures]])
+        angles = np.concatenate([np.degrees(snap.run.angle), [deg for deg, _, _ in at]])
         x_lo = max(span[0], min(low - PLANE_MARGIN_DEG, float(np.nanmin(angles))))
         x_hi = min(span[1], max(high + PLANE_MARGIN_DEG, float(np.nanmax(angles))))
         within_s, within_o = (ds >= low) & (ds <= high), (do >= low) & (do <= high)
         torque = np.concatenate([snap.run.soleus.torque, ts[within_s], to[within_o],
-                                 [float(a.soleus_moment_arm_at(p.angle)) * p.soleus_force
-                                  for p in snap.postures]])
+                                 [torque for _, torque, _ in at]])
         top = float(np.nanmax(np.abs(torque))) if torque.size else 1.0
         set_scale(self.plane_scales["x"], x_lo, x_hi, sticky=False)
         _set_range(self.plane_scales["y"], -1.15 * top, 1.15 * top)
