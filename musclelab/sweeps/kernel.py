@@ -580,6 +580,19 @@ def _failed_or_rejected(z, idx, normal, status, err, hi, hl, ti, st):
         z.active[idx[tiny]] = False
 
 
+def _rows(a, lanes):
+    """``a[lanes]`` of an ``(n, k)`` array (np.take: numpy's fancy indexing of rows this
+    short costs about ten times more)."""
+    return np.take(a, lanes, axis=0)
+
+
+def _set_rows(a, lanes, values) -> None:
+    """``a[lanes] = values`` of an ``(n, k)`` array, a column at a time (for the same
+    reason)."""
+    for j in range(a.shape[1]):
+        a[lanes, j] = values[:, j]
+
+
 def _after(z, m, idx, good, attempt):
     """The accepted attempts ``good`` (positions in ``idx``): the kinks they crossed and the
     stops they reached (:meth:`~musclelab.integrator.crossings.Watch.after`); a step that
@@ -588,14 +601,14 @@ def _after(z, m, idx, good, attempt):
     ti, yi, hi, seg_end, y_new, err, q, k, hj, hl, f1, st = attempt
     lanes = idx[good]
     tg, yg, hg, yn = ti[good], yi[good], hi[good], y_new[good]
-    gk = z.kc0[lanes] + z.kc1[lanes] * yn[:, None]
+    gk = _rows(z.kc0, lanes) + _rows(z.kc1, lanes) * yn[:, None]
     s_new = np.sign(gk).astype(np.int8)
-    s_old = z.signs[lanes]
+    s_old = _rows(z.signs, lanes)
     unknown = (s_old == 0) & (s_new != 0)
     s_old = np.where(unknown, s_new, s_old)
-    z.signs[lanes] = s_old
+    _set_rows(z.signs, lanes, s_old)
     changed = (s_new != 0) & (s_new != s_old)
-    reached = (z.sc0[lanes] + z.sc1[lanes] * yn[:, None]) >= 0.0
+    reached = (_rows(z.sc0, lanes) + _rows(z.sc1, lanes) * yn[:, None]) >= 0.0
     crossing = changed.any(axis=1) | reached.any(axis=1)
     kink_of = np.full(good.size, -1)
     stop_at = np.full(good.size, -1)
@@ -741,10 +754,11 @@ def _next_segment(z, lanes):
     z.k1[lanes] = f
     z.reason[lanes[bad]] = DOMAIN
     z.active[lanes[bad]] = False
-    unknown = z.signs[lanes] == 0
+    signs = _rows(z.signs, lanes)
+    unknown = signs == 0
     if unknown.any():
-        g = np.sign(z.kc0[lanes] + z.kc1[lanes] * y[:, None]).astype(np.int8)
-        z.signs[lanes] = np.where(unknown, g, z.signs[lanes])
+        g = np.sign(_rows(z.kc0, lanes) + _rows(z.kc1, lanes) * y[:, None]).astype(np.int8)
+        _set_rows(z.signs, lanes, np.where(unknown, g, signs))
     z.radau.restart(lanes)
     h_start = _initial_step(m, t, y, f, z.seg_end[lanes] - t, z.rtol, z.atol)
     z.h[lanes] = np.minimum(z.h[lanes], h_start)
