@@ -58,14 +58,20 @@ class App(widgets.VBox):
         self.names = (*ml.EXPERIMENTS, COMPARISON, ANKLE)
         titles = (*(d.title for d in ml.EXPERIMENTS.values()), COMPARISON_TITLE, ANKLE_TITLE)
         self._labs: dict = {}
-        self._placeholders = [_placeholder(title) for title in titles]
-        self.tabs = widgets.Tab(children=list(self._placeholders), titles=titles)
-        self.tabs.add_class("ml-tabs")
         if build_all is None:
             build_all = os.environ.get(BUILD_ALL_ENV, "") == "1"
-        for name in self.names if build_all else self.names[:1]:
-            lab = self.lab(name)
-            if build_all:  # no kernel to build the folded parts later
+        first = self.names if build_all else self.names[:1]
+        # every tab not built yet shows one placeholder (one widget model on the page, not
+        # one per tab: each model costs the page's first render ~1 ms to create)
+        self._placeholder = None if build_all else _placeholder()
+        self.tabs = widgets.Tab(
+            children=[build_lab(name, preset) if name in first else self._placeholder
+                      for name in self.names], titles=titles)
+        self._labs = {name: lab for name, lab in zip(self.names, self.tabs.children)
+                      if name in first}
+        self.tabs.add_class("ml-tabs")
+        if build_all:  # no kernel to build the folded parts later
+            for lab in self._labs.values():
                 lab.unfold()
         self.tabs.observe(self._on_tab, "selected_index")
         super().__init__(children=[self.tabs], layout=widgets.Layout(width="100%"))
@@ -119,9 +125,11 @@ class App(widgets.VBox):
         try:
             self.lab(self.names[index])
         except Exception as exc:  # noqa: BLE001 - a callback: never a traceback on the page
-            self._placeholders[index].value = (
+            children = list(self.tabs.children)
+            children[index] = widgets.HTML(
                 f"<p class='ml-lab-error'>This lab could not be built: "
                 f"{html.escape(type(exc).__name__)}: {html.escape(str(exc))}</p>")
+            self.tabs.children = children
 
 
 def freeze_heap() -> None:
@@ -136,8 +144,8 @@ def freeze_heap() -> None:
     gc.freeze()
 
 
-def _placeholder(title: str) -> widgets.HTML:
-    box = widgets.HTML(f"<p style='color:#555;padding:12px'>Building the {title.lower()} "
-                       f"lab…</p>")
+def _placeholder() -> widgets.HTML:
+    """What a tab shows until its lab is built (when the tab is first chosen)."""
+    box = widgets.HTML("<p style='color:#555;padding:12px'>Building this lab…</p>")
     box.add_class("ml-lab-placeholder")
     return box
