@@ -25,10 +25,10 @@ from browser_harness import (
     ARTIFACTS,
     LOCALHOST,
     REPO,
-    expect_plot_area,
     free_port,
     line_paths,
     move_slider,
+    open_lab,
     running_server,
     slider_handle,
     voila_server,
@@ -57,7 +57,6 @@ POOL_TIMEOUT_S = 120.0
 LEFT_TIMEOUT_S = 60.0
 # One slider step in the browser: a solve plus a redraw, ~0.1 s here.
 REDRAW_TIMEOUT_S = 20.0
-FIGURES = ("ml-fig-force-length", "ml-fig-time", "ml-fig-speed")
 
 # Before any page script: note the msg_type of every message the page sends on a kernel
 # websocket, in window.__mlSent. Pages speak the v1 protocol (binary frames: an 8-byte
@@ -142,17 +141,6 @@ def class_server(browser, jupyter_env):
         yield base
 
 
-def open_app(page, url: str):
-    page.goto(url)
-    lab = page.locator(".ml-lab-isometric")
-    for css_class in FIGURES:
-        figure = lab.locator(f".{css_class}")
-        expect(figure.locator("svg.svg-figure")).to_be_visible()
-        expect_plot_area(figure)
-    expect(lab.locator(".ml-fig-force-length svg.svg-figure path.line").first).to_be_attached()
-    return lab
-
-
 def redraws_on_a_key(lab) -> None:
     figure = lab.locator(".ml-fig-force-length")
     before = line_paths(figure)
@@ -169,7 +157,7 @@ def test_the_page_shows_the_app_and_nothing_else(page, page_log, class_server):
     server: its icons are drawn with the locally served font)."""
     requests = []
     page.on("request", lambda r: requests.append(r.url))
-    lab = open_app(page, class_server)
+    lab = open_lab(page, class_server)
     page.wait_for_load_state("networkidle")
 
     outside = [u for u in requests if not u.startswith((class_server, "blob:", "data:"))]
@@ -191,7 +179,7 @@ def test_the_page_shows_the_app_and_nothing_else(page, page_log, class_server):
 
 def test_a_page_sends_only_widget_messages_and_its_sliders_work(page, class_server):
     page.add_init_script(RECORD_SENT_JS)
-    lab = open_app(page, class_server)
+    lab = open_lab(page, class_server)
     redraws_on_a_key(lab)
     page.locator(".widget-tab .lm-TabBar-tab", has_text=re.compile("isotonic", re.I)).click()
     expect(page.locator(".ml-lab-isotonic .ml-fig-force-length svg.svg-figure")).to_be_visible()
@@ -470,7 +458,7 @@ def test_one_students_bad_input_or_dead_kernel_leaves_another_working(page, clas
     fresh kernel would not know B's widgets): B's page is told in words (the websocket closed
     with a code and a sentence, which the page template shows: test_class_limits.py), and the
     dead kernel is cleared away."""
-    lab = open_app(page, class_server)  # student A, in a browser
+    lab = open_lab(page, class_server)  # student A, in a browser
     died_before = status(class_server)["died"]
 
     async def student_b():
@@ -530,7 +518,7 @@ def test_make_app_pages_request_nothing_from_outside(page, page_log, jupyter_env
     with voila_server(APP_NOTEBOOK, env={**jupyter_env, **env},
                       log_path=ARTIFACTS / "voila-make-app.log",
                       extra_args=tuple(flags)) as url:
-        open_app(page, url)
+        open_lab(page, url)
         page.wait_for_load_state("networkidle")
     assert [u for u in requests if not u.startswith((url, "blob:", "data:"))] == []
     assert page_log.errors == []
