@@ -125,6 +125,29 @@ def test_kernel_lanes_are_the_runs_of_simulate(batch, level):
             assert s.outcome[i] == (nearest or "moving")
 
 
+@settings(max_examples=30)
+@given(st.data())
+def test_lanes_of_one_parameter_set_are_labelled_as_equilibria_labels_them(data):
+    """A map's lanes: one parameter set (its muscle line shared on one grid), one kind of
+    experiment, activations from 0 (a passive muscle rests on a whole interval) to 1."""
+    p = data.draw(parameter_sets())
+    name = data.draw(st.sampled_from(["isometric", "isotonic", "quick_release"]))
+    n = data.draw(st.integers(2, 10))
+    lanes = [Lane(_with_activation(data.draw(experiments(p, (name,))),
+                                   data.draw(st.sampled_from([0.0, 0.3, 0.7, 1.0]))),
+                  p, "evolution") for _ in range(n)]
+    duration = 2.0
+    s = sweep_of(lanes, duration, 201)
+    for i, lane in enumerate(lanes):
+        if s.steady[i]:
+            found = [e for e in ml.equilibria(lane.experiment, p, time=duration)
+                     if e.kind != "unstable"]
+            LM = s.final_muscle_length[i]
+            nearest = min(found, key=lambda e: _distance(e, LM)).label if found else ""
+            note(f"lane {i}: {lane.experiment}, LM {LM!r}, found {found}")
+            assert s.equilibrium[i] == nearest
+
+
 def _distance(e, LM):
     if e.interval is not None:
         return 0.0 if e.interval[0] <= LM <= e.interval[1] else \

@@ -27,9 +27,13 @@ CHUNK = 500
 def labels(lanes, final_muscle_length, steady, duration: float) -> np.ndarray:
     """The label of the equilibrium each steady lane settles at ("" for the others)."""
     out = np.full(len(lanes), "", dtype=object)
-    fast = [i for i in np.flatnonzero(steady) if covered(lanes[i])]
-    slow = [i for i in np.flatnonzero(steady) if not covered(lanes[i])]
-    fast.sort(key=lambda i: final_muscle_length[i])  # a chunk's grids end together
+    fast, slow = [], []
+    for i in np.flatnonzero(steady):
+        (fast if covered(lanes[i]) else slow).append(int(i))
+    # a chunk's lanes share a parameter set where they can (and its muscle line), and their
+    # grids end together
+    sets = {}
+    fast.sort(key=lambda i: (_set_index(sets, lanes[i].parameters), final_muscle_length[i]))
     for start in range(0, len(fast), CHUNK):
         part = fast[start:start + CHUNK]
         found = _scan([lanes[i] for i in part], final_muscle_length[part], duration)
@@ -42,6 +46,14 @@ def labels(lanes, final_muscle_length, steady, duration: float) -> np.ndarray:
         LM = final_muscle_length[i]
         out[i] = min(found, key=lambda e: _distance(e, LM)).label if found else ""
     return out
+
+
+def _set_index(sets: dict, parameters) -> int:
+    """The index of ``parameters`` among the parameter sets met so far (by value)."""
+    try:
+        return sets.setdefault(parameters, len(sets))
+    except TypeError:  # unhashable: a set of its own
+        return sets.setdefault(("unhashable", id(parameters)), len(sets))
 
 
 def _distance(equilibrium, LM: float) -> float:
@@ -74,23 +86,81 @@ def _scan(lanes, LM_end, duration):
     spacing = (hi - lo) / (SCAN_POINTS - 1)
     top = np.minimum(np.ceil((LM_end - lo) / spacing) + REACH, SCAN_POINTS - 1)
     columns = int(np.max(top)) + 1
-    grid = lo[:, None] + spacing[:, None] * np.arange(columns)[None, :]
-    grid[:, -1] = np.where(top == SCAN_POINTS - 1, hi, grid[:, -1])  # linspace's last point
+    base = lo[:, None] + spacing[:, None] * np.arange(columns)[None, :]
+    base[:, -1] = np.where(top == SCAN_POINTS - 1, hi, base[:, -1])  # linspace's last point
     kinks = np.column_stack([row["L0M"], np.where(held, x.L - row["slack"], np.nan)])
-    reach = grid[np.arange(n), top.astype(np.int64)]
-    grid = np.concatenate([grid, kinks], axis=1)
+    reach = base[np.arange(n), top.astype(np.int64)]
+    grid = np.concatenate([base, kinks], axis=1)
     inside = (grid >= lo[:, None]) & (grid <= np.minimum(hi, reach)[:, None])
-    grid = np.sort(np.where(inside, grid, np.nan), axis=1)  # NaN (outside the scan) last
+    grid = np.where(inside, grid, np.nan)
     with np.errstate(all="ignore"):
         # the activation at the run's end (RampActivation.scalar)
         span = np.where(x.te > x.ts, x.te - x.ts, 1.0)
         level = np.where(duration < x.ts, x.phi0, np.where(
             duration >= x.te, x.phi1, x.phi0 + (x.phi1 - x.phi0) * (duration - x.ts) / span))
-        g = _g(row, held, x.L, x.load, level, grid)
+        if _one_muscle(row, lo, spacing):  # the muscle line on the shared grid, once
+            muscle = _muscle({name: value[:1] for name, value in row.items()}, base[:1])
+            g = np.concatenate([
+                _line(row, held, x.L, x.load, base)
+                - (level[:, None] * row["F0M"][:, None] * muscle[1] + muscle[0]),
+                _g(row, held, x.L, x.load, level, kinks)], axis=1)
+        else:
+            g = _g(row, held, x.L, x.load, level, grid)
+    order = np.argsort(grid, axis=1)  # NaN (outside the scan) last
+    grid = np.take_along_axis(grid, order, axis=1)
+    g = np.where(np.isnan(grid), np.nan, np.take_along_axis(g, order, axis=1))
     valid = ~np.isnan(grid)
     zero = valid & (np.abs(g) <= ZERO_FORCE * row["F0M"][:, None])
     positive = valid & (g > 0) & ~zero
     negative = valid & (g < 0) & ~zero
+    LM = LM_end[:, None]
+    below, upto = (grid < LM).sum(axis=1), (grid <= LM).sum(axis=1)  # NaN: neither
+    # rows with a zero on their grid, or LM_end on two grid points at once: the general count
+    general = zero.any(axis=1) | (upto - below > 1)
+    found, k = _signs_only(positive, negative, below, upto)
+    if general.any():
+        rows = np.flatnonzero(general)
+        found[rows], k[rows] = _with_zeros(grid[rows], g[rows], valid[rows], zero[rows],
+                                           positive[rows], negative[rows], LM_end[rows])
+    letters = np.array(list(LABELS), dtype=object)
+    out = np.full(n, None, dtype=object)
+    fine = found & (k < len(LABELS))
+    out[fine] = letters[k[fine]]
+    beyond = found & (k >= len(LABELS))
+    out[beyond] = [f"E{j + 1}" for j in k[beyond]]
+    return out
+
+
+def _signs_only(positive, negative, below, upto):
+    """``(found, k)`` for rows without a grid zero: the cell that holds ``LM_end`` is the
+    first falling one among the (one or two) cells with ``x_i <= LM_end <= x_i+1``
+    (``below``, ``upto``: the grid points under it, and up to it), and its label the number
+    of sign changes up to it (:func:`_with_zeros` for the others)."""
+    n = positive.shape[0]
+    rows = np.arange(n)
+    change = (positive[:, :-1] & negative[:, 1:]) | (negative[:, :-1] & positive[:, 1:])
+    falls = positive[:, :-1] & negative[:, 1:]  # both ends valid
+    cells = falls.shape[1]
+    first = below - 1  # the cell [x_below-1, x_below] holds LM_end if LM_end > x_below-1
+    second = below  # [x_below, x_below+1] holds it if LM_end == x_below
+    ok1 = (first >= 0) & (first < cells)
+    ok1[ok1] = falls[rows[ok1], first[ok1]]
+    ok2 = ~ok1 & (upto > below) & (second < cells)
+    ok2[ok2] = falls[rows[ok2], second[ok2]]
+    found = ok1 | ok2
+    cell = np.where(ok1, first, second)
+    k = np.full(n, -1)
+    if found.any():
+        counted = np.cumsum(change, axis=1)
+        k[found] = counted[rows[found], cell[found]] - 1
+    return found, k
+
+
+def _with_zeros(grid, g, valid, zero, positive, negative, LM_end):
+    """``(found, k)`` as :func:`musclelab.statics.intersections` labels the grid's items
+    (sign changes and runs of zeros, model.md §7): the stable or neutral item nearest
+    ``LM_end``, found where it holds ``LM_end``, and its index."""
+    n = grid.shape[0]
     change = (positive[:, :-1] & negative[:, 1:]) | (negative[:, :-1] & positive[:, 1:])
     falls = positive[:, :-1] & negative[:, 1:]
     # runs of zeros: where each starts, and whether a single zero is stable
@@ -117,16 +187,10 @@ def _scan(lanes, LM_end, duration):
     # a zero point inside a long run is as far as the run's nearest point: 0 inside
     d = np.minimum(d, d_zero)
     best = np.argmin(np.where(np.isnan(d), np.inf, d), axis=1)
-    found = d[np.arange(n), best] == 0.0
-    where = np.where(zero[np.arange(n), best], run_start[np.arange(n), best], best)
-    k = index[np.arange(n), where]
-    letters = np.array(list(LABELS), dtype=object)
-    out = np.full(n, None, dtype=object)
-    fine = found & (k < len(LABELS))
-    out[fine] = letters[k[fine]]
-    beyond = found & (k >= len(LABELS))
-    out[beyond] = [f"E{j + 1}" for j in k[beyond]]
-    return out
+    rows = np.arange(n)
+    found = d[rows, best] == 0.0
+    where = np.where(zero[rows, best], run_start[rows, best], best)
+    return found, index[rows, where]
 
 
 def _run_lengths(zero, grid):
@@ -144,17 +208,36 @@ def _run_lengths(zero, grid):
     return zero & (last > first) & (x_last - x_first > 1e-6)
 
 
+#: The constants of the muscle line and the scan's grid: lanes that share them share the
+#: muscle line on the grid (a map's lanes share one parameter set).
+MUSCLE_CONSTANTS = ("inv_L0M", "L0M", "k_pe", "c2", "mu", "inv_two_var", "F0M")
+
+
+def _one_muscle(row, lo, spacing) -> bool:
+    """True if every lane has the same grid and the same muscle constants."""
+    return all(np.all(v == v[0]) for v in (lo, spacing, *(row[k] for k in MUSCLE_CONSTANTS)))
+
+
 def _g(row, held, L, load, level, LM):
     """``load(LM) - FPE(LM) - phi F0M fL(LM)`` on each lane's grid (rows)."""
-    col = {name: value[:, None] for name, value in row.items()}
-    stretch = L[:, None] - LM - col["slack"]
-    tendon = np.where(stretch > 0.0, col["ft_scale"] * np.expm1(
-        np.minimum(col["ft_rate"] * np.maximum(stretch, 0.0), MAX_EXPONENT)), 0.0)
-    line = np.where(held[:, None], tendon, load[:, None])
+    fpe, fl = _muscle(row, LM)
+    return _line(row, held, L, load, LM) - (fpe + level[:, None] * row["F0M"][:, None] * fl)
+
+
+def _line(row, held, L, load, LM):
+    """The load line at ``LM``: the tendon's force at the held length, or the load."""
+    stretch = L[:, None] - LM - row["slack"][:, None]
+    tendon = np.where(stretch > 0.0, row["ft_scale"][:, None] * np.expm1(
+        np.minimum(row["ft_rate"][:, None] * np.maximum(stretch, 0.0), MAX_EXPONENT)), 0.0)
+    return np.where(held[:, None], tendon, load[:, None])
+
+
+def _muscle(row, LM):
+    """``(FPE(LM), fL(LM))`` on each lane's grid (rows), the curves of model.md §4."""
+    col = {name: row[name][:, None] for name in MUSCLE_CONSTANTS}
     lam = LM * col["inv_L0M"]
     s = lam * lam - 1.0
     fpe = np.where(LM > col["L0M"], col["k_pe"] * lam * s
                    * np.exp(np.minimum(col["c2"] * s * s, MAX_EXPONENT)), 0.0)
     d = LM - col["mu"]
-    active = level[:, None] * col["F0M"] * np.exp(-d * d * col["inv_two_var"])
-    return line - (fpe + active)
+    return fpe, np.exp(-d * d * col["inv_two_var"])
