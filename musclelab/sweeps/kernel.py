@@ -125,7 +125,8 @@ def _locate(c0, c1, t0, y0, h, q, s_old, x_hi, before):
     """The fraction x in (0, x_hi] of each lane's step where ``g = c0 + c1 y`` leaves the
     sign ``s_old`` on the dense output, to the bracket of
     :func:`~musclelab.integrator.crossings.locate` (``(hi - lo) |h| < 1e-14 max(1, |t0|)``):
-    the first fraction past the crossing, or with ``before`` the last one still inside.
+    the first fraction past the crossing, or where ``before`` (per lane, or one for all) the
+    last one still inside.
 
     Newton's method on the polynomial ``g(x)`` inside a bracket kept by the signs (a step
     outside it bisects); once a step is below the tolerance the bracket is closed around the
@@ -144,41 +145,47 @@ def _locate(c0, c1, t0, y0, h, q, s_old, x_hi, before):
     x = np.where(same, (lo * g_hi - hi * g_lo) / np.where(same, g_hi - g_lo, 1.0),
                  0.5 * (lo + hi))
     x = np.where((lo < x) & (x < hi), x, 0.5 * (lo + hi))
-    running = ~at_zero & ~(hi - lo < tol)
-    q0, q1, q2, q3 = q
+    # the lanes still searching, their numbers gathered once and narrowed as they finish
+    r = np.flatnonzero(~at_zero & ~(hi - lo < tol))
+    xr, lo_r, hi_r, tol_r, delta_r = x[r], lo[r], hi[r], tol[r], delta[r]
+    c0r, c1r, y0r, hr, pos_r = c0[r], c1[r], y0[r], h[r], positive_old[r]
+    b0, b1, b2, b3 = (part[r] for part in q)
     for _ in range(60):
-        r = np.flatnonzero(running)
         if r.size == 0:
             break
-        xr, hr = x[r], h[r]
-        b0, b1, b2, b3 = q0[r], q1[r], q2[r], q3[r]
         poly = b0 + xr * (b1 + xr * (b2 + xr * b3))
-        gx = c0[r] + c1[r] * (y0[r] + hr * xr * poly)
-        slope = c1[r] * hr * (b0 + xr * (2.0 * b1 + xr * (3.0 * b2 + xr * 4.0 * b3)))
-        inside = ((gx > 0) == positive_old[r]) & (gx != 0.0)
-        lo_r = np.where(inside, xr, lo[r])
-        hi_r = np.where(inside, hi[r], xr)
-        lo[r], hi[r] = lo_r, hi_r
+        gx = c0r + c1r * (y0r + hr * xr * poly)
+        slope = c1r * hr * (b0 + xr * (2.0 * b1 + xr * (3.0 * b2 + xr * 4.0 * b3)))
+        inside = ((gx > 0) == pos_r) & (gx != 0.0)
+        lo_r = np.where(inside, xr, lo_r)
+        hi_r = np.where(inside, hi_r, xr)
         step = np.where(slope != 0.0, gx / np.where(slope != 0.0, slope, 1.0), np.inf)
         root = xr - step
-        small = np.abs(step) < delta[r]
+        small = np.abs(step) < delta_r
         nxt = np.where((lo_r < root) & (root < hi_r), root, 0.5 * (lo_r + hi_r))
-        closed = hi_r - lo_r < tol[r]
         # a step below the tolerance: close the bracket around Newton's root
-        c = np.flatnonzero(small & ~closed)
+        c = np.flatnonzero(small & ~(hi_r - lo_r < tol_r))
         if c.size:
-            rc = r[c]
-            for probe in (root[c] - delta[rc], root[c] + delta[rc]):
-                probe = np.clip(probe, lo[rc], hi[rc])
-                gp = c0[rc] + c1[rc] * _dense_value(y0[rc], h[rc], tuple(b[rc] for b in q),
-                                                    probe)
-                keep = ((gp > 0) == positive_old[rc]) & (gp != 0.0)
-                lo[rc] = np.where(keep, np.maximum(lo[rc], probe), lo[rc])
-                hi[rc] = np.where(keep, hi[rc], np.minimum(hi[rc], probe))
-            closed[c] = hi[rc] - lo[rc] < tol[rc]
-        x[r] = nxt
-        running[r] = ~closed
-    return np.where(at_zero, 0.0, lo if before else hi)
+            qc = (b0[c], b1[c], b2[c], b3[c])
+            lo_c, hi_c = lo_r[c], hi_r[c]
+            for probe in (root[c] - delta_r[c], root[c] + delta_r[c]):
+                probe = np.clip(probe, lo_c, hi_c)
+                gp = c0r[c] + c1r[c] * _dense_value(y0r[c], hr[c], qc, probe)
+                keep = ((gp > 0) == pos_r[c]) & (gp != 0.0)
+                lo_c = np.where(keep, np.maximum(lo_c, probe), lo_c)
+                hi_c = np.where(keep, hi_c, np.minimum(hi_c, probe))
+            lo_r[c], hi_r[c] = lo_c, hi_c
+        closed = hi_r - lo_r < tol_r
+        xr = nxt
+        if closed.any():
+            lo[r[closed]], hi[r[closed]] = lo_r[closed], hi_r[closed]
+            go = ~closed
+            r, xr, lo_r, hi_r, tol_r, delta_r = r[go], xr[go], lo_r[go], hi_r[go], tol_r[go], \
+                delta_r[go]
+            c0r, c1r, y0r, hr, pos_r = c0r[go], c1r[go], y0r[go], hr[go], pos_r[go]
+            b0, b1, b2, b3 = b0[go], b1[go], b2[go], b3[go]
+    lo[r], hi[r] = lo_r, hi_r  # those the 60 evaluations left open
+    return np.where(at_zero, 0.0, np.where(before, lo, hi))
 
 
 class _Radau:
@@ -618,12 +625,17 @@ def _after(z, m, idx, good, attempt):
         lc = lanes[c]
         qc = _coefficients(st, q, k, good[c])
         tc, yc, hc = tg[c], yg[c], hg[c]
-        best_k, x_k = _first(changed[c], lambda j, w: _locate(
-            z.kc0[lc[w], j], z.kc1[lc[w], j], tc[w], yc[w], hc[w],
-            tuple(part[w] for part in qc), s_old[c][w, j], 1.0, False))
-        best_s, x_s = _first(reached[c], lambda j, w: _locate(
-            z.sc0[lc[w], j], z.sc1[lc[w], j], tc[w], yc[w], hc[w],
-            tuple(part[w] for part in qc), -np.ones(w.size), 1.0, True))
+        # every kink crossed and stop reached, located together
+        rk, jk = np.nonzero(changed[c])
+        rs, js = np.nonzero(reached[c])
+        w = np.concatenate([rk, rs])
+        x_all = _locate(np.concatenate([z.kc0[lc[rk], jk], z.sc0[lc[rs], js]]),
+                        np.concatenate([z.kc1[lc[rk], jk], z.sc1[lc[rs], js]]),
+                        tc[w], yc[w], hc[w], tuple(part[w] for part in qc),
+                        np.concatenate([s_old[c][rk, jk], -np.ones(rs.size)]), 1.0,
+                        np.arange(w.size) >= rk.size)
+        best_k, x_k = _first(rk, jk, x_all[:rk.size], c.size)
+        best_s, x_s = _first(rs, js, x_all[rk.size:], c.size)
         both = (best_k >= 0) & (best_s >= 0)
         stop_first = both & (x_s <= x_k)
         best_k = np.where(stop_first, -1, best_k)
@@ -825,20 +837,18 @@ def _coefficients(st, q, k, sel):
     return tuple(np.where(s, q[j][sel], dq[j]) for j in range(4))
 
 
-def _first(flags, locate):
-    """For each row of ``flags`` (kinks or stops flagged), the first flagged column with the
-    smallest located fraction, and that fraction (-1 and 2 where none is flagged)."""
-    rows, cols = flags.shape
-    best = np.full(rows, -1)
-    best_x = np.full(rows, 2.0)
-    for j in range(cols):
-        w = np.flatnonzero(flags[:, j])
-        if w.size == 0:
-            continue
-        x = locate(j, w)
-        better = (best[w] < 0) | (x < best_x[w])
-        best[w[better]] = j
-        best_x[w[better]] = x[better]
+def _first(rows, cols, x, n):
+    """For each of ``n`` rows, the column with the smallest located fraction among its
+    flagged ``(rows, cols)`` (the first such column on a tie), and that fraction (-1 and 2
+    where none is flagged)."""
+    best = np.full(n, -1)
+    best_x = np.full(n, 2.0)
+    if rows.size:
+        order = np.lexsort((cols, x, rows))
+        sorted_rows = rows[order]
+        first = order[np.concatenate([[True], sorted_rows[1:] != sorted_rows[:-1]])]
+        best[rows[first]] = cols[first]
+        best_x[rows[first]] = x[first]
     return best, best_x
 
 
