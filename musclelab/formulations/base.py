@@ -257,8 +257,11 @@ def hill_rhs(formulation, loading, activation, *, scaled_a: bool):
     def f(t, LM):
         if load is None:
             stretch = (fixed_length if length_of_t is None else length_of_t(t)) - LM - slack
-            tau = ft_scale * expm1(min(ft_rate * stretch, MAX_EXPONENT)) if stretch > 0.0 \
-                else 0.0
+            if stretch > 0.0:
+                x = ft_rate * stretch  # min(x, MAX_EXPONENT) without the call
+                tau = ft_scale * expm1(x if x <= MAX_EXPONENT else MAX_EXPONENT)
+            else:
+                tau = 0.0
         else:
             tau = load
         if LM > L0M:
