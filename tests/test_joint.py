@@ -18,7 +18,7 @@ import independent as ind
 import independent_joint as ij
 import numpy as np
 import pytest
-from hypothesis import given, note, settings
+from hypothesis import example, given, note, settings
 from hypothesis import strategies as st
 from hypothesis.errors import InvalidArgument
 from scipy.optimize import brentq
@@ -372,8 +372,17 @@ def _independent_phi_ta(J, theta, phi_sol, phi_ta):
     return min((float(tibialis_phi(f)) for f in candidates), key=lambda p: abs(p - phi_ta))
 
 
+def _falling_stretch(soleus_activation, soleus_force) -> float:
+    """The soleus force [N] over which a line's soleus activation falls as its force rises."""
+    order = np.argsort(soleus_force, kind="stable")
+    df, da = np.diff(soleus_force[order]), np.diff(soleus_activation[order])
+    return float(np.sum(df[(df > 0) & (da < 0)]))
+
+
 @settings(max_examples=15)
 @given(theta=st.floats(math.radians(-20), math.radians(25)), gravity=st.sampled_from(GRAVITY))
+# found by Hypothesis: the soleus's activation falls over 1.6 % of the line (the model's own)
+@example(theta=-0.23046875, gravity=9.81)
 def test_holding_line_is_the_independent_line(theta, gravity):
     """Every pair of the line lies in [0, 1]^2 and on the line §12 defines: at its soleus force
     the independent activations of both muscles (within 1e-6), and from its soleus activation
@@ -385,7 +394,7 @@ def test_holding_line_is_the_independent_line(theta, gravity):
     phis = np.asarray(line.soleus_activation)
     phit = np.asarray(line.tibialis_activation)
     force = np.asarray(line.soleus_force)
-    _, _, ref_force = ij.holding_line(J, theta, n=200001)
+    ref_soleus, _, ref_force = ij.holding_line(J, theta, n=200001)
     assert ref_force.size >= 2, "the independent line holds the angle"
     assert phis.size == phit.size == force.size >= 2, line.message
     assert np.all((phis >= 0) & (phis <= 1) & (phit >= 0) & (phit <= 1))
@@ -407,13 +416,15 @@ def test_holding_line_is_the_independent_line(theta, gravity):
     assert ref_force.max() - slack <= hi <= ref_force.max() + slack, (hi, ref_force.max(), slack)
     # co-contraction: along the line (by soleus force) the tibialis's activation rises, and
     # the soleus's with it, but for a short stretch near an end where the soleus is past the
-    # peak of its activation (about 0.04 % of the line's force span at -13 deg: the model's own)
+    # peak of its activation: the independent line's own stretch (0.04 % of the line's force
+    # span at -13 deg, 1.6 % at -13.2 deg), to within a spacing of the line at each of its ends
     order = np.argsort(force, kind="stable")
     f, a, b = force[order], phis[order], phit[order]
     moving = np.diff(f) > 0
     assert np.all(np.diff(b)[moving] > 0), "the tibialis's activation rises along the line"
     falling = moving & (np.diff(a) < 0)
-    assert np.sum(np.diff(f)[falling]) <= 0.01 * (f[-1] - f[0]), "co-contraction"
+    assert np.sum(np.diff(f)[falling]) <= _falling_stretch(ref_soleus, ref_force) \
+        + 2.0 * spacing, "co-contraction"
     assert a[-1] > a[0] and b[-1] > b[0]
 
 

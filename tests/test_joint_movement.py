@@ -5,13 +5,14 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 import musclelab as ml
 
 #: Away from the activation's corners and the ends: the angle's spline differentiated twice
-#: there (model.md §12) is good to this in phi on 1001 samples a second (worst seen 6.2e-4).
+#: there (model.md §12) is good to this in phi on 1001 samples a second (worst seen 1.2e-3 in
+#: 150 random ramps; 2.6e-3 when the run's angular velocity had an atol of 1e-6 rad/s).
 INTERIOR_TOLERANCE, CORNER_MARGIN = 2e-3, 0.02
 
 
@@ -26,6 +27,8 @@ def _interior(t, corners):
 @given(start=st.floats(0.0, 0.3), end_=st.floats(0.35, 0.7), level=st.floats(0.1, 0.9),
        initial=st.floats(0.05, 0.5), tibialis=st.floats(0.0, 0.3),
        gravity=st.sampled_from([9.81, 0.0]))
+# found by Hypothesis (2.6e-3 with the run's angular velocity at atol 1e-6 rad/s)
+@example(start=0.0, end_=0.5, level=0.5, initial=0.5, tibialis=0.0, gravity=9.81)
 def test_round_trip_recovers_the_soleus_activation(start, end_, level, initial, tibialis,
                                                    gravity):
     """Run the joint with a ramp of the soleus, invert its angle with the same tibialis

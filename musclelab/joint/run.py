@@ -21,9 +21,11 @@ from .dynamics import JointDynamics
 
 #: Tolerances: the angle within 1e-6 rad and the muscle lengths within 2e-6 m of a tight solve
 #: (tests/test_joint.py); atol per component (theta, omega, LM_sol, LM_ta). The angular
-#: velocity's 1e-6 rad/s sets most steps (the foot rings at ~40 Hz): 1e-7 took 40 % more of
-#: them for a worst angle error of 1.4e-8 rad instead of 1.2e-7.
-RTOL, ATOL = 1e-7, (1e-8, 1e-6, 1e-10, 1e-10)
+#: velocity's sets most steps (the foot rings at ~40 Hz). It also sets how well a run
+#: inverts (:func:`~musclelab.joint.movement.movement_activation` differentiates the angle
+#: twice, then the soleus's length): 1e-7 rad/s gives the soleus's activation back within
+#: 1.2e-3 (150 random ramps); 1e-6, with 30 % fewer steps, only within 2.6e-3.
+RTOL, ATOL = 1e-7, (1e-8, 1e-7, 1e-10, 1e-10)
 MAX_DURATION, MAX_SAMPLES = 1e3, 1_000_000
 MAX_ANGULAR_VELOCITY = 100.0  # rad/s; a foot does not turn 16 times a second
 
