@@ -190,19 +190,23 @@ class OdeFormulation:
                     f"{self.title} (no step of the integrator stays inside it).")
 
     # --- shared outputs -------------------------------------------------------------------
-    def _outputs(self, t, LM, loading, activation, v, FCE) -> dict:
-        """The output columns from the speed ``v`` and contractile force ``FCE``."""
-        return output_columns(self.curves, self.F0M, t, LM, loading, activation, v, FCE)
+    def _outputs(self, t, LM, loading, activation, v, FCE, **known) -> dict:
+        """The output columns from the speed ``v`` and contractile force ``FCE``
+        (:func:`output_columns`)."""
+        return output_columns(self.curves, self.F0M, t, LM, loading, activation, v, FCE,
+                              **known)
 
 
-def output_columns(curves, F0M, t, LM, loading, activation, v, FCE) -> dict:
+def output_columns(curves, F0M, t, LM, loading, activation, v, FCE, *, FT=None, FPE=None,
+                   phi=None) -> dict:
     """Every output column at ``(t, LM)`` from the speed ``v`` and the contractile force
     ``FCE`` of a formulation (model.md §5): the forces, lengths and speeds of the loading, the
     damper as the remainder ``FT - FCE - FPE`` and the virtual activation ``FT / FM`` (where
     the muscle delivers almost nothing, FM below NO_FORCE F0M, it is inf if the tendon carries
-    force and 0 if not)."""
-    FT = loading.tendon_force(t, LM)
-    FPE = curves.parallel(LM)
+    force and 0 if not). ``FT``, ``FPE`` and the activation ``phi`` at the samples, where the
+    formulation has them already, are not computed again."""
+    FT = loading.tendon_force(t, LM) if FT is None else FT
+    FPE = curves.parallel(LM) if FPE is None else FPE
     FM = FPE + FCE
     some = FM > NO_FORCE * F0M
     virtual = np.where(some, FT / np.where(some, FM, 1.0), np.where(FT > 0.0, np.inf, 0.0))
@@ -217,7 +221,7 @@ def output_columns(curves, F0M, t, LM, loading, activation, v, FCE) -> dict:
         "available_force": FM,
         "contraction_speed": v,
         "tendon_speed": loading.total_length_rate(t, v) - v,
-        "activation": activation(t),
+        "activation": activation(t) if phi is None else phi,
         "virtual_activation": virtual,
     }
 

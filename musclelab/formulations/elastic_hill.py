@@ -75,6 +75,7 @@ class ElasticHill(OdeFormulation):
         """The outputs at ``(t, LM)``: no damper, the contractile force is ``tau``."""
         c = self.curves
         LM = np.asarray(LM, dtype=float)
-        tau = loading.tendon_force(t, LM) - c.parallel(LM)
-        v = self.speed(tau, activation(t) * self.F0M * c.force_length(LM))
-        return self._outputs(t, LM, loading, activation, v, tau)
+        FT, FPE, phi = loading.tendon_force(t, LM), c.parallel(LM), activation(t)
+        tau = FT - FPE
+        v = self.speed(tau, phi * self.F0M * c.force_length(LM))
+        return self._outputs(t, LM, loading, activation, v, tau, FT=FT, FPE=FPE, phi=phi)

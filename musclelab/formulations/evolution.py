@@ -66,9 +66,10 @@ class EvolutionLaw(OdeFormulation):
         c = self.curves
         LM = np.asarray(LM, dtype=float)
         FT = loading.tendon_force(t, LM)
+        FPE = c.parallel(LM)
         fL = c.force_length(LM)
         phi = activation(t)
-        v = self.speed(FT - c.parallel(LM), phi * self.F0M * fL)
+        v = self.speed(FT - FPE, phi * self.F0M * fL)
         k = self.k_hat * fL * phi  # eq. 2.9: FCE = k (v + vmax) for v >= -vmax, else 0
         FCE = np.where(v >= -self.vmax, k * (v + self.vmax), 0.0)
-        return self._outputs(t, LM, loading, activation, v, FCE)
+        return self._outputs(t, LM, loading, activation, v, FCE, FT=FT, FPE=FPE, phi=phi)
