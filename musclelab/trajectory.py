@@ -57,10 +57,13 @@ class Kink:
 @dataclass(frozen=True)
 class Stop:
     """A stop condition: ``function(t, LM)`` is negative inside; its zero ends the solve with
-    ``reason``."""
+    ``reason``. Where the function comes within ``margin`` of zero at an end of a step, the
+    step's inside is searched too (a zero reached and left within one step; None: the ends
+    only)."""
 
     reason: StopReason
     function: Callable[[float, float], float]
+    margin: float | None = None
 
 
 @dataclass(frozen=True)

@@ -363,6 +363,8 @@ def solve_experiment(experiment, parameters, t_end, samples, law="evolution"):
                                   P=P, law=law, breakpoints=breakpoints,
                                   times=np.append(t[before], tr))
             lm[before], lm0 = held[:-1], float(held[-1])  # the muscle does not jump
+        if before.all():  # every sample before the release (a run stopped by it)
+            return lm
         _, lm[~before] = tight_solve("isotonic", experiment.load, lm0, phi, t_end=t_end, P=P,
                                      law=law, breakpoints=breakpoints, t_start=tr,
                                      times=t[~before])

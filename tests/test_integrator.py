@@ -5,6 +5,8 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from scipy.integrate._ivp.rk import RK45
 
 from musclelab.domain import StateOutOfDomain
@@ -168,6 +170,26 @@ def test_a_stop_ends_the_integration_where_it_reaches_zero():
                      stops=(Stop(StopReason.FORCE_LIMIT, lambda t, y: y - 0.3),))
     assert not traj.ok and traj.reason is StopReason.FORCE_LIMIT and traj.status == 1
     assert traj.t_end == pytest.approx(0.3, abs=1e-9) and traj.y_end == pytest.approx(0.3)
+
+
+@settings(max_examples=40, deadline=None)
+@given(level=st.floats(0.9, 0.99999), frequency=st.floats(0.5, 3.0))
+def test_a_stop_reached_and_left_inside_one_step_ends_the_integration(level, frequency):
+    """y = sin(w t) / w rises to 1/w and falls back: a stop at ``level`` of that peak is
+    reached and left within a few ms, inside one step of this smooth run, and searched there
+    (the stop's margin): the run ends where y first reaches it, as the formula says (without
+    the search, such runs can step over the peak and end at 2 periods)."""
+    w = 2.0 * math.pi * frequency
+    peak = 1.0 / w
+    threshold = level * peak
+    traj = integrate(lambda t, y: math.cos(w * t), 0.0, 0.0, 2.0 / frequency,
+                     stops=(Stop(StopReason.FORCE_LIMIT, lambda t, y: y - threshold,
+                                 0.5 * peak),))
+    assert traj.reason is StopReason.FORCE_LIMIT, (traj.t_end, traj.steps)
+    # where the exact y is at the threshold (the time itself is ill-conditioned at the peak),
+    # the first time: before the peak
+    assert abs(math.sin(w * traj.t_end) / w - threshold) <= 1e-6 * peak
+    assert traj.t_end <= math.pi / (2.0 * w)
 
 
 STIFF_LAMBDA = -1e5

@@ -12,7 +12,8 @@ import dataclasses
 import independent as ind
 import numpy as np
 import pytest
-from hypothesis import given, note
+from found import FORCE_LIMIT_TOUCHED
+from hypothesis import example, given, note
 from strategies import settings
 
 import musclelab as ml
@@ -106,6 +107,7 @@ def _window_max(x, width):
 
 
 @given(settings(names=("isometric", "generic")))
+@example((FORCE_LIMIT_TOUCHED, ml.soleus(), 1.0, 401))  # found by Hypothesis
 def test_round_trip_from_samples_recovers_the_activation_to_the_integrators_accuracy(setting):
     experiment, p, duration, _ = setting
     samples = int(1000 * duration) + 1  # 1 ms apart

@@ -160,6 +160,13 @@ FOUND_EVOLUTION = [
      ml.MuscleParameters(100.0, 0.0625, 0.14453125, 0.1484375, 0.1875, 0.5, 0.125, 1.0, 1.0,
                          1.0, 3.0, name="soleus (modified)"),
      3.0, 401),
+    # a quick release whose loaded phase cannot start (its release at t = 1 s lands in the
+    # singular region): the run keeps the samples before it, and the tight solve of the
+    # loaded phase, asked for none of them, ran backwards from 1 s to 0.995 s
+    (ml.QuickRelease(0.65625, 0.125, 1.0, 0.0, activation=0.0),
+     ml.MuscleParameters(100.0, 0.0625, 0.125, 0.25, 0.140625, 0.484375, 0.09375, 0.5, 6.0,
+                         1.0, 3.0, name="soleus (modified)"),
+     2.0, 401),
 ]
 #: A passive start at -vmax, where the first step of Hairer's size had an embedded error
 #: estimate 800 times too small (error 2.3e-6 m before the integrator's START_FRACTION).
@@ -244,6 +251,7 @@ SAMPLED = [
 @example(FOUND_EVOLUTION[1])
 @example(FOUND_EVOLUTION[2])
 @example(FOUND_EVOLUTION[3])
+@example(FOUND_EVOLUTION[4])
 @example(SAMPLED[0])
 @example(SAMPLED[1])
 @example(SAMPLED[2])

@@ -2,6 +2,7 @@
 
 import math
 
+import numpy as np
 import pytest
 
 import musclelab as ml
@@ -200,6 +201,29 @@ def test_a_start_beyond_the_force_limit_is_refused(p):
     # the tendon stretched to 2.4e7 N (8000 F0M) at the start
     with pytest.raises(ml.ModelDomainError, match="No real tendon survives"):
         ml.simulate(ml.Isometric(0.5, 0.04), p)
+
+
+def test_a_force_limit_reached_and_left_within_one_step_stops_the_run(p):
+    """Found by Hypothesis: a sampled total length that peaks at 0.79 s took the tendon to
+    28,564 N (10 F0M is 28,300) and back inside one step; the run went on, ok. It stops at
+    the limit now, where the independent tight solve's tendon force reaches it."""
+    import independent as ind
+    from found import FORCE_LIMIT_TOUCHED
+
+    g = FORCE_LIMIT_TOUCHED
+    res = ml.simulate(g, p, duration=1.0, samples=1001)
+    limit = 10 * p.max_isometric_force
+    assert not res.ok and "No real tendon survives" in res.message
+    stop = res.events[-1]
+    assert stop.name == "force_limit_reached"
+    assert res.tendon_force.max() <= limit
+    # the tight solve, sampled every 10 us up to the stop: below the limit before it, at the
+    # limit there (a 10-us sample of the force, which rises at ~1e6 N/s)
+    t = np.linspace(0.0, stop.time, int(stop.time / 1e-5) + 1)
+    lm = ind.solve_experiment(g, p, float(t[-1]), t.size)
+    force = ind.ft(g.total_length(t) - lm, ind.numbers_of(p))
+    assert np.all(force[:-1] < limit)
+    assert force[-1] == pytest.approx(limit, rel=1e-4)
 
 
 def test_a_run_that_reaches_the_force_limit_stops_there(p):

@@ -9,8 +9,17 @@ dense output (Illinois regula falsi).
 
 from __future__ import annotations
 
+import math
+
 from ..trajectory import Crossing
 from .steps import dense_value
+
+#: :meth:`Watch.peak`'s probes of a step (fractions), and its golden-section search around the
+#: largest (to about 1e-4 of the step).
+PROBES = (0.25, 0.5, 0.75)
+PROBE_SPACING = 0.25
+GOLDEN = (math.sqrt(5.0) - 1.0) / 2.0
+PEAK_ITERATIONS = 16
 
 
 def sign(v: float) -> int:
@@ -60,6 +69,9 @@ class Watch:
         self.stops = tuple(stops)
         self._kink_functions = tuple(k.function for k in self.kinks)
         self._stop_functions = tuple(s.function for s in self.stops)
+        self._stop_checks = tuple((s.function, s.margin) for s in self.stops)
+        # the values of the stops with a margin at the last step's end
+        self._last = [-math.inf] * len(self.stops)
         self.signs = [None] * len(self.kinks)
         self.crossings: list[Crossing] = []
 
@@ -68,12 +80,16 @@ class Watch:
         for i, g in enumerate(self._kink_functions):
             if self.signs[i] is None:
                 self.signs[i] = sign(g(t, y)) or None
+        for i, (g, margin) in enumerate(self._stop_checks):
+            if margin is not None:
+                self._last[i] = g(t, y)
 
     def after(self, t: float, t_new: float, y_new: float):
         """What the step from time ``t`` to ``(t_new, y_new)`` crossed: None, or the indices of
-        the kinks whose function changed sign and of the stops whose function reached zero
-        (two lists)."""
-        changed = reached = None
+        the kinks whose function changed sign, of the stops whose function reached zero, and
+        of the stops to search inside the step (:meth:`peak`: within their margin of zero at
+        either end) (three lists)."""
+        changed = reached = near = None
         signs = self.signs
         for i, g in enumerate(self._kink_functions):
             v = g(t_new, y_new)
@@ -85,20 +101,56 @@ class Watch:
                     self.crossings.append(Crossing(self.kinks[i].name, t, s_new))
             elif s_new and s_new != s_old:
                 changed = [*(changed or ()), i]
-        for i, g in enumerate(self._stop_functions):
-            if g(t_new, y_new) >= 0.0:
+        last = self._last
+        for i, (g, margin) in enumerate(self._stop_checks):
+            v = g(t_new, y_new)
+            if v >= 0.0:
                 reached = [*(reached or ()), i]
-        if changed is None and reached is None:
+            elif margin is not None:
+                if v > -margin or last[i] > -margin:
+                    near = [*(near or ()), i]
+                last[i] = v
+        if changed is None and reached is None and near is None:
             return None
-        return changed or [], reached or []
+        return changed or [], reached or [], near or []
+
+    def peak(self, i: int, t0, y0, h, q) -> float | None:
+        """The fraction of the step where stop ``i``'s function, largest inside the step (on
+        the dense output), is at or past zero; None where it stays below zero. Three probes
+        and a golden-section search around the largest: the function is smooth inside a step
+        (its inputs' breakpoints end steps)."""
+        g = self._stop_functions[i]
+
+        def at(x):
+            return g(t0 + x * h, dense_value(y0, h, q, x))
+
+        best_x, best = max(((x, at(x)) for x in PROBES), key=lambda item: item[1])
+        if best < 0.0:
+            lo, hi = best_x - PROBE_SPACING, best_x + PROBE_SPACING
+            a, b = hi - GOLDEN * (hi - lo), lo + GOLDEN * (hi - lo)
+            ga, gb = at(a), at(b)
+            for _ in range(PEAK_ITERATIONS):
+                if ga >= 0.0 or gb >= 0.0:
+                    break
+                if ga > gb:
+                    hi, b, gb = b, a, ga
+                    a = hi - GOLDEN * (hi - lo)
+                    ga = at(a)
+                else:
+                    lo, a, ga = a, b, gb
+                    b = lo + GOLDEN * (hi - lo)
+                    gb = at(b)
+            best_x, best = (a, ga) if ga >= gb else (b, gb)
+        return best_x if best >= 0.0 else None
 
     def locate_kink(self, i: int, t, y, h, q) -> float:
         """Fraction of the step where kink ``i`` is crossed."""
         return locate(self._kink_functions[i], t, y, h, q, self.signs[i])
 
-    def locate_stop(self, i: int, t, y, h, q) -> float:
-        """Fraction of the step where stop ``i`` is reached (the last one still inside)."""
-        return locate(self._stop_functions[i], t, y, h, q, -1, before=True)
+    def locate_stop(self, i: int, t, y, h, q, x_hi: float = 1.0) -> float:
+        """Fraction of the step where stop ``i`` is reached (the last one still inside), in
+        ``(0, x_hi]`` (``x_hi``: where it is past zero)."""
+        return locate(self._stop_functions[i], t, y, h, q, -1, x_hi, before=True)
 
     def still_past(self, i: int, t_new: float, y_new: float) -> bool:
         """True if a step ending at ``(t_new, y_new)`` still ends past kink ``i``."""

@@ -168,7 +168,7 @@ def integrate(f, t_start, y_start, t_stop, *, rtol=1e-7, atol=1e-10, jac=None,
             if crossed is not None:
                 if q is None:  # the dense output of a Dormand-Prince step, when needed
                     q = dense_coefficients(k)
-                changed, reached = crossed
+                changed, reached, near = crossed
                 for i in changed:
                     x = watch.locate_kink(i, t, y, h, q)
                     if kink is None or x < kink[1]:
@@ -177,6 +177,12 @@ def integrate(f, t_start, y_start, t_stop, *, rtol=1e-7, atol=1e-10, jac=None,
                     x = watch.locate_stop(i, t, y, h, q)
                     if stop is None or x < stop[1]:
                         stop = (i, x)
+                for i in near:  # reached and left inside the step
+                    x_peak = watch.peak(i, t, y, h, q)
+                    if x_peak is not None:
+                        x = watch.locate_stop(i, t, y, h, q, x_peak)
+                        if stop is None or x < stop[1]:
+                            stop = (i, x)
                 if stop is not None and kink is not None:
                     if stop[1] <= kink[1]:
                         kink = None  # the stop comes first: no kink is crossed before it
