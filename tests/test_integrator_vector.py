@@ -91,3 +91,21 @@ def test_the_four_component_step_is_the_general_step(numbers, h):
     # controller (comparing it with 1) cannot tell apart
     assert vector._error4(k_four, y, y_four, h, 1e-7, atol) == pytest.approx(
         vector._error(k_general, y, y_general, h, 1e-7, atol), rel=1e-9, abs=1e-9)
+
+
+@settings(max_examples=40, deadline=None)
+@given(level=st.floats(0.9, 0.99999), frequency=st.floats(0.5, 3.0), n=st.sampled_from([2, 4]))
+def test_a_stop_reached_and_left_inside_one_step_ends_the_run(level, frequency, n):
+    """y0 = sin(w t) / w rises to 1/w and falls back (the other components stay put): a stop
+    at ``level`` of that peak is reached and left within one step, found by the search of
+    the stop's margin; the run ends where the exact y0 first reaches it."""
+    w = 2.0 * math.pi * frequency
+    peak = 1.0 / w
+    threshold = level * peak
+    traj = integrate_vector(lambda t, y: [math.cos(w * t)] + [0.0] * (n - 1), 0.0,
+                            [0.0] * n, 2.0 / frequency,
+                            stops=(Stop(StopReason.FORCE_LIMIT, lambda t, y: y[0] - threshold,
+                                        0.5 * peak),))
+    assert traj.reason is StopReason.FORCE_LIMIT, traj.t_end
+    assert abs(math.sin(w * traj.t_end) / w - threshold) <= 1e-6 * peak
+    assert traj.t_end <= math.pi / (2.0 * w)

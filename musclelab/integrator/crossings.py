@@ -14,12 +14,38 @@ import math
 from ..trajectory import Crossing
 from .steps import dense_value
 
-#: :meth:`Watch.peak`'s probes of a step (fractions), and its golden-section search around the
-#: largest (to about 1e-4 of the step).
+#: :func:`peak_fraction`'s probes of a step (fractions), and its golden-section search around
+#: the largest (to about 1e-4 of the step).
 PROBES = (0.25, 0.5, 0.75)
 PROBE_SPACING = 0.25
 GOLDEN = (math.sqrt(5.0) - 1.0) / 2.0
 PEAK_ITERATIONS = 16
+
+
+def peak_fraction(along) -> float | None:
+    """A fraction of a step where ``along(x)`` (a stop's function along the step's dense
+    output, smooth: the inputs' breakpoints end steps) is at or past zero, near its largest
+    inside the step; None where it stays below zero there. Three probes, and a
+    golden-section search around the largest."""
+    best_x, best = max(((x, along(x)) for x in PROBES), key=lambda item: item[1])
+    if best >= 0.0:
+        return best_x
+    lo, hi = best_x - PROBE_SPACING, best_x + PROBE_SPACING
+    a, b = hi - GOLDEN * (hi - lo), lo + GOLDEN * (hi - lo)
+    ga, gb = along(a), along(b)
+    for _ in range(PEAK_ITERATIONS):
+        if ga >= 0.0 or gb >= 0.0:
+            break
+        if ga > gb:
+            hi, b, gb = b, a, ga
+            a = hi - GOLDEN * (hi - lo)
+            ga = along(a)
+        else:
+            lo, a, ga = a, b, gb
+            b = lo + GOLDEN * (hi - lo)
+            gb = along(b)
+    x, value = (a, ga) if ga >= gb else (b, gb)
+    return x if value >= 0.0 else None
 
 
 def sign(v: float) -> int:
@@ -115,33 +141,9 @@ class Watch:
         return changed or [], reached or [], near or []
 
     def peak(self, i: int, t0, y0, h, q) -> float | None:
-        """The fraction of the step where stop ``i``'s function, largest inside the step (on
-        the dense output), is at or past zero; None where it stays below zero. Three probes
-        and a golden-section search around the largest: the function is smooth inside a step
-        (its inputs' breakpoints end steps)."""
+        """:func:`peak_fraction` of stop ``i``'s function along the step's dense output."""
         g = self._stop_functions[i]
-
-        def at(x):
-            return g(t0 + x * h, dense_value(y0, h, q, x))
-
-        best_x, best = max(((x, at(x)) for x in PROBES), key=lambda item: item[1])
-        if best < 0.0:
-            lo, hi = best_x - PROBE_SPACING, best_x + PROBE_SPACING
-            a, b = hi - GOLDEN * (hi - lo), lo + GOLDEN * (hi - lo)
-            ga, gb = at(a), at(b)
-            for _ in range(PEAK_ITERATIONS):
-                if ga >= 0.0 or gb >= 0.0:
-                    break
-                if ga > gb:
-                    hi, b, gb = b, a, ga
-                    a = hi - GOLDEN * (hi - lo)
-                    ga = at(a)
-                else:
-                    lo, a, ga = a, b, gb
-                    b = lo + GOLDEN * (hi - lo)
-                    gb = at(b)
-            best_x, best = (a, ga) if ga >= gb else (b, gb)
-        return best_x if best >= 0.0 else None
+        return peak_fraction(lambda x: g(t0 + x * h, dense_value(y0, h, q, x)))
 
     def locate_kink(self, i: int, t, y, h, q) -> float:
         """Fraction of the step where kink ``i`` is crossed."""

@@ -20,6 +20,7 @@ import numpy as np
 from ..domain import StateOutOfDomain
 from ..roots import NoBracket, brentq
 from ..trajectory import Crossing, StopReason
+from .crossings import peak_fraction
 from .driver import KINK_PASSES, MAX_FACTOR, MAX_STEPS, MIN_FACTOR, SAFETY, _left_of
 from .steps import ARITHMETIC_ERRORS, START_FRACTION
 from .tableaux import A2, A3, A4, A5, A6, DENSE_P, B, C, E
@@ -182,12 +183,15 @@ def _initial_step(f, t, y, f0, span, rtol, atol):
     return min(START_FRACTION * min(100 * h0, h1), span)
 
 
+def _along(g, t, y, h, q):
+    """``g`` along the step's dense output, as a function of the fraction of the step."""
+    return lambda x: g(t + x * h, _dense_value(y, h, q, x))
+
+
 def _locate(g, t, y, h, q, x_hi=1.0):
     """The fraction of the step where ``g`` along the dense output changes sign."""
-    def along(x):
-        return g(t + x * h, _dense_value(y, h, q, x))
     try:
-        return brentq(along, 0.0, x_hi, xtol=1e-14)
+        return brentq(_along(g, t, y, h, q), 0.0, x_hi, xtol=1e-14)
     except NoBracket:
         return x_hi
 
@@ -232,6 +236,10 @@ def integrate_vector(f, t_start, y_start, t_stop, *, rtol=1e-7, atol=1e-10, kink
     step, error = (_dopri4, _error4) if n == 4 else (_dopri, _error)
     kink_fns = [k.function for k in kinks]
     stop_fns = [s.function for s in stops]
+    margins = [s.margin for s in stops]
+    # the stops with a margin: their values at the last step's end (searched inside a step
+    # that ends, or starts, within the margin of zero)
+    last = [g(t_start, y) if m is not None else -math.inf for g, m in zip(stop_fns, margins)]
     t0s, hs, y0s, ks, crossings = [], [], [], [], []
     t, h, n_rhs, reason, stop_hit = t_start, None, 0, StopReason.COMPLETED, None
     # 0: on the kink at the start, its side is taken from the first step (no crossing)
@@ -301,11 +309,24 @@ def integrate_vector(f, t_start, y_start, t_stop, *, rtol=1e-7, atol=1e-10, kink
                     x = _locate(kink_fns[first], t, y, h, q)
                 crossed = [i for i in crossed if i == redone_to] if redone_to is not None \
                     else crossed
-            # a stop reached ends the step, and the run, there
-            hit = [i for i, g in enumerate(stop_fns) if g(t + h, y_new) >= 0.0]
+            # a stop reached ends the step, and the run, there: at its end, or inside it
+            hit, peaks = [], {}
+            for i, g in enumerate(stop_fns):
+                v = g(t + h, y_new)
+                if v >= 0.0:
+                    hit.append(i)
+                elif margins[i] is not None:
+                    if v > -margins[i] or last[i] > -margins[i]:
+                        q = q or _dense(k)
+                        x_peak = peak_fraction(_along(g, t, y, h, q))
+                        if x_peak is not None:
+                            hit.append(i)
+                            peaks[i] = x_peak
+                    last[i] = v
             if hit:
                 q = q or _dense(k)
-                x, stop_hit = min((_locate(stop_fns[i], t, y, h, q), i) for i in hit)
+                x, stop_hit = min((_locate(stop_fns[i], t, y, h, q, peaks.get(i, 1.0)), i)
+                                  for i in hit)
                 t0s.append(t)
                 hs.append(h)
                 y0s.append(y)
