@@ -271,3 +271,29 @@ def test_the_table_of_outcomes():
     assert "release_speed [m/s]" in lines[0]
     assert len(lines) == 4 and lines[3].startswith('"str","evolution",false,false,,,')
     assert repr(s) == "<Sweep of 3 lanes over 1 s: 2 reached the end, 1 refused>"
+
+
+@settings(max_examples=60)
+@given(st.lists(st.tuples(st.floats(-1e-3, 1e-3), st.floats(0.01, 0.06), st.floats(1e-4, 0.05),
+                          st.lists(st.floats(-0.5, 0.5), min_size=4, max_size=4)),
+                min_size=1, max_size=8),
+       st.floats(0.0, 1.0))
+def test_the_lanes_search_a_step_for_a_stop_as_the_scalar_run_does(steps, lift):
+    """The kernel's search inside a step (a stop reached and left within it) gives, lane by
+    lane, the fraction :func:`~musclelab.integrator.crossings.peak_fraction` gives the same
+    stop along the same dense output: the same probes and search, to the last bit."""
+    from musclelab.integrator.crossings import peak_fraction
+    from musclelab.integrator.steps import dense_value
+
+    c0 = np.array([s[0] for s in steps])
+    y0 = np.array([s[1] for s in steps])
+    h = np.array([s[2] for s in steps])
+    q = tuple(np.array([s[3][j] for s in steps]) for j in range(4))
+    # g = c0 + (y - y0) * -1, lifted so that some peaks pass zero and some do not
+    c0 = c0 + y0 - lift * 1e-3
+    x = kernel._peak(c0, -np.ones(len(steps)), y0, h, q)
+    for i in range(len(steps)):
+        qi = [float(part[i]) for part in q]
+        expected = peak_fraction(lambda s: float(c0[i]) - dense_value(float(y0[i]), float(h[i]),
+                                                                        qi, s))
+        assert (np.isnan(x[i]) and expected is None) or x[i] == expected, (i, x[i], expected)

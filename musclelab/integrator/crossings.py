@@ -96,7 +96,7 @@ class Watch:
         self._kink_functions = tuple(k.function for k in self.kinks)
         self._stop_functions = tuple(s.function for s in self.stops)
         self._stop_checks = tuple((s.function, s.margin) for s in self.stops)
-        # the values of the stops with a margin at the last step's end
+        # the values of the stops with a margin at the last step's end (the next one's start)
         self._last = [-math.inf] * len(self.stops)
         self.signs = [None] * len(self.kinks)
         self.crossings: list[Crossing] = []
@@ -139,6 +139,13 @@ class Watch:
         if changed is None and reached is None and near is None:
             return None
         return changed or [], reached or [], near or []
+
+    def moved(self, t: float, y: float) -> None:
+        """The step just accepted was redone to end at ``(t, y)``: the stops with a margin
+        take their values there (the next step's start)."""
+        for i, (g, margin) in enumerate(self._stop_checks):
+            if margin is not None:
+                self._last[i] = g(t, y)
 
     def peak(self, i: int, t0, y0, h, q) -> float | None:
         """:func:`peak_fraction` of stop ``i``'s function along the step's dense output."""

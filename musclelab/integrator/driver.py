@@ -201,6 +201,7 @@ def integrate(f, t_start, y_start, t_stop, *, rtol=1e-7, atol=1e-10, jac=None,
                         h = 0.5 * x * h
                         continue
                     n_rhs += calls
+                    watch.moved(t + h_used, y_new)
                 if kink is not None:
                     watch.cross(kink[0], t + h_used if redo else t + x * h)
             if stiff:

@@ -19,6 +19,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..formulations.base import CHANGE_WINDOW_SIGMAS, MAX_CHANGE_SIGMAS
+from ..integrator.crossings import GOLDEN, PEAK_ITERATIONS, PROBE_SPACING, PROBES
 from ..integrator.driver import KINK_PASSES, MAX_FACTOR, MAX_STEPS, MIN_FACTOR, SAFETY
 from ..integrator.radau import MAX_FACTOR as R_MAX_FACTOR
 from ..integrator.radau import MAX_ITERATIONS
@@ -122,8 +123,8 @@ def _dense_value(y0, h, q, x):
 
 
 def _locate(c0, c1, t0, y0, h, q, s_old, x_hi, before):
-    """The fraction x in (0, x_hi] of each lane's step where ``g = c0 + c1 y`` leaves the
-    sign ``s_old`` on the dense output, to the bracket of
+    """The fraction x in (0, x_hi] (``x_hi`` per lane, or one for all) of each lane's step
+    where ``g = c0 + c1 y`` leaves the sign ``s_old`` on the dense output, to the bracket of
     :func:`~musclelab.integrator.crossings.locate` (``(hi - lo) |h| < 1e-14 max(1, |t0|)``):
     the first fraction past the crossing, or where ``before`` (per lane, or one for all) the
     last one still inside.
@@ -134,7 +135,7 @@ def _locate(c0, c1, t0, y0, h, q, s_old, x_hi, before):
     far is taken (as the scalar search does after its 60 iterations)."""
     n = len(c0)
     lo = np.zeros(n)
-    hi = np.full(n, float(x_hi))
+    hi = np.array(np.broadcast_to(np.asarray(x_hi, dtype=float), (n,)))
     g_lo = c0 + c1 * y0
     g_hi = c0 + c1 * _dense_value(y0, h, q, hi)
     at_zero = g_lo == 0.0
@@ -433,7 +434,7 @@ class _State:
         model.clamp = self.clamp.copy()
         self.rtol, self.atol, self.near_speed = rtol, atol, near_speed
         self.kc0, self.kc1 = model.kinks
-        self.sc0, self.sc1 = model.stops
+        self.sc0, self.sc1, self.smargin = model.stops
         self.reason = np.full(n, COMPLETED, dtype=np.int8)
         self.stop_of = np.full(n, -1, dtype=np.int64)
         self.steps = np.zeros(n, dtype=np.int64)
@@ -615,7 +616,21 @@ def _after(z, m, idx, good, attempt):
     s_old = np.where(unknown, s_new, s_old)
     _set_rows(z.signs, lanes, s_old)
     changed = (s_new != 0) & (s_new != s_old)
-    reached = (_rows(z.sc0, lanes) + _rows(z.sc1, lanes) * yn[:, None]) >= 0.0
+    sc0, sc1 = _rows(z.sc0, lanes), _rows(z.sc1, lanes)
+    g_new = sc0 + sc1 * yn[:, None]
+    reached = g_new >= 0.0
+    # a stop with a margin, within it of zero at either end: searched inside the step
+    # (Watch.after, Watch.peak); NaN margins compare False
+    margin = _rows(z.smargin, lanes)
+    near = ~reached & ((g_new > -margin) | (sc0 + sc1 * yg[:, None] > -margin))
+    x_hi = np.ones(reached.shape)
+    if near.any():
+        rn, jn = np.nonzero(near)
+        qn = _coefficients(st, q, k, good[rn])
+        x_peak = _peak(sc0[rn, jn], sc1[rn, jn], yg[rn], hg[rn], qn)
+        found = ~np.isnan(x_peak)
+        reached[rn[found], jn[found]] = True
+        x_hi[rn[found], jn[found]] = x_peak[found]
     crossing = changed.any(axis=1) | reached.any(axis=1)
     kink_of = np.full(good.size, -1)
     stop_at = np.full(good.size, -1)
@@ -632,7 +647,8 @@ def _after(z, m, idx, good, attempt):
         x_all = _locate(np.concatenate([z.kc0[lc[rk], jk], z.sc0[lc[rs], js]]),
                         np.concatenate([z.kc1[lc[rk], jk], z.sc1[lc[rs], js]]),
                         tc[w], yc[w], hc[w], tuple(part[w] for part in qc),
-                        np.concatenate([s_old[c][rk, jk], -np.ones(rs.size)]), 1.0,
+                        np.concatenate([s_old[c][rk, jk], -np.ones(rs.size)]),
+                        np.concatenate([np.ones(rk.size), x_hi[c][rs, js]]),
                         np.arange(w.size) >= rk.size)
         best_k, x_k = _first(rk, jk, x_all[:rk.size], c.size)
         best_s, x_s = _first(rs, js, x_all[rk.size:], c.size)
@@ -835,6 +851,40 @@ def _coefficients(st, q, k, sel):
         return dq
     s = st[sel]
     return tuple(np.where(s, q[j][sel], dq[j]) for j in range(4))
+
+
+def _peak(c0, c1, y0, h, q):
+    """:func:`~musclelab.integrator.crossings.peak_fraction` of ``g = c0 + c1 y`` along each
+    lane's dense output: a fraction where ``g >= 0`` near its largest in the step, NaN where
+    it stays below zero (the same probes and golden-section search, lane by lane)."""
+    def along(x):
+        return c0 + c1 * _dense_value(y0, h, q, x)
+
+    probes = np.array(PROBES)
+    values = np.array([along(x) for x in PROBES])
+    best_i = np.argmax(values, axis=0)  # the first largest, as max() takes it
+    columns = np.arange(c0.size)
+    best_x, best = probes[best_i], values[best_i, columns]
+    lo, hi = best_x - PROBE_SPACING, best_x + PROBE_SPACING
+    a, b = hi - GOLDEN * (hi - lo), lo + GOLDEN * (hi - lo)
+    ga, gb = along(a), along(b)
+    active = ~(best >= 0.0)
+    for _ in range(PEAK_ITERATIONS):
+        active &= ~((ga >= 0.0) | (gb >= 0.0))
+        if not active.any():
+            break
+        left, right = active & (ga > gb), active & ~(ga > gb)
+        hi, b_next, gb_next = np.where(left, b, hi), np.where(left, a, b), np.where(left, ga, gb)
+        lo, a_next, ga_next = np.where(right, a, lo), np.where(right, b, a), np.where(right, gb, ga)
+        a = np.where(left, hi - GOLDEN * (hi - lo), a_next)
+        b = np.where(right, lo + GOLDEN * (hi - lo), b_next)
+        ga = np.where(left, along(a), ga_next)
+        gb = np.where(right, along(b), gb_next)
+    x = np.where(ga >= gb, a, b)
+    value = np.where(ga >= gb, ga, gb)
+    x = np.where(best >= 0.0, best_x, x)
+    value = np.where(best >= 0.0, best, value)
+    return np.where(value >= 0.0, x, np.nan)
 
 
 def _first(rows, cols, x, n):

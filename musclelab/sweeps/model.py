@@ -44,9 +44,10 @@ class LaneModel:
     :func:`musclelab.integrator.driver._left_of` does, so that a step acts only after it.
     ``kinks`` and ``stops`` are ``(c0, c1)`` pairs of arrays of shape ``(n, k)``, with
     ``c1 = 0`` for a kink or stop a lane does not have (``c0 = 1`` for a kink, ``-1`` for a
-    stop: never crossed, never reached). The numeric constants are views of the rows of one
-    table (:meth:`take` gathers that): change their values in place, do not rebind them; only
-    the flags and ``clamp`` are arrays of their own.
+    stop: never crossed, never reached); ``stops`` has a third array, each stop's margin
+    (:class:`~musclelab.trajectory.Stop`; NaN: none). The numeric constants are views of the
+    rows of one table (:meth:`take` gathers that): change their values in place, do not
+    rebind them; only the flags and ``clamp`` are arrays of their own.
     """
 
     def __init__(self, constants: dict, kinks, stops):
