@@ -1,4 +1,5 @@
-"""Brent's method for a root of a scalar function in a bracket, in pure Python.
+"""Brent's method for a root of a scalar function in a bracket, and a golden-section search
+for a minimum, in pure Python.
 
 The algorithm of ``scipy.optimize.brentq`` (Brent 1973, *Algorithms for Minimization without
 Derivatives*, ch. 4; scipy's ``brentq.c``) written out, so that the solver needs no
@@ -11,6 +12,8 @@ from __future__ import annotations
 
 import math
 
+#: The golden section's ratio, (sqrt 5 - 1) / 2.
+GOLDEN = 0.6180339887498949
 #: scipy's default relative tolerance, 4 machine epsilons.
 RTOL = 4.0 * 2.220446049250313e-16
 MAX_ITERATIONS = 100
@@ -87,3 +90,23 @@ def brentq(f, a: float, b: float, *, xtol: float = 2e-12, rtol: float = RTOL,
         x_cur += s_cur if abs(s_cur) > delta else (delta if s_bis > 0.0 else -delta)
         f_cur = f(x_cur)
     return x_cur
+
+
+def golden_minimum(fun, lo: float, hi: float, xtol: float = 1e-8) -> tuple[float, float]:
+    """Minimum of a unimodal ``fun`` on ``[lo, hi]`` by golden-section search, to a bracket
+    narrower than ``xtol``: ``(x, fun(x))`` at the bracket's middle."""
+    r = GOLDEN
+    a, b = lo, hi
+    c, d = b - r * (b - a), a + r * (b - a)
+    fc, fd = fun(c), fun(d)
+    while b - a > xtol:
+        if fc < fd:
+            b, d, fd = d, c, fc
+            c = b - r * (b - a)
+            fc = fun(c)
+        else:
+            a, c, fc = c, d, fd
+            d = a + r * (b - a)
+            fd = fun(d)
+    x = 0.5 * (a + b)
+    return x, fun(x)

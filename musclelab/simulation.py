@@ -20,7 +20,7 @@ from .formulations import get_formulation
 from .loading import phase_spans
 from .parameters import MuscleParameters, check_parameters
 from .result import COLUMNS, Event, PhaseChange, Result
-from .roots import NoBracket, brentq
+from .roots import NoBracket, brentq, golden_minimum
 from .trajectory import PiecewiseTrajectory, StopReason
 from .validation import check_range
 
@@ -281,7 +281,7 @@ def speed_events(t, v, vmax, speed_at, ok) -> list:
         if margin[i] > TOUCH_FRACTION * vmax:
             continue
         try:
-            t_min, m_min = _golden_minimum(lambda tt: speed_at(tt) + vmax, t[i - 1], t[i + 1])
+            t_min, m_min = golden_minimum(lambda tt: speed_at(tt) + vmax, t[i - 1], t[i + 1])
         except REFINE_ERRORS:
             t_min, m_min = float(t[i]), float(margin[i])
         if m_min <= TOUCH_TOLERANCE * vmax:
@@ -297,25 +297,6 @@ def speed_events(t, v, vmax, speed_at, ok) -> list:
             ts = float(t[i] + (t[i + 1] - t[i]) * (s0 - threshold) / (s0 - s1))
         events.append(Event.make("steady_state", ts, threshold=f"{threshold * 1e3:.2g}"))
     return events
-
-
-def _golden_minimum(fun, lo, hi, xtol=1e-8):
-    """Minimum of a unimodal ``fun`` on ``[lo, hi]`` by golden-section search: (x, fun(x))."""
-    r = 0.6180339887498949
-    a, b = lo, hi
-    c, d = b - r * (b - a), a + r * (b - a)
-    fc, fd = fun(c), fun(d)
-    while b - a > xtol:
-        if fc < fd:
-            b, d, fd = d, c, fc
-            c = b - r * (b - a)
-            fc = fun(c)
-        else:
-            a, c, fc = c, d, fd
-            d = a + r * (b - a)
-            fd = fun(d)
-    x = 0.5 * (a + b)
-    return x, fun(x)
 
 
 def _summary(out, events) -> str:

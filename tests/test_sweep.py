@@ -283,7 +283,6 @@ def test_the_lanes_search_a_step_for_a_stop_as_the_scalar_run_does(steps, lift):
     lane, the fraction :func:`~musclelab.integrator.crossings.peak_fraction` gives the same
     stop along the same dense output: the same probes and search, to the last bit."""
     from musclelab.integrator.crossings import peak_fraction
-    from musclelab.integrator.steps import dense_value
 
     c0 = np.array([s[0] for s in steps])
     y0 = np.array([s[1] for s in steps])
@@ -293,7 +292,13 @@ def test_the_lanes_search_a_step_for_a_stop_as_the_scalar_run_does(steps, lift):
     c0 = c0 + y0 - lift * 1e-3
     x = kernel._peak(c0, -np.ones(len(steps)), y0, h, q)
     for i in range(len(steps)):
-        qi = [float(part[i]) for part in q]
-        expected = peak_fraction(lambda s: float(c0[i]) - dense_value(float(y0[i]), float(h[i]),
-                                                                        qi, s))
+        expected = peak_fraction(_along_line(float(c0[i]), float(y0[i]), float(h[i]),
+                                             [float(part[i]) for part in q]))
         assert (np.isnan(x[i]) and expected is None) or x[i] == expected, (i, x[i], expected)
+
+
+def _along_line(c0, y0, h, q):
+    """``g = c0 - y`` along the dense output ``(y0, h, q)``, by the scalar formula."""
+    from musclelab.integrator.steps import dense_value
+
+    return lambda x: c0 - dense_value(y0, h, q, x)

@@ -11,41 +11,27 @@ from __future__ import annotations
 
 import math
 
+from ..roots import golden_minimum
 from ..trajectory import Crossing
 from .steps import dense_value
 
 #: :func:`peak_fraction`'s probes of a step (fractions), and its golden-section search around
-#: the largest (to about 1e-4 of the step).
+#: the largest (to a bracket of 1e-4 of the step).
 PROBES = (0.25, 0.5, 0.75)
-PROBE_SPACING = 0.25
-GOLDEN = (math.sqrt(5.0) - 1.0) / 2.0
-PEAK_ITERATIONS = 16
+PROBE_SPACING, PEAK_XTOL = 0.25, 1e-4
 
 
 def peak_fraction(along) -> float | None:
     """A fraction of a step where ``along(x)`` (a stop's function along the step's dense
-    output, smooth: the inputs' breakpoints end steps) is at or past zero, near its largest
-    inside the step; None where it stays below zero there. Three probes, and a
+    output, smooth: the inputs' breakpoints end steps) is at or past zero, at a probe or at
+    its largest inside the step; None where it stays below zero there. Three probes, then a
     golden-section search around the largest."""
     best_x, best = max(((x, along(x)) for x in PROBES), key=lambda item: item[1])
     if best >= 0.0:
         return best_x
-    lo, hi = best_x - PROBE_SPACING, best_x + PROBE_SPACING
-    a, b = hi - GOLDEN * (hi - lo), lo + GOLDEN * (hi - lo)
-    ga, gb = along(a), along(b)
-    for _ in range(PEAK_ITERATIONS):
-        if ga >= 0.0 or gb >= 0.0:
-            break
-        if ga > gb:
-            hi, b, gb = b, a, ga
-            a = hi - GOLDEN * (hi - lo)
-            ga = along(a)
-        else:
-            lo, a, ga = a, b, gb
-            b = lo + GOLDEN * (hi - lo)
-            gb = along(b)
-    x, value = (a, ga) if ga >= gb else (b, gb)
-    return x if value >= 0.0 else None
+    x, value = golden_minimum(lambda s: -along(s), best_x - PROBE_SPACING,
+                              best_x + PROBE_SPACING, PEAK_XTOL)
+    return x if value <= 0.0 else None
 
 
 def sign(v: float) -> int:

@@ -19,7 +19,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..formulations.base import CHANGE_WINDOW_SIGMAS, MAX_CHANGE_SIGMAS
-from ..integrator.crossings import GOLDEN, PEAK_ITERATIONS, PROBE_SPACING, PROBES
+from ..integrator.crossings import PEAK_XTOL, PROBE_SPACING, PROBES
 from ..integrator.driver import KINK_PASSES, MAX_FACTOR, MAX_STEPS, MIN_FACTOR, SAFETY
 from ..integrator.radau import MAX_FACTOR as R_MAX_FACTOR
 from ..integrator.radau import MAX_ITERATIONS
@@ -49,6 +49,7 @@ from ..integrator.tableaux import (
     C,
     E,
 )
+from ..roots import GOLDEN
 from ..trajectory import StopReason
 
 _EPS = 2.220446049250313e-16
@@ -855,36 +856,32 @@ def _coefficients(st, q, k, sel):
 
 def _peak(c0, c1, y0, h, q):
     """:func:`~musclelab.integrator.crossings.peak_fraction` of ``g = c0 + c1 y`` along each
-    lane's dense output: a fraction where ``g >= 0`` near its largest in the step, NaN where
-    it stays below zero (the same probes and golden-section search, lane by lane)."""
-    def along(x):
-        return c0 + c1 * _dense_value(y0, h, q, x)
+    lane's dense output: a fraction where ``g >= 0`` (at a probe or at its largest in the
+    step), NaN where it stays below zero: the same probes and golden-section steps
+    (:func:`~musclelab.roots.golden_minimum` of ``-g``), lane by lane."""
+    def fun(x):  # -g, the function golden_minimum minimises
+        return -(c0 + c1 * _dense_value(y0, h, q, x))
 
-    probes = np.array(PROBES)
-    values = np.array([along(x) for x in PROBES])
+    values = np.array([-fun(x) for x in PROBES])
     best_i = np.argmax(values, axis=0)  # the first largest, as max() takes it
-    columns = np.arange(c0.size)
-    best_x, best = probes[best_i], values[best_i, columns]
-    lo, hi = best_x - PROBE_SPACING, best_x + PROBE_SPACING
-    a, b = hi - GOLDEN * (hi - lo), lo + GOLDEN * (hi - lo)
-    ga, gb = along(a), along(b)
-    active = ~(best >= 0.0)
-    for _ in range(PEAK_ITERATIONS):
-        active &= ~((ga >= 0.0) | (gb >= 0.0))
-        if not active.any():
-            break
-        left, right = active & (ga > gb), active & ~(ga > gb)
-        hi, b_next, gb_next = np.where(left, b, hi), np.where(left, a, b), np.where(left, ga, gb)
-        lo, a_next, ga_next = np.where(right, a, lo), np.where(right, b, a), np.where(right, gb, ga)
-        a = np.where(left, hi - GOLDEN * (hi - lo), a_next)
-        b = np.where(right, lo + GOLDEN * (hi - lo), b_next)
-        ga = np.where(left, along(a), ga_next)
-        gb = np.where(right, along(b), gb_next)
-    x = np.where(ga >= gb, a, b)
-    value = np.where(ga >= gb, ga, gb)
-    x = np.where(best >= 0.0, best_x, x)
-    value = np.where(best >= 0.0, best, value)
-    return np.where(value >= 0.0, x, np.nan)
+    best_x, best = np.array(PROBES)[best_i], values[best_i, np.arange(c0.size)]
+    a, b = best_x - PROBE_SPACING, best_x + PROBE_SPACING
+    c, d = b - GOLDEN * (b - a), a + GOLDEN * (b - a)
+    fc, fd = fun(c), fun(d)
+    searched = ~(best >= 0.0)
+    active = searched & (b - a > PEAK_XTOL)
+    while active.any():
+        left, right = active & (fc < fd), active & ~(fc < fd)
+        b, d, fd = np.where(left, d, b), np.where(left, c, d), np.where(left, fc, fd)
+        a, c, fc = np.where(right, c, a), np.where(right, d, c), np.where(right, fd, fc)
+        c = np.where(left, b - GOLDEN * (b - a), c)
+        d = np.where(right, a + GOLDEN * (b - a), d)
+        fc = np.where(left, fun(c), fc)
+        fd = np.where(right, fun(d), fd)
+        active = searched & (b - a > PEAK_XTOL)
+    x = 0.5 * (a + b)
+    found = np.where(searched, fun(x) <= 0.0, True)
+    return np.where(found, np.where(searched, x, best_x), np.nan)
 
 
 def _first(rows, cols, x, n):
