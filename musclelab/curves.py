@@ -181,6 +181,12 @@ class ParallelElement:
         return self.c1 / (2.0 * self.c2) * np.expm1(np.minimum(self.c2 * s * s, MAX_EXPONENT))
 
 
+#: A force-limit stop is searched inside a step once the tendon carries this fraction of the
+#: limit at either end of it (:meth:`Tendon.search_margin`): a force can rise past the limit
+#: and fall back between two step ends.
+LIMIT_SEARCH_FRACTION = 0.5
+
+
 class Tendon:
     """Tendon force–length curve (Christensen et al. 2002; thesis eq. 3.5; model.md §4).
 
@@ -231,6 +237,13 @@ class Tendon:
         """Inverse for ``F >= 0``: ``LT = LsT + (L0T - LsT)/J ln(F (e^J - 1)/F0M + 1)``."""
         f = np.asarray(force, dtype=float)
         return self.slack_length + np.log1p(np.maximum(f, 0.0) / self._scale) / self._rate
+
+    def search_margin(self, force_limit: float) -> float:
+        """How far [m] below its length at ``force_limit`` the tendon is at LIMIT_SEARCH_FRACTION
+        of that force: a force-limit stop's margin (:class:`~musclelab.trajectory.Stop`, the
+        step searched inside once the tendon is past it)."""
+        return float(self.length(force_limit)) - float(self.length(LIMIT_SEARCH_FRACTION
+                                                                   * force_limit))
 
     def length_and_compliance(self, force):
         """``(LT(F), dLT/dF)`` for ``F >= 0`` (vectorised): the inverse and its slope

@@ -114,12 +114,10 @@ class _Length(_Simple):
         self.tendon_force_slope_scalar = lambda t, LM: -slope(L(t) - LM)
 
     def stops(self, force_limit: float) -> tuple[Stop, ...]:
-        # FT(L - LM) reaches the limit where the tendon reaches its length at the limit; a
-        # step that ends with the tendon past its length at half the limit is searched inside
-        # (L(t) and LM can both turn within a step: the force can rise past the limit and
-        # fall back between the step's ends)
+        # FT(L - LM) reaches the limit where the tendon reaches its length at the limit (L(t)
+        # and LM can both turn within a step: searched inside it near the limit)
         stretched = float(self.tendon.length(force_limit))
-        margin = stretched - float(self.tendon.length(0.5 * force_limit))
+        margin = self.tendon.search_margin(force_limit)
         L = self.total_length_scalar
         return (Stop(StopReason.FORCE_LIMIT, lambda t, LM: L(t) - LM - stretched, margin),)
 

@@ -168,9 +168,9 @@ class JointDynamics:
             out = []
             for i, m, LT in self._tendon_lengths():
                 LT_limit = float(m.curves.tendon.length(m.force_limit))
-                # searched inside a step that ends past the length at half the limit (the
-                # foot rings: the force can pass the limit and fall back within a step)
-                margin = LT_limit - float(m.curves.tendon.length(0.5 * m.force_limit))
+                # searched inside a step near the limit (the foot rings: the force can pass
+                # the limit and fall back within a step)
+                margin = m.curves.tendon.search_margin(m.force_limit)
                 out.append(Stop(StopReason.ZERO_MUSCLE_LENGTH, lambda t, y, i=i: -y[i]))
                 out.append(Stop(StopReason.ZERO_TENDON_LENGTH, lambda t, y, LT=LT: -LT(t, y)))
                 out.append(Stop(StopReason.FORCE_LIMIT,

@@ -53,7 +53,7 @@ NEAR_VMAX = 2.0 * TOUCH_FRACTION
 #: The columns of a formulation's row of constants (:func:`_formulation_row`).
 ROW = ("slack", "ft_scale", "ft_rate", "L0M", "inv_L0M", "k_pe", "c2", "mu", "inv_two_var",
        "a", "b", "A", "least", "F0M", "scaled", "stretched", "limit", "vmax", "max_L",
-       "max_load", "max_LM0", "half_stretched")
+       "max_load", "max_LM0", "search_margin")
 
 
 def model_name(model) -> str | None:
@@ -94,7 +94,7 @@ def _formulation_row(f) -> list:
             1.0 / pe.resting_length, pe._k, pe.c2, fl.mu, fl._inv_two_var, f.a, f.b,
             f.a / f.F0M, MIN_ACTIVE_FRACTION * f.F0M, f.F0M, float(SCALED[f.name]),
             float(tendon.length(limit)), limit, f.vmax, limits["total_length"],
-            limits["load"], limits["initial_muscle_length"], float(tendon.length(0.5 * limit))]
+            limits["load"], limits["initial_muscle_length"], tendon.search_margin(limit)]
 
 
 class _Lanes:
@@ -295,7 +295,7 @@ def _lane_model(x, lane, held) -> LaneModel:
     kinks = (np.column_stack([np.where(held, L - row["slack"], 1.0), -row["L0M"]]),
              np.column_stack([np.where(held, -1.0, 0.0), ones]))
     # the force limit searched inside a step as ml.simulate's (loading.stops: its margin)
-    margin = np.where(held, row["stretched"] - row["half_stretched"], np.nan)
+    margin = np.where(held, row["search_margin"], np.nan)
     stops = (np.column_stack([np.zeros(n), np.where(held, L - row["stretched"], -1.0)]),
              np.column_stack([-ones, np.where(held, -1.0, 0.0)]),
              np.column_stack([np.full(n, np.nan), margin]))
