@@ -117,11 +117,14 @@ def _scan(lanes, LM_end, duration):
     below, upto = (grid < LM).sum(axis=1), (grid <= LM).sum(axis=1)  # NaN: neither
     # rows with a zero on their grid, or LM_end on two grid points at once: the general count
     general = zero.any(axis=1) | (upto - below > 1)
-    found, k = _signs_only(positive, negative, below, upto)
+    # the cells where g changes sign, and those where it falls (both ends valid)
+    change = (positive[:, :-1] & negative[:, 1:]) | (negative[:, :-1] & positive[:, 1:])
+    falls = positive[:, :-1] & negative[:, 1:]
+    found, k = _signs_only(change, falls, below, upto)
     if general.any():
         rows = np.flatnonzero(general)
         found[rows], k[rows] = _with_zeros(grid[rows], g[rows], valid[rows], zero[rows],
-                                           positive[rows], negative[rows], LM_end[rows])
+                                           change[rows], falls[rows], LM_end[rows])
     letters = np.array(list(LABELS), dtype=object)
     out = np.full(n, None, dtype=object)
     fine = found & (k < len(LABELS))
@@ -131,15 +134,13 @@ def _scan(lanes, LM_end, duration):
     return out
 
 
-def _signs_only(positive, negative, below, upto):
+def _signs_only(change, falls, below, upto):
     """``(found, k)`` for rows without a grid zero: the cell that holds ``LM_end`` is the
     first falling one among the (one or two) cells with ``x_i <= LM_end <= x_i+1``
     (``below``, ``upto``: the grid points under it, and up to it), and its label the number
     of sign changes up to it (:func:`_with_zeros` for the others)."""
-    n = positive.shape[0]
+    n = falls.shape[0]
     rows = np.arange(n)
-    change = (positive[:, :-1] & negative[:, 1:]) | (negative[:, :-1] & positive[:, 1:])
-    falls = positive[:, :-1] & negative[:, 1:]  # both ends valid
     cells = falls.shape[1]
     first = below - 1  # the cell [x_below-1, x_below] holds LM_end if LM_end > x_below-1
     second = below  # [x_below, x_below+1] holds it if LM_end == x_below
@@ -156,13 +157,11 @@ def _signs_only(positive, negative, below, upto):
     return found, k
 
 
-def _with_zeros(grid, g, valid, zero, positive, negative, LM_end):
+def _with_zeros(grid, g, valid, zero, change, falls, LM_end):
     """``(found, k)`` as :func:`musclelab.statics.intersections` labels the grid's items
     (sign changes and runs of zeros, model.md §7): the stable or neutral item nearest
     ``LM_end``, found where it holds ``LM_end``, and its index."""
     n = grid.shape[0]
-    change = (positive[:, :-1] & negative[:, 1:]) | (negative[:, :-1] & positive[:, 1:])
-    falls = positive[:, :-1] & negative[:, 1:]
     # runs of zeros: where each starts, and whether a single zero is stable
     start = zero & ~np.concatenate([np.zeros((n, 1), bool), zero[:, :-1]], axis=1)
     col = np.arange(grid.shape[1])
