@@ -14,7 +14,7 @@ import bqplot as bq
 import numpy as np
 
 from ..figures.factories import figure_init, legend_line
-from ..figures.marks import set_scale, set_xy
+from ..figures.marks import set_legend_range, set_scale, set_xy
 from ..figures.style import BLACK, BLUE, DARK, GREEN, GREY, LEGEND_ROOM, ORANGE
 
 SOLEUS, TIBIALIS = {"colors": [BLUE], "line_style": "solid"}, \
@@ -38,12 +38,6 @@ def _time_figure(css, title, ylabel):
     x, y = bq.LinearScale(min=0.0, max=1.0), bq.LinearScale()
     fig = bq.Figure()
     return fig, {"x": x, "y": y}, _axes(x, y, "time t [s]", ylabel)
-
-
-def _set_range(scale, lo: float, hi: float) -> None:
-    """A data range ``[lo, hi]`` with the room above it the legend takes (the labs' legends sit
-    at the top, over no data, as in :mod:`..figures.speed`)."""
-    set_scale(scale, lo, hi + LEGEND_ROOM * (hi - lo), sticky=False)
 
 
 def rotate(point, theta: float):
@@ -191,12 +185,12 @@ class AnkleFigures:
         set_xy(self.angle_line, t, deg)
         set_xy(self.range_lines, np.array([[0.0, t_end], [0.0, t_end]]),
                np.array([[lo, lo], [hi, hi]]))
-        _set_range(self.angle_scales["y"], min(lo, float(deg.min())) - 5,
-                   max(hi, float(deg.max())) + 5)
+        set_legend_range(self.angle_scales["y"], min(lo, float(deg.min())) - 5,
+                         max(hi, float(deg.max())) + 5, sticky=False)
         set_xy(self.force_sol, t, run.soleus.tendon_force)
         set_xy(self.force_ta, t, run.tibialis.tendon_force)
         top = float(max(run.soleus.tendon_force.max(), run.tibialis.tendon_force.max(), 1.0))
-        _set_range(self.force_scales["y"], 0.0, 1.1 * top)
+        set_legend_range(self.force_scales["y"], 0.0, 1.1 * top, sticky=False)
         vs, vt = run.soleus.contraction_speed, run.tibialis.contraction_speed
         set_xy(self.speed_sol, t, vs)
         set_xy(self.speed_ta, t, vt)
@@ -207,7 +201,7 @@ class AnkleFigures:
         finite = np.concatenate([vs[np.isfinite(vs)], vt[np.isfinite(vt)]])
         low = min(float(finite.min()) if finite.size else 0.0, -max(vmax_s, vmax_t))
         high = max(float(finite.max()) if finite.size else 0.0, 0.05)
-        _set_range(self.speed_scales["y"], 1.1 * low, 1.1 * high)
+        set_legend_range(self.speed_scales["y"], 1.1 * low, 1.1 * high, sticky=False)
 
     def draw_statics(self, snap) -> None:
         """The torque–angle plane and the activation plane (the second block)."""
@@ -251,7 +245,7 @@ class AnkleFigures:
                                  [torque for _, torque, _ in at]])
         top = float(np.nanmax(np.abs(torque))) if torque.size else 1.0
         set_scale(self.plane_scales["x"], x_lo, x_hi, sticky=False)
-        _set_range(self.plane_scales["y"], -1.15 * top, 1.15 * top)
+        set_legend_range(self.plane_scales["y"], -1.15 * top, 1.15 * top, sticky=False)
 
     def show_time(self, index: int) -> None:
         """The time cursor at sample ``index``: the foot, the dots, the plane's state point."""

@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from .geometry import THIN_EVERY, THIN_TOLERANCE, bent_samples, sticky_domain
-from .style import DARK
+from .style import DARK, LEGEND_ROOM
 
 
 def set_xy(mark, x, y, **extra) -> None:
@@ -64,6 +64,12 @@ def set_scale(scale, lo: float, hi: float, *, sticky: bool = True) -> None:
     if domain is not None:
         with scale.hold_sync():
             scale.min, scale.max = domain
+
+
+def set_legend_range(scale, lo: float, hi: float, *, sticky: bool = True) -> None:
+    """:func:`set_scale` to show ``[lo, hi]`` with the room above it that a legend at the top
+    takes (LEGEND_ROOM of the range: the labs' legends sit over no data)."""
+    set_scale(scale, lo, hi + LEGEND_ROOM * (hi - lo), sticky=sticky)
 
 
 class LineSet:

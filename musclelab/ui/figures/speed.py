@@ -8,8 +8,8 @@ import numpy as np
 from ..legend import Legend
 from .factories import figure_init, legend_dot, legend_line
 from .geometry import band_outline, padded, value_of
-from .marks import PointSet, set_attrs, set_scale, set_xy
-from .style import BLUE, EQ_SIZE, LEGEND_ROOM, LIMIT_SIZE, ORANGE, PURPLE, RED, TIME_DOT_SIZE
+from .marks import PointSet, set_attrs, set_legend_range, set_scale, set_xy
+from .style import BLUE, EQ_SIZE, LIMIT_SIZE, ORANGE, PURPLE, RED, TIME_DOT_SIZE
 from .time import TimeAxes
 
 
@@ -56,7 +56,7 @@ class SpeedFigure(TimeAxes):
             set_scale(self.scale_time, 0.0, t_end)
             lo, hi = padded(snap.contraction_speed, snap.tendon_speed,
                             include=[-1.15 * vmax, 0.15 * vmax])
-            set_scale(self.scale_speed, lo, hi + LEGEND_ROOM * (hi - lo))
+            set_legend_range(self.scale_speed, lo, hi)
             set_xy(self.limit_band, [0.0, t_end], [-vmax, -vmax],
                    labels=[f"−vmax = −{vmax:.2f} m/s"])
             self._band = band_outline(snap.t, snap.at_speed_limit)

@@ -13,13 +13,12 @@ import numpy as np
 from ..legend import Legend
 from .factories import figure_init, point_scatter
 from .geometry import fraction_of, padded, value_of
-from .marks import LineSet, PointSet, set_scale, set_xy
+from .marks import LineSet, PointSet, set_legend_range, set_scale, set_xy
 from .style import (
     BLACK,
     BLUE,
     DARK,
     EVENT_COLOURS,
-    LEGEND_ROOM,
     ORANGE,
     PIN_SIZE,
     PREDICTION,
@@ -154,9 +153,9 @@ class TimeFigure(TimeAxes):
             set_scale(self.scale_time, 0.0, max(float(snap.t[-1]), 1e-6))
             # room at the top for the legend
             lo, hi = padded(snap.tendon_force, snap.available_force, include=[0.0])
-            set_scale(self.scale_force, min(lo, 0.0), hi + LEGEND_ROOM * (hi - min(lo, 0.0)))
+            set_legend_range(self.scale_force, min(lo, 0.0), hi)
             lo, hi = padded(snap.muscle_length, snap.tendon_stretch, include=[0.0])
-            set_scale(self.scale_length, lo, hi + LEGEND_ROOM * (hi - lo))
+            set_legend_range(self.scale_length, lo, hi)
             self._series = np.vstack([
                 fraction_of(self.scale_force, snap.tendon_force),
                 fraction_of(self.scale_force, snap.available_force),
