@@ -138,6 +138,7 @@ class DenseTrajectory(Trajectory):
         self._t0_list = self.t0.tolist()
         self._y0_list = self.y0.tolist()
         self._q_list = self.q.tolist()
+        self._q_columns = np.ascontiguousarray(self.q.T)  # each coefficient's own row
 
     @property
     def steps(self) -> int:
@@ -146,11 +147,12 @@ class DenseTrajectory(Trajectory):
     def __call__(self, t) -> np.ndarray:
         """LM at the times ``t`` (inside ``[t_start, t_end]``), from the dense output."""
         t = np.asarray(t, dtype=float)
-        i = np.clip(np.searchsorted(self.t0, t, side="right") - 1, 0, self.t0.size - 1)
-        h = self.h[i]
-        x = (t - self.t0[i]) / h
-        q = self.q.T[:, i]  # the four coefficients, each at every time
-        return self.y0[i] + h * x * (q[0] + x * (q[1] + x * (q[2] + x * q[3])))
+        # the step holding each time (searchsorted's index is at most t0.size: no upper clip)
+        i = np.maximum(np.searchsorted(self.t0, t, side="right") - 1, 0)
+        h = self.h.take(i)
+        x = (t - self.t0.take(i)) / h
+        q0, q1, q2, q3 = (row.take(i) for row in self._q_columns)
+        return self.y0.take(i) + h * x * (q0 + x * (q1 + x * (q2 + x * q3)))
 
     def scalar(self, t: float) -> float:
         """LM at one time, in pure Python (root finding on the dense output)."""
