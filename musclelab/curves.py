@@ -138,6 +138,8 @@ class ParallelElement:
 
     def __call__(self, length):
         lam = np.asarray(length, dtype=float) / self.resting_length
+        if lam.size and lam.max() <= 1.0:  # all at or below the resting length: no force
+            return np.zeros_like(lam)
         s = np.maximum(lam * lam - 1.0, 0.0)
         return self._k * lam * s * np.exp(np.minimum(self.c2 * s * s, MAX_EXPONENT))
 

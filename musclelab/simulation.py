@@ -266,7 +266,9 @@ def speed_events(t, v, vmax, speed_at, ok) -> list:
     """Speed limit (v = -vmax) crossings and the start of the steady state, refined in time."""
     events = []
     margin = v + vmax
-    for i in np.flatnonzero(np.sign(margin[:-1]) * np.sign(margin[1:]) < 0):
+    # a speed that stays above TOUCH_FRACTION vmax of the limit neither crosses nor touches it
+    far = margin.size == 0 or margin.min() > TOUCH_FRACTION * vmax
+    for i in () if far else np.flatnonzero(np.sign(margin[:-1]) * np.sign(margin[1:]) < 0):
         try:
             tc = brentq(lambda tt: speed_at(tt) + vmax, t[i], t[i + 1], xtol=1e-12)
         except REFINE_ERRORS:
@@ -275,8 +277,8 @@ def speed_events(t, v, vmax, speed_at, ok) -> list:
                                  else "speed_limit_left", tc))
     # The speed can also just touch -vmax without crossing it: with tendon and parallel
     # element slack, v = -vmax fL phi reaches -vmax at LM = LM_opt, phi = 1 (model.md §5).
-    inner = np.flatnonzero((margin[1:-1] > 0) & (margin[1:-1] <= margin[:-2])
-                           & (margin[1:-1] <= margin[2:])) + 1
+    inner = () if far else np.flatnonzero((margin[1:-1] > 0) & (margin[1:-1] <= margin[:-2])
+                                          & (margin[1:-1] <= margin[2:])) + 1
     for i in inner:
         if margin[i] > TOUCH_FRACTION * vmax:
             continue
