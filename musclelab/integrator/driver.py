@@ -118,12 +118,14 @@ def integrate(f, t_start, y_start, t_stop, *, rtol=1e-7, atol=1e-10, jac=None,
             h_start, extra = initial_step(fs, t, y, k1, seg_end - t, rtol, atol, DOMAIN_ERRORS)
             h = h_start if h is None else min(h, h_start)
             n_rhs += extra
+        close = 1e-12 * max(1.0, abs(seg_end))  # a step ending this near the end ends on it
         while t < seg_end:
             if n_steps >= MAX_STEPS:
                 reason = StopReason.MAX_STEPS
                 break
-            h = min(h, max_step, seg_end - t)
-            if seg_end - (t + h) < 1e-12 * max(1.0, abs(seg_end)):
+            if h > max_step:
+                h = max_step
+            if seg_end - (t + h) < close:
                 h = seg_end - t
             stiff = switch.stiff
             try:
@@ -220,10 +222,12 @@ def integrate(f, t_start, y_start, t_stop, *, rtol=1e-7, atol=1e-10, jac=None,
                 switch.accepted_implicit(hj * factor)
             else:
                 k1 = k[6]
-                factor = MAX_FACTOR if err == 0.0 else min(MAX_FACTOR, SAFETY * err**-0.2)
+                factor = MAX_FACTOR if err == 0.0 else SAFETY * err**-0.2
+                if factor > MAX_FACTOR:
+                    factor = MAX_FACTOR
                 switch.accepted_explicit(hl)
             if kink is None:
-                h = h * max(factor, MIN_FACTOR)
+                h = h * (factor if factor > MIN_FACTOR else MIN_FACTOR)
         if reason is not StopReason.COMPLETED:
             break
     return log.trajectory(t_start, y_start, t, y, reason, watch.crossings, n_rhs)

@@ -18,22 +18,29 @@ START_FRACTION = 0.1
 ARITHMETIC_ERRORS = (OverflowError, ZeroDivisionError)
 
 
+# The tableau's entries as names of their own: the step reads them as globals, not by index.
+_C2, _C3, _C4, _C5 = C[1:5]
+(_A21,), (_A31, _A32), (_A41, _A42, _A43) = A2, A3, A4
+(_A51, _A52, _A53, _A54), (_A61, _A62, _A63, _A64, _A65) = A5, A6
+_B1, _B3, _B4, _B5, _B6 = B[0], B[2], B[3], B[4], B[5]  # B[1] is 0
+_E1, _E3, _E4, _E5, _E6, _E7 = E[0], E[2], E[3], E[4], E[5], E[6]  # E[1] is 0
+
+
 def dopri_step(f, t, y, h, k1, rtol, atol):
     """One Dormand–Prince step: the stages, the new state, the scaled error and Hairer's
     estimate of ``h |df/dy|`` from the last two stages (both at ``t + h``)."""
-    a2, a3, a4, a5, a6 = A2, A3, A4, A5, A6
-    k2 = f(t + C[1] * h, y + h * a2[0] * k1)
-    k3 = f(t + C[2] * h, y + h * (a3[0] * k1 + a3[1] * k2))
-    k4 = f(t + C[3] * h, y + h * (a4[0] * k1 + a4[1] * k2 + a4[2] * k3))
-    k5 = f(t + C[4] * h, y + h * (a5[0] * k1 + a5[1] * k2 + a5[2] * k3 + a5[3] * k4))
-    y6 = y + h * (a6[0] * k1 + a6[1] * k2 + a6[2] * k3 + a6[3] * k4 + a6[4] * k5)
-    k6 = f(t + h, y6)
-    b = B
-    y_new = y + h * (b[0] * k1 + b[2] * k3 + b[3] * k4 + b[4] * k5 + b[5] * k6)
-    k7 = f(t + h, y_new)
-    e = E
-    err_abs = h * (e[0] * k1 + e[2] * k3 + e[3] * k4 + e[4] * k5 + e[5] * k6 + e[6] * k7)
-    scale = atol + rtol * max(abs(y), abs(y_new))
+    k2 = f(t + _C2 * h, y + h * _A21 * k1)
+    k3 = f(t + _C3 * h, y + h * (_A31 * k1 + _A32 * k2))
+    k4 = f(t + _C4 * h, y + h * (_A41 * k1 + _A42 * k2 + _A43 * k3))
+    k5 = f(t + _C5 * h, y + h * (_A51 * k1 + _A52 * k2 + _A53 * k3 + _A54 * k4))
+    y6 = y + h * (_A61 * k1 + _A62 * k2 + _A63 * k3 + _A64 * k4 + _A65 * k5)
+    t_new = t + h
+    k6 = f(t_new, y6)
+    y_new = y + h * (_B1 * k1 + _B3 * k3 + _B4 * k4 + _B5 * k5 + _B6 * k6)
+    k7 = f(t_new, y_new)
+    err_abs = h * (_E1 * k1 + _E3 * k3 + _E4 * k4 + _E5 * k5 + _E6 * k6 + _E7 * k7)
+    size, size_new = abs(y), abs(y_new)
+    scale = atol + rtol * (size_new if size_new > size else size)  # max() without the call
     dy = y_new - y6
     h_lambda = abs(h * (k7 - k6) / dy) if dy != 0.0 else 0.0
     return (k1, k2, k3, k4, k5, k6, k7), y_new, abs(err_abs) / scale, h_lambda
