@@ -29,17 +29,18 @@ DOMAIN_ERRORS = (StateOutOfDomain, *ARITHMETIC_ERRORS)
 
 
 def _left_of(seg_end: float, t_stop: float, *functions):
-    """The ``functions`` of ``(t, y)`` evaluated at times nudged left of ``seg_end`` inside a
-    segment, so that a step in an input at ``seg_end`` (an activation switched on) acts only
-    after it (None stays None)."""
+    """``(t_left, nudged)``: the ``functions`` of ``(t, y)`` evaluated at times nudged left
+    of ``seg_end`` inside a segment, so that a step in an input at ``seg_end`` (an activation
+    switched on) acts only after it (None stays None), and the time ``t_left`` from which
+    they differ from ``functions`` (inf in the last segment, where they are the same)."""
     if seg_end == t_stop:
-        return functions
+        return math.inf, functions
     t_left = seg_end - 1e-12 * max(1.0, abs(seg_end))
 
     def nudged(g):
         return None if g is None else lambda tt, yy: g(tt if tt < t_left else t_left, yy)
 
-    return tuple(nudged(g) for g in functions)
+    return t_left, tuple(nudged(g) for g in functions)
 
 
 def integrate(f, t_start, y_start, t_stop, *, rtol=1e-7, atol=1e-10, jac=None,
@@ -104,7 +105,9 @@ def integrate(f, t_start, y_start, t_stop, *, rtol=1e-7, atol=1e-10, jac=None,
     h = first_step
     reason = StopReason.COMPLETED
     for seg_end in seg_ends:
-        fs, js, fjs = _left_of(seg_end, t_stop, f, jac, f_and_jac)
+        plain = (f, jac, f_and_jac)
+        t_left, nudged = _left_of(seg_end, t_stop, *plain)
+        fs, js, fjs = nudged
         try:
             k1 = fs(t, y)
         except DOMAIN_ERRORS:
@@ -127,6 +130,8 @@ def integrate(f, t_start, y_start, t_stop, *, rtol=1e-7, atol=1e-10, jac=None,
                 h = max_step
             if seg_end - (t + h) < close:
                 h = seg_end - t
+            # only a step that reaches t_left evaluates where the nudge changes anything
+            fs, js, fjs = nudged if t + h >= t_left else plain
             stiff = switch.stiff
             try:
                 if stiff:

@@ -245,15 +245,15 @@ def integrate_vector(f, t_start, y_start, t_stop, *, rtol=1e-7, atol=1e-10, kink
     # 0: on the kink at the start, its side is taken from the first step (no crossing)
     kink_signs = [0.0 if g(t, y) == 0.0 else math.copysign(1.0, g(t, y)) for g in kink_fns]
     for seg_end in seg_ends:
-        (fs,) = _left_of(seg_end, t_stop, f)
+        t_left, (nudged,) = _left_of(seg_end, t_stop, f)
         try:
-            k1 = fs(t, y)
+            k1 = nudged(t, y)
         except DOMAIN_ERRORS:
             reason = StopReason.DOMAIN
             break
         n_rhs += 1
         if h is None or t in restarts:
-            h_start = _initial_step(fs, t, y, k1, seg_end - t, rtol, atol)
+            h_start = _initial_step(nudged, t, y, k1, seg_end - t, rtol, atol)
             h = h_start if h is None else min(h, h_start)
             n_rhs += 1
         while t < seg_end:
@@ -263,6 +263,8 @@ def integrate_vector(f, t_start, y_start, t_stop, *, rtol=1e-7, atol=1e-10, kink
             h = min(h, max_step, seg_end - t)
             if seg_end - (t + h) < 1e-12 * max(1.0, abs(seg_end)):
                 h = seg_end - t
+            # only a step that reaches t_left evaluates where the nudge changes anything
+            fs = nudged if t + h >= t_left else f
             try:
                 k, y_new = step(fs, t, y, h, k1)
                 n_rhs += 6
