@@ -205,6 +205,7 @@ class Tendon:
         self.shape = shape
         self._scale = max_force / math.expm1(shape)
         self._rate = shape / (length_at_max_force - slack_length)
+        self._limit_lengths: dict[float, tuple[float, float]] = {}
 
     def __call__(self, length):
         stretch = np.maximum(np.asarray(length, dtype=float) - self.slack_length, 0.0)
@@ -246,6 +247,16 @@ class Tendon:
         step searched inside once the tendon is past it)."""
         return float(self.length(force_limit)) - float(self.length(LIMIT_SEARCH_FRACTION
                                                                    * force_limit))
+
+    def limit_lengths(self, force_limit: float) -> tuple[float, float]:
+        """``(length at force_limit, search_margin(force_limit))`` in m, computed once per
+        limit: a force-limit stop's zero and margin, which every run of a prescribed length
+        builds."""
+        known = self._limit_lengths.get(force_limit)
+        if known is None:
+            known = (float(self.length(force_limit)), self.search_margin(force_limit))
+            self._limit_lengths[force_limit] = known
+        return known
 
     def length_and_compliance(self, force):
         """``(LT(F), dLT/dF)`` for ``F >= 0`` (vectorised): the inverse and its slope

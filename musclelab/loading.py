@@ -116,8 +116,7 @@ class _Length(_Simple):
     def stops(self, force_limit: float) -> tuple[Stop, ...]:
         # FT(L - LM) reaches the limit where the tendon reaches its length at the limit (L(t)
         # and LM can both turn within a step: searched inside it near the limit)
-        stretched = float(self.tendon.length(force_limit))
-        margin = self.tendon.search_margin(force_limit)
+        stretched, margin = self.tendon.limit_lengths(force_limit)
         L = self.total_length_scalar
         return (Stop(StopReason.FORCE_LIMIT, lambda t, LM: L(t) - LM - stretched, margin),)
 

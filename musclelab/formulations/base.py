@@ -209,7 +209,10 @@ def output_columns(curves, F0M, t, LM, loading, activation, v, FCE, *, FT=None, 
     FPE = curves.parallel(LM) if FPE is None else FPE
     FM = FPE + FCE
     some = FM > NO_FORCE * F0M
-    virtual = np.where(some, FT / np.where(some, FM, 1.0), np.where(FT > 0.0, np.inf, 0.0))
+    if some.all():  # the muscle delivers force at every sample (the common case)
+        virtual = FT / FM
+    else:
+        virtual = np.where(some, FT / np.where(some, FM, 1.0), np.where(FT > 0.0, np.inf, 0.0))
     return {
         "muscle_length": LM,
         "tendon_length": loading.tendon_length(t, LM),

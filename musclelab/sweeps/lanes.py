@@ -90,11 +90,12 @@ def _formulation_row(f) -> list:
     pe, fl, tendon = c.parallel, c.force_length, c.tendon
     limit = force_limit(p)
     limits = input_limits(p)
+    stretched, margin = tendon.limit_lengths(limit)
     return [tendon.slack_length, tendon._scale, tendon._rate, pe.resting_length,
             1.0 / pe.resting_length, pe._k, pe.c2, fl.mu, fl._inv_two_var, f.a, f.b,
             f.a / f.F0M, MIN_ACTIVE_FRACTION * f.F0M, f.F0M, float(SCALED[f.name]),
-            float(tendon.length(limit)), limit, f.vmax, limits["total_length"],
-            limits["load"], limits["initial_muscle_length"], tendon.search_margin(limit)]
+            stretched, limit, f.vmax, limits["total_length"],
+            limits["load"], limits["initial_muscle_length"], margin]
 
 
 class _Lanes:
