@@ -129,7 +129,7 @@ def main(argv=None) -> None:
     t_iso = statistics.median(cpu(ml.simulate, yard, ml.soleus(), repeat=1)[0]
                               for _ in range(40))
     print(f"yardstick: one isometric run of ml.simulate {t_iso * 1e3:.2f} ms "
-          f"(0.41-0.45 ms when this VM is quiet)")
+          f"(0.32-0.36 ms when this VM is quiet, since 12-25)")
     worst = max(statistics.median(times["simulate_joint"]), statistics.median(times["statics"]))
     print(f"target each block of a lab's update <= 10 ms (median; the run, the statics): "
           f"{'met' if worst <= 10 else 'MISSED'} (worst {worst:.1f} ms)")

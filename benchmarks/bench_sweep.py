@@ -15,8 +15,8 @@ samples. These are the lanes the vectorised kernel integrates. It prints, in one
 3. A fully mixed batch (the generic experiment, sampled activations and the rigid-tendon model
    too): the lanes the kernel does not cover run through ``ml.simulate``.
 
-Before the figures, the time of one ``ml.simulate`` of the thesis's isometric case (0.45 ms on
-a quiet machine) tells how busy the machine is. Run: ``.venv/bin/python
+Before the figures, the time of one ``ml.simulate`` of the thesis's isometric case (0.32-0.36
+ms on a quiet machine) tells how busy the machine is. Run: ``.venv/bin/python
 benchmarks/bench_sweep.py`` (``--quick``: 2,000 lanes).
 """
 
@@ -150,7 +150,7 @@ def main():
     warnings.simplefilter("ignore")
     print(f"machine: {platform.machine()}, {platform.python_version()}, numpy {np.__version__}")
     print(f"yardstick: one ml.simulate of the isometric thesis case {1e3 * yardstick():.2f} ms "
-          "CPU (0.45 ms on a quiet machine)")
+          "CPU (0.32-0.36 ms on a quiet machine, since 12-25)")
     lanes = scenarios(n)
     sweep(lanes[:50])  # imports, caches
     t_sweep, s = cpu(lambda: sweep(lanes))
