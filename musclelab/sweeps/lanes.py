@@ -380,7 +380,8 @@ def _write(out, indices, lanes, x, jobs1, run1, jobs2, run2, t, duration):
 
 
 def _steps(run, p):
-    """The accepted steps ``(t0, h, y0, q)`` of the run's started job ``p``, in time order."""
+    """The accepted steps ``(t0, h, y0, q)`` of the run's started job ``p``, in time order
+    (``q``: the four dense-output coefficients, an array each)."""
     if run.sorted_log is None:  # the log in job order, each job's steps in time order
         lane, *columns = run.end.log
         order = np.argsort(lane, kind="stable")
@@ -388,7 +389,7 @@ def _steps(run, p):
         run.sorted_log = bounds, [c[order] for c in columns]
     bounds, (t0, h, y0, *q) = run.sorted_log
     a, b = bounds[p], bounds[p + 1]
-    return t0[a:b], h[a:b], y0[a:b], np.column_stack([c[a:b] for c in q])
+    return t0[a:b], h[a:b], y0[a:b], tuple(c[a:b] for c in q)
 
 
 def _phases_of(k, jobs1, run1, jobs2, run2):
@@ -423,7 +424,8 @@ def _write_from_trajectory(out, i, lane, k, x, jobs1, run1, jobs2, run2, t, dura
     else:
         t0, h, y0, q = _steps(h_run, hp)
         s = min(max(int(np.searchsorted(t0, ts, side="right")) - 1, 0), t0.size - 1)
-        LM = float(_dense_at(t0[s], h[s], y0[s], q[s], ts)) if t0.size else float(h_jobs.LM0[hj])
+        LM = float(_dense_at(t0[s], h[s], y0[s], [c[s] for c in q], ts)) if t0.size else \
+            float(h_jobs.LM0[hj])
     FT = float(_tendon_force(h_jobs.model.take(np.array([hj])), np.array([LM]))[0])
     formulation = x.formulations[x.group[k]]
     if ok:
@@ -445,8 +447,9 @@ def _write_from_trajectory(out, i, lane, k, x, jobs1, run1, jobs2, run2, t, dura
             t0, h, y0, q = _steps(run_k, pk)
             if t0.size == 0:
                 t0, h, y0, q = (np.array([jobs_k.start[jk]]), np.ones(1),
-                                np.array([jobs_k.LM0[jk]]), np.zeros((1, 4)))
-            traj = DenseTrajectory(t0=t0, h=h, y0=y0, q=q, t_end=float(run_k.end.t[pk]),
+                                np.array([jobs_k.LM0[jk]]), (np.zeros(1),) * 4)
+            traj = DenseTrajectory(t0=t0, h=h, y0=y0, q=np.column_stack(q),
+                                   t_end=float(run_k.end.t[pk]),
                                    y_end=float(run_k.end.y[pk]),
                                    reason=run_k.end.stop_reason(pk, STOP_REASONS),
                                    crossings=[], n_rhs=int(run_k.end.n_rhs[pk]))
@@ -473,8 +476,9 @@ def _sample_speeds(phases, kept) -> np.ndarray:
         if t0.size == 0:
             LM = np.full(times.size, jobs.LM0[j])
         else:
-            s = np.clip(np.searchsorted(t0, times, side="right") - 1, 0, t0.size - 1)
-            LM = _dense_at(t0[s], h[s], y0[s], q[s].T, times)
+            # the step holding each time (searchsorted's index is at most t0.size)
+            s = np.maximum(np.searchsorted(t0, times, side="right") - 1, 0)
+            LM = _dense_at(t0.take(s), h.take(s), y0.take(s), [c.take(s) for c in q], times)
         with np.errstate(all="ignore"):
             # the lane's constants (arrays of one) broadcast against its samples
             v[inside], _ = jobs.model.take(np.array([j])).rhs(times, LM)
