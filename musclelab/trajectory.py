@@ -116,6 +116,18 @@ class Trajectory:
         raise NotImplementedError
 
 
+def dense_samples(t0, h, y0, q, t):
+    """``y`` at the times ``t`` from accepted steps in time order: from ``t0[i]``, of length
+    ``h[i]``, ``y = y0[i] + h x (q0 + x (q1 + x (q2 + x q3)))`` at fraction ``x`` of the step
+    holding each time (``q``: the four coefficients, an array each)."""
+    # the step holding each time (searchsorted's index is at most t0.size: no upper clip)
+    i = np.maximum(np.searchsorted(t0, t, side="right") - 1, 0)
+    hi = h.take(i)
+    x = (t - t0.take(i)) / hi
+    q0, q1, q2, q3 = (row.take(i) for row in q)
+    return y0.take(i) + hi * x * (q0 + x * (q1 + x * (q2 + x * q3)))
+
+
 @dataclass
 class DenseTrajectory(Trajectory):
     """Accepted steps of an integrator with their dense output: from ``t0[i]``, of length
@@ -146,13 +158,8 @@ class DenseTrajectory(Trajectory):
 
     def __call__(self, t) -> np.ndarray:
         """LM at the times ``t`` (inside ``[t_start, t_end]``), from the dense output."""
-        t = np.asarray(t, dtype=float)
-        # the step holding each time (searchsorted's index is at most t0.size: no upper clip)
-        i = np.maximum(np.searchsorted(self.t0, t, side="right") - 1, 0)
-        h = self.h.take(i)
-        x = (t - self.t0.take(i)) / h
-        q0, q1, q2, q3 = (row.take(i) for row in self._q_columns)
-        return self.y0.take(i) + h * x * (q0 + x * (q1 + x * (q2 + x * q3)))
+        return dense_samples(self.t0, self.h, self.y0, self._q_columns,
+                             np.asarray(t, dtype=float))
 
     def scalar(self, t: float) -> float:
         """LM at one time, in pure Python (root finding on the dense output)."""

@@ -33,7 +33,7 @@ from ..simulation import (
     speed_events,
     summary_message,
 )
-from ..trajectory import DenseTrajectory, StopReason
+from ..trajectory import DenseTrajectory, StopReason, dense_samples
 from .kernel import COMPLETED, TAIL, integrate_lanes
 from .model import LaneModel
 from .outcomes import Deferred
@@ -423,9 +423,7 @@ def _write_from_trajectory(out, i, lane, k, x, jobs1, run1, jobs2, run2, t, dura
         LM = y_end
     else:
         t0, h, y0, q = _steps(h_run, hp)
-        s = min(max(int(np.searchsorted(t0, ts, side="right")) - 1, 0), t0.size - 1)
-        LM = float(_dense_at(t0[s], h[s], y0[s], [c[s] for c in q], ts)) if t0.size else \
-            float(h_jobs.LM0[hj])
+        LM = float(dense_samples(t0, h, y0, q, ts)) if t0.size else float(h_jobs.LM0[hj])
     FT = float(_tendon_force(h_jobs.model.take(np.array([hj])), np.array([LM]))[0])
     formulation = x.formulations[x.group[k]]
     if ok:
@@ -476,18 +474,11 @@ def _sample_speeds(phases, kept) -> np.ndarray:
         if t0.size == 0:
             LM = np.full(times.size, jobs.LM0[j])
         else:
-            # the step holding each time (searchsorted's index is at most t0.size)
-            s = np.maximum(np.searchsorted(t0, times, side="right") - 1, 0)
-            LM = _dense_at(t0.take(s), h.take(s), y0.take(s), [c.take(s) for c in q], times)
+            LM = dense_samples(t0, h, y0, q, times)
         with np.errstate(all="ignore"):
             # the lane's constants (arrays of one) broadcast against its samples
             v[inside], _ = jobs.model.take(np.array([j])).rhs(times, LM)
     return v
-
-
-def _dense_at(t0, h, y0, q, t):
-    x = (t - t0) / h
-    return y0 + h * x * (q[0] + x * (q[1] + x * (q[2] + x * q[3])))
 
 
 def stop_words(lane, phase: int, duration: float, t_end: float, y_end: float, reason) -> str:
