@@ -482,7 +482,7 @@ def _within_force_limit(FT, LT, times, p) -> None:
     bad = np.flatnonzero(FT > limit)
     if bad.size:
         i = int(bad[0])
-        longest = float(curves_for(p).tendon.length(limit))
+        longest, _ = curves_for(p).tendon.limit_lengths(limit)
         raise ValueError(f"total_length - muscle_length = {LT[i]:.6g} m at t = {times[i]:.6g} s "
                          f"(sample {i}) is out of range: allowed value <= {longest:.6g} m, the "
                          f"tendon's length at the force limit {limit:.6g} N "

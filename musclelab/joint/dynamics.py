@@ -167,10 +167,9 @@ class JointDynamics:
         if self._stops is None:
             out = []
             for i, m, LT in self._tendon_lengths():
-                LT_limit = float(m.curves.tendon.length(m.force_limit))
                 # searched inside a step near the limit (the foot rings: the force can pass
                 # the limit and fall back within a step)
-                margin = m.curves.tendon.search_margin(m.force_limit)
+                LT_limit, margin = m.curves.tendon.limit_lengths(m.force_limit)
                 out.append(Stop(StopReason.ZERO_MUSCLE_LENGTH, lambda t, y, i=i: -y[i]))
                 out.append(Stop(StopReason.ZERO_TENDON_LENGTH, lambda t, y, LT=LT: -LT(t, y)))
                 out.append(Stop(StopReason.FORCE_LIMIT,
