@@ -28,7 +28,10 @@ CONSTANTS = ("held", "L", "load", "slack", "ft_scale", "ft_rate", "L0M", "inv_L0
 #: Kept apart: the flags (boolean per lane) and the clamp (the kernel sets it at each pass);
 #: the others are the rows of one table, which :meth:`LaneModel.take` gathers in one call.
 APART = ("held", "scaled", "clamp")
-NUMBERS = tuple(name for name in CONSTANTS if name not in APART)
+#: Rows of the table derived from the constants: a ramp's rise and its duration (1 where it
+#: is a step or there is none), as the right-hand side divides by them.
+DERIVED = ("rise", "span")
+NUMBERS = tuple(name for name in CONSTANTS if name not in APART) + DERIVED
 
 
 class LaneModel:
@@ -54,24 +57,46 @@ class LaneModel:
         self.held = np.asarray(constants["held"], dtype=bool)
         self.scaled = np.asarray(constants["scaled"], dtype=bool)
         self.clamp = np.asarray(constants["clamp"], dtype=float)
-        self._set_numbers(np.array([np.asarray(constants[name], dtype=float)
-                                    for name in NUMBERS]).reshape(len(NUMBERS), -1))
-        self.kinks = kinks
-        self.stops = stops
-        self._kinds()
+        given = {name: np.asarray(constants[name], dtype=float) for name in CONSTANTS
+                 if name not in APART}
+        with np.errstate(invalid="ignore"):  # inf - inf where there is no ramp: NaN
+            span = given["te"] - given["ts"]
+        given.update(rise=given["phi1"] - given["phi0"],
+                     span=np.where(span > 0.0, span, 1.0))
+        self._set_numbers(np.array([given[name] for name in NUMBERS]).reshape(
+            len(NUMBERS), -1))
+        self._kinks, self._stops = kinks, stops
+        self._kinds(None)
 
     def _set_numbers(self, table):
         """The numeric constants as views of the rows of ``table``."""
         self._table = table
-        for name, row in zip(NUMBERS, table):
-            setattr(self, name, row)
+        self.__dict__.update(zip(NUMBERS, table))
 
-    def _kinds(self):
+    def _kinds(self, parent):
         """Whether all lanes, or none, hold a length, or are the elastic Hill model (the
-        right-hand side then skips the branch no lane takes)."""
-        self.all_held, self.none_held = bool(self.held.all()), not self.held.any()
-        self.all_scaled, self.none_scaled = bool(self.scaled.all()), not self.scaled.any()
-        self.ramped = bool(np.isfinite(self.ts).any())
+        right-hand side then skips the branch no lane takes), and whether any has a ramp or
+        a step (never where no lane of the ``parent`` model has one)."""
+        n = self.held.size
+        held, scaled = np.count_nonzero(self.held), np.count_nonzero(self.scaled)
+        self.all_held, self.none_held = held == n, held == 0
+        self.all_scaled, self.none_scaled = scaled == n, scaled == 0
+        self.ramped = (parent is None or parent.ramped) and bool(np.isfinite(self.ts).any())
+
+    @property
+    def kinks(self):
+        """The kinks' ``(c0, c1)``, shape ``(n, k)`` each (a model taken from another gathers
+        its rows when first asked: the kernel's passes never ask)."""
+        if self._kinks is None:
+            self._kinks = tuple(np.take(c, self._rows_of, axis=0) for c in self._parent.kinks)
+        return self._kinks
+
+    @property
+    def stops(self):
+        """The stops' ``(c0, c1, margin)``, shape ``(n, k)`` each (gathered as :attr:`kinks`)."""
+        if self._stops is None:
+            self._stops = tuple(np.take(c, self._rows_of, axis=0) for c in self._parent.stops)
+        return self._stops
 
     def active_force(self, t):
         """``phi F0M`` at ``t`` per lane (:meth:`~musclelab.profiles.RampActivation.scalar`
@@ -79,9 +104,7 @@ class LaneModel:
         if not self.ramped:
             return self.steady
         tc = np.minimum(t, self.clamp)
-        span = self.te - self.ts
-        rising = self.phi0 + (self.phi1 - self.phi0) * (tc - self.ts) / np.where(
-            span > 0.0, span, 1.0)
+        rising = self.phi0 + self.rise * (tc - self.ts) / self.span
         phi = np.where(tc < self.ts, self.phi0, np.where(tc >= self.te, self.phi1, rising))
         return phi * self.F0M
 
@@ -96,9 +119,9 @@ class LaneModel:
         for name in APART:
             setattr(sub, name, getattr(self, name)[idx])
         sub._set_numbers(np.take(self._table, idx, axis=1))
-        sub.kinks = tuple(np.take(c, idx, axis=0) for c in self.kinks)
-        sub.stops = tuple(np.take(c, idx, axis=0) for c in self.stops)
-        sub._kinds()
+        sub._kinks = sub._stops = None
+        sub._parent, sub._rows_of = self, idx
+        sub._kinds(self)
         return sub
 
     def rhs(self, t, LM):
