@@ -277,11 +277,11 @@ def speed_events(t, v, vmax, speed_at, ok) -> list:
                                  else "speed_limit_left", tc))
     # The speed can also just touch -vmax without crossing it: with tendon and parallel
     # element slack, v = -vmax fL phi reaches -vmax at LM = LM_opt, phi = 1 (model.md §5).
-    inner = () if far else np.flatnonzero((margin[1:-1] > 0) & (margin[1:-1] <= margin[:-2])
+    inner = () if far else np.flatnonzero((margin[1:-1] > 0)
+                                          & (margin[1:-1] <= TOUCH_FRACTION * vmax)
+                                          & (margin[1:-1] <= margin[:-2])
                                           & (margin[1:-1] <= margin[2:])) + 1
     for i in inner:
-        if margin[i] > TOUCH_FRACTION * vmax:
-            continue
         try:
             t_min, m_min = golden_minimum(lambda tt: speed_at(tt) + vmax, t[i - 1], t[i + 1])
         except REFINE_ERRORS:
