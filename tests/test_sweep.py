@@ -17,9 +17,11 @@ import numpy as np
 import pytest
 from hypothesis import given, note, settings
 from hypothesis import strategies as st
+from scipy.optimize import brentq
 from strategies import experiments, parameter_sets
 
 import musclelab as ml
+from musclelab.curves import curves_for
 from musclelab.sweeps import kernel, run
 from musclelab.sweeps.lanes import covered
 from musclelab.sweeps.outcomes import Lane
@@ -188,6 +190,41 @@ def test_kernel_lanes_end_within_2e_6_m_of_the_tight_solve(batch, level):
             moved = ind.solve_experiment(nudged, lane.parameters, duration, samples, law)
             kappa = abs(moved[-1] - lm[-1]) / 1e-9
             assert kappa >= 100.0 and error <= 10.0 * kappa * (1e-7 * abs(lm[-1]) + 1e-10)
+
+
+@settings(max_examples=30)
+@given(st.data())
+def test_lanes_at_vmax_find_the_first_time_at_it_that_simulate_finds(data):
+    """Lanes that reach -vmax: a muscle let go at full activation from past its optimal
+    length with tendon and parallel element slack (its speed touches -vmax as it passes the
+    optimum, model.md §5), or one held at rest well past its resting length and released to
+    a light load (the parallel element pulls it faster than vmax). The sweep reads their speed
+    only at the samples of the steps whose dense output may come near -vmax
+    (lanes.SPEED_WINDOW); each lane finds the events its ml.simulate finds."""
+    lanes = []
+    for _ in range(data.draw(st.integers(2, 6))):
+        p = data.draw(parameter_sets())
+        c = curves_for(p)
+        if data.draw(st.booleans()):
+            LM0 = min(p.optimal_muscle_length * data.draw(st.floats(1.01, 1.1)),
+                      0.999 * p.resting_muscle_length)
+            on = data.draw(st.floats(0.0, 0.4))
+            e = ml.Isotonic(0.0, LM0, data.draw(st.sampled_from(
+                [1.0, ml.step_activation(on, 1.0), ml.ramp_activation(on, on + 0.1, 1.0)])))
+        else:  # FPE - F between a F0M / (a + F0M) (v = -vmax) and a (the singular region)
+            F0M, a = p.max_isometric_force, p.hill_a
+            F = data.draw(st.floats(0.0, 0.02)) * F0M
+            low = a * F0M / (a + F0M)
+            FPE = F + low + (a - low) * data.draw(st.floats(0.2, 0.8))
+            LM0 = brentq(lambda LM, c=c, FPE=FPE: c.parallel(LM) - FPE, p.resting_muscle_length,
+                         3.0 * p.resting_muscle_length)
+            e = ml.QuickRelease(LM0 + float(c.tendon.length(FPE)), LM0,
+                                data.draw(st.floats(0.05, 0.8)), F,
+                                data.draw(st.floats(0.0, 0.1)))
+        lanes.append(Lane(e, p, "evolution"))
+    s = sweep_of(lanes, 1.0, 1001)
+    for i, lane in enumerate(lanes):
+        assert_lane_is_its_run(s, i, lane, 1.0, 1001)
 
 
 def test_a_bad_lane_is_refused_in_words_and_the_others_run():

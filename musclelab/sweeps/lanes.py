@@ -50,6 +50,11 @@ STOP_REASONS = (StopReason.ZERO_MUSCLE_LENGTH, StopReason.FORCE_LIMIT)
 #: A lane's speed events are looked for on its samples where a stage of one of its steps
 #: comes this close to -vmax, in vmax (the samples' own test is TOUCH_FRACTION).
 NEAR_VMAX = 2.0 * TOUCH_FRACTION
+#: Such a lane's speed is computed at the samples of the steps whose dense output's slope
+#: may come this close to -vmax, in vmax; the others are too far to matter. That slope is
+#: within 0.5 % of vmax of the right-hand side on the 2.7 million samples of
+#: bench_sweep.py's slow lanes (three seeds), so the window is 20 times TOUCH_FRACTION.
+SPEED_WINDOW = 20.0 * TOUCH_FRACTION
 #: The columns of a formulation's row of constants (:func:`_formulation_row`).
 ROW = ("slack", "ft_scale", "ft_rate", "L0M", "inv_L0M", "k_pe", "c2", "mu", "inv_two_var",
        "a", "b", "A", "least", "F0M", "scaled", "stretched", "limit", "vmax", "max_L",
@@ -222,6 +227,9 @@ class _Jobs:
     def __init__(self, x, lane, held, start, end, LM0, phase):
         self.lane, self.held, self.start, self.end, self.LM0 = lane, held, start, end, LM0
         self.phase = phase
+        #: the job of each covered lane (-1: none in this phase)
+        self.job_of = np.full(x.kind.size, -1)
+        self.job_of[lane] = np.arange(lane.size)
         self.model = _lane_model(x, lane, held)
         # the activation's breakpoints (a step's time, a ramp's start and end), once each
         ts, te = x.ts[lane], x.te[lane]
@@ -348,6 +356,7 @@ def _write(out, indices, lanes, x, jobs1, run1, jobs2, run2, t, duration):
     for jobs, run in ((jobs1, run1), (jobs2, run2)):
         if run is not None and run.end is not None:
             near[jobs.lane[run.started]] |= run.end.near
+    slow = []  # the lanes written from their trajectories
     for phase, (jobs, run) in enumerate(((jobs1, run1), (jobs2, run2))):
         if run is None or run.end is None:
             continue
@@ -373,20 +382,35 @@ def _write(out, indices, lanes, x, jobs1, run1, jobs2, run2, t, duration):
             out["final_tendon_force"][i] = FT
             for k, args in zip(i, zip(LM.tolist(), FT.tolist(), v.tolist(), steady.tolist())):
                 out["message"][k] = Deferred(summary_message, *args)
-        slow = ks[~quick]
-        for k in slow:
-            _write_from_trajectory(out, int(indices[k]), lanes[k], k, x, jobs1, run1, jobs2,
-                                   run2, t, duration, bool(near[k]))
+        slow.append(ks[~quick])
+    slow = np.concatenate(slow) if slow else np.zeros(0, dtype=np.int64)
+    for jobs, run in ((jobs1, run1), (jobs2, run2)):
+        if run is not None and run.end is not None:
+            _index_log(run, jobs, slow)
+    for k in slow.tolist():
+        _write_from_trajectory(out, int(indices[k]), lanes[k], k, x, jobs1, run1, jobs2, run2,
+                               t, duration, bool(near[k]))
+
+
+def _index_log(run, jobs, lanes) -> None:
+    """Sort the run's log of steps for reading the steps of the covered ``lanes`` (those of
+    them with a started job in it) by :func:`_steps`: their entries in job order, each job's
+    steps in time order (the kernel logs them pass by pass)."""
+    lane, *columns = run.end.log
+    j = jobs.job_of[lanes]
+    j = j[j >= 0]
+    wanted = np.zeros(len(run.end.t), bool)
+    wanted[run.order[j[run.started[j]]]] = True
+    keep = np.flatnonzero(wanted[lane])
+    order = keep[np.argsort(lane[keep], kind="stable")]
+    bounds = np.searchsorted(lane[order], np.arange(len(run.end.t) + 1))
+    run.sorted_log = bounds, [c[order] for c in columns]
 
 
 def _steps(run, p):
-    """The accepted steps ``(t0, h, y0, q)`` of the run's started job ``p``, in time order
-    (``q``: the four dense-output coefficients, an array each)."""
-    if run.sorted_log is None:  # the log in job order, each job's steps in time order
-        lane, *columns = run.end.log
-        order = np.argsort(lane, kind="stable")
-        bounds = np.searchsorted(lane[order], np.arange(len(run.end.t) + 1))
-        run.sorted_log = bounds, [c[order] for c in columns]
+    """The accepted steps ``(t0, h, y0, q)`` of the run's started job ``p`` (one indexed by
+    :func:`_index_log`), in time order (``q``: the four dense-output coefficients, an array
+    each)."""
     bounds, (t0, h, y0, *q) = run.sorted_log
     a, b = bounds[p], bounds[p + 1]
     return t0[a:b], h[a:b], y0[a:b], tuple(c[a:b] for c in q)
@@ -398,9 +422,9 @@ def _phases_of(k, jobs1, run1, jobs2, run2):
     for phase, (jobs, run) in enumerate(((jobs1, run1), (jobs2, run2))):
         if run is None or run.end is None:
             continue
-        j = np.flatnonzero(jobs.lane == k)
-        if j.size and run.started[j[0]]:
-            out.append((phase, jobs, run, int(j[0]), int(run.order[j[0]])))
+        j = int(jobs.job_of[k])
+        if j >= 0 and run.started[j]:
+            out.append((phase, jobs, run, j, int(run.order[j])))
     return out
 
 
@@ -438,7 +462,7 @@ def _write_from_trajectory(out, i, lane, k, x, jobs1, run1, jobs2, run2, t, dura
     out["final_time"][i] = ts
     out["final_muscle_length"][i] = LM
     out["final_tendon_force"][i] = FT
-    v = _sample_speeds(phases, kept) if near else None
+    v = _sample_speeds(phases, kept, formulation.vmax) if near else None
     if near and np.min((v + formulation.vmax) / formulation.vmax) <= TOUCH_FRACTION:
         solved = []
         for phase_k, jobs_k, run_k, jk, pk in phases:
@@ -457,27 +481,43 @@ def _write_from_trajectory(out, i, lane, k, x, jobs1, run1, jobs2, run2, t, dura
         out["time_at_vmax"][i] = _first_vmax(solved, kept, v, formulation.vmax, ok)
 
 
-def _sample_speeds(phases, kept) -> np.ndarray:
-    """The contraction speed at the samples ``kept``, from the dense output and right-hand
-    side of the phase that holds each (simulate looks for a speed event only where one comes
-    within TOUCH_FRACTION vmax of -vmax: a sign change, or a minimum that close)."""
+def _sample_speeds(phases, kept, vmax: float) -> np.ndarray:
+    """The contraction speed at the samples ``kept`` that may come within
+    :data:`SPEED_WINDOW` vmax of -vmax, from the dense output and right-hand side of the
+    phase that holds each; inf at the others. Simulate looks for a speed event only where the
+    speed comes within TOUCH_FRACTION vmax of -vmax (a sign change, or a minimum that close):
+    on these samples it finds the events it finds on the speed at every sample.
+
+    A sample is left out where the step holding it keeps its dense output's slope
+    ``q0 + x (2 q1 + x (3 q2 + 4 x q3))`` farther than the window from -vmax over the whole
+    step: ``q0 - 2 |q1| - 3 |q2| - 4 |q3| + vmax >= SPEED_WINDOW vmax``."""
     v = np.full(kept.size, np.inf)
     for n, (_, jobs, run, j, p) in enumerate(phases):
         inside = kept >= jobs.start[j]
         if n + 1 < len(phases):
             nxt = phases[n + 1]
             inside &= kept < nxt[1].start[nxt[3]]
-        times = kept[inside]
+        where = np.flatnonzero(inside)
         t0, h, y0, q = _steps(run, p)
-        if times.size == 0:
+        if where.size == 0:
             continue
+        times = kept[where]
         if t0.size == 0:
             LM = np.full(times.size, jobs.LM0[j])
         else:
+            q0, q1, q2, q3 = q
+            lowest = q0 - 2.0 * np.abs(q1) - 3.0 * np.abs(q2) - 4.0 * np.abs(q3)
+            close = lowest + vmax < SPEED_WINDOW * vmax
+            if not close.any():
+                continue
+            if not close.all():  # the samples in the steps that may come close
+                step = np.maximum(np.searchsorted(t0, times, side="right") - 1, 0)
+                near = close[step]
+                where, times = where[near], times[near]
             LM = dense_samples(t0, h, y0, q, times)
         with np.errstate(all="ignore"):
             # the lane's constants (arrays of one) broadcast against its samples
-            v[inside], _ = jobs.model.take(np.array([j])).rhs(times, LM)
+            v[where], _ = jobs.model.take(np.array([j])).rhs(times, LM)
     return v
 
 
