@@ -53,8 +53,9 @@ from ..roots import GOLDEN
 from ..trajectory import StopReason
 
 _EPS = 2.220446049250313e-16
-#: Why a lane ended: codes of the ``reason`` array (TAIL: left to the scalar integrator).
-COMPLETED, DOMAIN, STOPPED, MAX, TAIL = 0, 1, 2, 3, 4
+#: Why a lane ended: codes of the ``reason`` array (TAIL: left to the scalar integrator;
+#: REFUSED: its loading after its switch cannot start where the loading before left it).
+COMPLETED, DOMAIN, STOPPED, MAX, TAIL, REFUSED = 0, 1, 2, 3, 4, 5
 #: When this few lanes are left, a pass costs more than running them one by one: the kernel
 #: leaves them (reason TAIL) to :func:`musclelab.simulate`.
 TAIL_LANES = 8
@@ -68,14 +69,19 @@ COMPACT = 0.7
 
 class LaneEnd:
     """Where each lane ended: ``t``, ``y``, ``f`` (the right-hand side there), ``reason``
-    (:data:`COMPLETED`, :data:`DOMAIN`, :data:`STOPPED` by stop ``stop``, :data:`MAX` steps),
-    ``steps``, ``n_rhs``, ``near`` (some stage of an accepted step had a speed within
-    ``near_speed`` vmax of -vmax) and the accepted steps (``log``: lane, start, length, start
-    state, four dense coefficients) where asked for."""
+    (:data:`COMPLETED`, :data:`DOMAIN`, :data:`STOPPED` by stop ``stop``, :data:`MAX` steps,
+    :data:`TAIL`, :data:`REFUSED`), ``steps``, ``n_rhs``, ``near`` (some stage of an accepted
+    step had a speed within ``near_speed`` vmax of -vmax) and the accepted steps (``log``:
+    lane, start, length, start state, four dense coefficients) where asked for. The lanes
+    that reached their switch (``switched``) have the end of the run before it as ``first``
+    (a LaneEnd whose ``reason`` is :data:`COMPLETED`; ``t``, ``y``, ``f``, ``steps``,
+    ``n_rhs`` and ``near`` there), and those counts after it here."""
 
-    def __init__(self, t, y, f, reason, stop, steps, n_rhs, near, log):
+    def __init__(self, t, y, f, reason, stop, steps, n_rhs, near, log, switched=None,
+                 first=None):
         self.t, self.y, self.f, self.reason, self.stop = t, y, f, reason, stop
         self.steps, self.n_rhs, self.near, self.log = steps, n_rhs, near, log
+        self.switched, self.first = switched, first
 
     def stop_reason(self, i: int, stop_reasons) -> StopReason:
         """Lane ``i``'s :class:`~musclelab.trajectory.StopReason` (``stop_reasons[k]``: the
@@ -391,23 +397,39 @@ def _initial_step(m, t, y, f0, span, rtol, atol):
     return np.where(bad, h0 * 0.01, np.minimum(START_FRACTION * np.minimum(100 * h0, h1), span))
 
 
-def integrate_lanes(model, t_start, y_start, t_stop, *, breaks=None, rtol=1e-7, atol=1e-10,
-                    keep_log=False, near_speed=0.02, tail=None) -> LaneEnd:
+def integrate_lanes(model, t_start, y_start, t_stop, *, breaks=None, switch=None,
+                    switched=None, rtol=1e-7, atol=1e-10, keep_log=False, near_speed=0.02,
+                    tail=None) -> LaneEnd:
     """Integrate ``dLM/dt = f`` of every lane of ``model`` from ``t_start`` to ``t_stop``
     (arrays), as :func:`musclelab.integrator.integrate` integrates each (the kinks and stops
     of the model; ``breaks``, shape ``(n, k)``, the times inside the run where a lane's
     activation may jump, inf for none: its segments end there and start afresh). Once
     ``tail`` lanes or fewer are left, they end with the
     reason :data:`TAIL` (their runs are left to the scalar integrator; default
-    :data:`TAIL_LANES`)."""
+    :data:`TAIL_LANES`).
+
+    A lane with a ``switch`` time (inf: none) before its ``t_stop`` changes its loading
+    there: from then on it is its lane of the model ``switched`` (its constants, kinks and
+    stops), integrated as a new run from where the first left it (the phases of
+    :func:`musclelab.simulate`, each its own call of the scalar integrator). Where the
+    right-hand side of ``switched`` is not defined there, the lane ends with the reason
+    :data:`REFUSED`. ``model`` is changed in place, lane by lane, at the switches."""
     tail = TAIL_LANES if tail is None else tail
     with np.errstate(all="ignore"):
         t_stop = np.asarray(t_stop, float)
         if breaks is None:
             breaks = np.full((t_stop.size, 0), np.inf)
+        switch = np.full(t_stop.size, np.inf) if switch is None else \
+            np.asarray(switch, float)
         return _integrate(model, np.asarray(t_start, float).copy(),
                           np.asarray(y_start, float).copy(), t_stop, np.asarray(breaks, float),
-                          rtol, atol, keep_log, near_speed, tail)
+                          switch, switched, rtol, atol, keep_log, near_speed, tail)
+
+
+def _phase_end(seg_end, switch, t_stop):
+    """The end of the phase (before or after its switch) of a lane's segment ending at
+    ``seg_end``."""
+    return np.where(seg_end <= switch, np.minimum(switch, t_stop), t_stop)
 
 
 def _left(seg_end, final):
@@ -422,16 +444,22 @@ class _State:
     """Every lane's integrator state (arrays of length n): time, state, last stage, step,
     the stiffness switch, the kinks' signs, a redo in progress, how it ended."""
 
-    def __init__(self, model, t, y, t_stop, breaks, rtol, atol, keep_log, near_speed):
+    def __init__(self, model, t, y, t_stop, breaks, switch, switched, rtol, atol, keep_log,
+                 near_speed):
         n = len(model)
         self.model, self.t, self.y, self.t_stop = model, t, y, t_stop
-        # the ends of each lane's segments: its breakpoints inside the run, then its end
-        inside = (breaks > t[:, None]) & (breaks < t_stop[:, None])
+        # the ends of each lane's segments: its breakpoints inside the run and its switch
+        # (a breakpoint at the switch is the switch: the run after it starts afresh), then
+        # its end
+        switch = np.where((switch > t) & (switch < t_stop), switch, np.inf)
+        self.switch, self.switched = switch, switched
+        inside = (breaks > t[:, None]) & (breaks < t_stop[:, None]) & (breaks != switch[:, None])
         self.ends = np.sort(np.concatenate([np.where(inside, breaks, t_stop[:, None]),
+                                            np.minimum(switch, t_stop)[:, None],
                                             t_stop[:, None]], axis=1), axis=1)
         self.segment = np.zeros(n, dtype=np.int64)
         self.seg_end = self.ends[:, 0].copy()
-        self.clamp = _left(self.seg_end, t_stop)
+        self.clamp = _left(self.seg_end, _phase_end(self.seg_end, switch, t_stop))
         model.clamp = self.clamp.copy()
         self.rtol, self.atol, self.near_speed = rtol, atol, near_speed
         self.kc0, self.kc1 = model.kinks
@@ -446,7 +474,8 @@ class _State:
         # the kinks' signs at the start (0: unknown until a step leaves zero)
         self.signs = np.sign(self.kc0 + self.kc1 * y[:, None]).astype(np.int8)
         self.radau = _Radau(n, rtol, atol)
-        self.h = _initial_step(model, t, y, self.k1, t_stop - t, rtol, atol)
+        self.h = _initial_step(model, t, y, self.k1, np.minimum(switch, t_stop) - t, rtol,
+                               atol)
         self.n_rhs += 1
         self.stiff = np.zeros(n, bool)
         self.count = np.zeros(n, dtype=np.int64)
@@ -461,15 +490,21 @@ class _State:
         self.redo_h = np.zeros(n)
         self.log = [] if keep_log else None
         self.active = (~bad) & (t < t_stop)
+        # the end of the run before the switch, of the lanes that reached it
+        self.is_switched = np.zeros(n, bool)
+        self.first = None
+        self.retake = False  # the passes' model is stale: a lane has switched
 
 
 #: ``redo_kink`` of a lane not redoing a step.
 NO_REDO = -2
 
 
-def _integrate(model, t, y, t_stop, breaks, rtol, atol, keep_log, near_speed, tail):
+def _integrate(model, t, y, t_stop, breaks, switch, switched, rtol, atol, keep_log,
+               near_speed, tail):
     n = len(model)
-    z = _State(model, t, y, t_stop, breaks, rtol, atol, keep_log, near_speed)
+    z = _State(model, t, y, t_stop, breaks, switch, switched, rtol, atol, keep_log,
+               near_speed)
     segmented = breaks.shape[1] > 0 and bool(np.isfinite(breaks).any())
     active, reason, steps, h, radau = z.active, z.reason, z.steps, z.h, z.radau
     # the passes run on the lanes of ``cur`` (the active ones and a few that have ended since
@@ -495,10 +530,11 @@ def _integrate(model, t, y, t_stop, breaks, rtol, atol, keep_log, near_speed, ta
             count_live = int(np.count_nonzero(live))
             if count_live == 0:
                 break
-        if count_live < COMPACT * cur.size:
+        if count_live < COMPACT * cur.size or z.retake:
             cur = cur[live]
             m = model.take(cur)
             live = np.ones(cur.size, bool)
+            z.retake = False
         idx = cur
         if segmented:
             m.clamp = z.clamp[idx]
@@ -549,7 +585,8 @@ def _integrate(model, t, y, t_stop, breaks, rtol, atol, keep_log, near_speed, ta
     log = z.log
     if keep_log and log:
         log = tuple(np.concatenate(part) for part in zip(*log))
-    return LaneEnd(t, y, z.k1, reason, z.stop_of, steps, z.n_rhs, z.near, log)
+    return LaneEnd(t, y, z.k1, reason, z.stop_of, steps, z.n_rhs, z.near, log,
+                   z.is_switched, z.first)
 
 
 def _failed_or_rejected(z, idx, normal, status, err, hi, hl, ti, st):
@@ -771,10 +808,18 @@ def _commit(z, idx, sel, attempt, h_used, kink_of, stop_at, h_tried):
 def _next_segment(z, lanes):
     """Lanes at the end of a segment, at a breakpoint of their activation: the next
     segment, started afresh (driver.integrate: the right-hand side there, the kinks' unknown
-    signs taken, Radau IIA restarted, the step no longer than a new estimate)."""
+    signs taken, Radau IIA restarted, the step no longer than a new estimate); at their
+    switch, :func:`_switch`."""
+    at_switch = z.seg_end[lanes] == z.switch[lanes]
     z.segment[lanes] += 1
     z.seg_end[lanes] = z.ends[lanes, z.segment[lanes]]
-    z.clamp[lanes] = _left(z.seg_end[lanes], z.t_stop[lanes])
+    z.clamp[lanes] = _left(z.seg_end[lanes], _phase_end(z.seg_end[lanes], z.switch[lanes],
+                                                          z.t_stop[lanes]))
+    if at_switch.any():
+        _switch(z, lanes[at_switch])
+        lanes = lanes[~at_switch]
+        if lanes.size == 0:
+            return
     m = z.model.take(lanes)
     m.clamp = z.clamp[lanes]
     t, y = z.t[lanes], z.y[lanes]
@@ -791,6 +836,50 @@ def _next_segment(z, lanes):
     z.radau.restart(lanes)
     h_start = _initial_step(m, t, y, f, z.seg_end[lanes] - t, z.rtol, z.atol)
     z.h[lanes] = np.minimum(z.h[lanes], h_start)
+
+
+def _switch(z, lanes):
+    """Lanes at their switch: the end of the run so far kept (``z.first``), their loading
+    after it taken from ``z.switched``, and a new run started there as :class:`_State`
+    starts one (the right-hand side there, the kinks' signs, Radau IIA and the stiffness
+    switch afresh, a new first step; its own step and evaluation counts)."""
+    if z.first is None:
+        n = len(z.t)
+        z.first = LaneEnd(np.full(n, np.nan), np.full(n, np.nan), np.full(n, np.nan),
+                          np.full(n, COMPLETED, dtype=np.int8), np.full(n, -1),
+                          np.zeros(n, dtype=np.int64), np.zeros(n, dtype=np.int64),
+                          np.zeros(n, bool), None)
+    first = z.first
+    first.t[lanes], first.y[lanes], first.f[lanes] = z.t[lanes], z.y[lanes], z.k1[lanes]
+    first.steps[lanes], first.n_rhs[lanes] = z.steps[lanes], z.n_rhs[lanes]
+    first.near[lanes] = z.near[lanes]
+    z.is_switched[lanes] = True
+    model, after = z.model, z.switched
+    model.held[lanes], model.scaled[lanes] = after.held[lanes], after.scaled[lanes]
+    model._table[:, lanes] = after._table[:, lanes]
+    model._kinds(None)
+    for mine, theirs in zip((z.kc0, z.kc1, z.sc0, z.sc1, z.smargin),
+                            (*after.kinks, *after.stops)):
+        mine[lanes] = theirs[lanes]
+    z.retake = True
+    m = model.take(lanes)
+    m.clamp = z.clamp[lanes]
+    t, y = z.t[lanes], z.y[lanes]
+    f, bad = m.rhs(t, y)
+    z.k1[lanes] = f
+    z.steps[lanes] = 0
+    z.n_rhs[lanes] = 2
+    z.near[lanes] = ~bad & (f + m.vmax < z.near_speed * m.vmax)
+    z.reason[lanes[bad]] = REFUSED
+    z.active[lanes[bad]] = False
+    _set_rows(z.signs, lanes, np.sign(_rows(z.kc0, lanes) + _rows(z.kc1, lanes)
+                                      * y[:, None]).astype(np.int8))
+    z.radau.restart(lanes)
+    z.radau.j0_t[lanes] = np.nan
+    z.stiff[lanes] = False
+    z.count[lanes] = 0
+    z.calm[lanes] = 0
+    z.h[lanes] = _initial_step(m, t, y, f, z.t_stop[lanes] - t, z.rtol, z.atol)
 
 
 def _attempt(m, radau, idx, st, t, y, h, k1, rtol, atol):

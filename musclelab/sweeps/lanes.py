@@ -2,7 +2,8 @@
 
 Covered: the evolution law and the elastic-tendon Hill model (model.md §5, §9) under a constant,
 step or ramp activation in the isometric and isotonic experiments and the quick release (its two
-phases run as two sets of jobs, the second from where the first ended). Each lane goes through
+phases as two sets of jobs, the second from where the first ended: in one run of the kernel, the
+load switched on at the release). Each lane goes through
 what :func:`musclelab.simulate` does with it: the experiment's checks against the parameter
 set's input limits, the start checked against the formulation's domain (a lane the lanes' test
 flags is checked by the formulation itself, in its words), the phases integrated
@@ -34,7 +35,7 @@ from ..simulation import (
     summary_message,
 )
 from ..trajectory import DenseTrajectory, StopReason, dense_samples
-from .kernel import COMPLETED, TAIL, integrate_lanes
+from .kernel import COMPLETED, REFUSED, TAIL, LaneEnd, integrate_lanes
 from .model import LaneModel
 from .outcomes import Deferred
 from .run import run_one, write_measure
@@ -165,7 +166,7 @@ def run_kernel(out: dict, indices, lanes, duration: float, samples: int,
     ready = np.flatnonzero(valid)
     jobs1 = _Jobs(x, ready, held_first[ready], np.zeros(ready.size), end_first[ready],
                   x.LM0[ready], phase=0)
-    run1 = _run_jobs(jobs1, lanes, duration)
+    run1, jobs2, run2 = _run_phases(x, jobs1, two, duration)
     for k, (LM0, start) in run1.refused.items():
         i = int(indices[k])
         out["refused"][i] = True
@@ -173,15 +174,6 @@ def run_kernel(out: dict, indices, lanes, duration: float, samples: int,
                                      start)
     for k in run1.tail:
         run_one(out, indices[k], lanes[k], duration, samples, first)
-    done1 = run1.lane_reason == COMPLETED
-    second = jobs1.lane[run1.started & done1 & two[jobs1.lane]]
-    # the second phase: the load from the release on, from where the first ended
-    y_release = np.empty(len(lanes))
-    if run1.end is not None:
-        y_release[jobs1.lane[run1.started]] = run1.end.y
-    jobs2 = _Jobs(x, second, np.zeros(second.size, bool), x.release[second],
-                  np.full(second.size, duration), y_release[second], phase=1)
-    run2 = _run_jobs(jobs2, lanes, duration) if second.size else None
     if run2 is not None:  # a second phase that cannot start: simulate says what it keeps
         for k in (*run2.refused, *run2.tail):
             run_one(out, indices[k], lanes[k], duration, samples, first)
@@ -240,10 +232,10 @@ class _Jobs:
 
 
 class _Run:
-    """What :func:`_run_jobs` found: ``started`` per job, the jobs refused at their start
-    (lane -> its ``(LM0, start)``), and for the started ones the kernel's
-    :class:`~.kernel.LaneEnd` (``end``, in the order of the started jobs) and
-    ``lane_reason`` (per job; -1 where it did not start)."""
+    """What the kernel found of one phase of some jobs (:func:`_run_phases`): ``started``
+    per job, the jobs refused at their start (lane -> its ``(LM0, start)``), and for the
+    started ones the kernel's :class:`~.kernel.LaneEnd` (``end``, in the order of the started
+    jobs) and ``lane_reason`` (per job; -1 where it did not start)."""
 
     def __init__(self, started, refused, end, lane_reason, order, lanes_started):
         self.started, self.refused, self.end = started, refused, end
@@ -254,30 +246,84 @@ class _Run:
             [int(k) for k in lanes_started[end.reason == TAIL]]
 
 
-def _run_jobs(jobs, lanes, duration) -> _Run:
-    """Check the jobs' starts (those the lanes' test flags, by the formulation itself) and
-    integrate the others together."""
+def _run_phases(x, jobs1, two, duration):
+    """Check the first phase's starts (those the lanes' test flags, by the formulation
+    itself) and integrate the others together, a quick release's load switched on at its
+    release in the same run (:func:`.kernel.integrate_lanes`, ``switch``). Returns the
+    :class:`_Run` of the first phase, the :class:`_Jobs` of the second (the lanes of ``two``
+    whose first phase reached the release, from where it left them) and its run (None where
+    there are none)."""
+    started, refused = _starts(jobs1)
+    go = np.flatnonzero(started)
+    n = len(jobs1)
+    order = np.full(n, -1)
+    order[go] = np.arange(go.size)
+    lane_reason = np.full(n, -1)
+    lanes_go = jobs1.lane[go]
+    # no second phase
+    none = np.zeros(0, dtype=np.int64)
+    no_jobs = _Jobs(x, none, np.zeros(0, bool), np.zeros(0), np.zeros(0), np.zeros(0), 1)
+    if go.size == 0:
+        return _Run(started, refused, None, lane_reason, order, lanes_go), no_jobs, None
+    switch = np.where(two[lanes_go], jobs1.end[go], np.inf)
+    end = integrate_lanes(jobs1.model.take(go), jobs1.start[go], jobs1.LM0[go],
+                          np.full(go.size, duration), breaks=jobs1.breaks[go], switch=switch,
+                          switched=_lane_model(x, lanes_go, np.zeros(go.size, bool)),
+                          keep_log=True, near_speed=NEAR_VMAX)
+    # the log's lane, start, length, start state and four coefficients of each step
+    lane, *columns = end.log if end.log else (none, *([np.zeros(0)] * 7))
+    later = columns[0] >= switch[lane]  # the steps after the switch
+    sw = end.switched
+    first = end.first if end.first is not None else end
+
+    def pick(after, before):
+        return np.where(sw, after, before)
+
+    end1 = LaneEnd(pick(first.t, end.t), pick(first.y, end.y), pick(first.f, end.f),
+                   pick(COMPLETED, end.reason), pick(-1, end.stop), pick(first.steps, end.steps),
+                   pick(first.n_rhs, end.n_rhs), pick(first.near, end.near),
+                   (lane[~later], *(c[~later] for c in columns)))
+    lane_reason[go] = end1.reason
+    run1 = _Run(started, refused, end1, lane_reason, order, lanes_go)
+    reached = np.flatnonzero(sw)
+    if reached.size == 0:
+        return run1, no_jobs, None
+    # the second phase: the load from the release on, from where the first ended
+    second = lanes_go[reached]
+    jobs2 = _Jobs(x, second, np.zeros(second.size, bool), x.release[second],
+                  np.full(second.size, duration), first.y[reached], phase=1)
+    started2 = end.reason[reached] != REFUSED
+    started2 &= ~(_tendon_force(jobs2.model, jobs2.LM0) > jobs2.model.limit)
+    refused2 = {int(jobs2.lane[j]): (float(jobs2.LM0[j]), float(jobs2.start[j]))
+                for j in np.flatnonzero(~started2)}
+    g = reached[started2]  # their positions in the run
+    position = np.full(go.size, -1)
+    position[g] = np.arange(g.size)
+    order2 = np.full(second.size, -1)
+    order2[started2] = np.arange(g.size)
+    lane_reason2 = np.full(second.size, -1)
+    end2 = None
+    if g.size:
+        end2 = LaneEnd(end.t[g], end.y[g], end.f[g], end.reason[g], end.stop[g],
+                       end.steps[g], end.n_rhs[g], end.near[g],
+                       (position[lane[later]], *(c[later] for c in columns)))
+        lane_reason2[started2] = end2.reason
+    return run1, jobs2, _Run(started2, refused2, end2, lane_reason2, order2, second[started2])
+
+
+def _starts(jobs):
+    """Which jobs can start (a start the lanes' test flags is the formulation's
+    check_start refusing it: the same formulas), and the refused ones: lane -> its
+    ``(LM0, start)`` (their words are put together only when read)."""
     m = jobs.model
-    n = len(jobs)
     with np.errstate(all="ignore"):
         _, bad = m.rhs(jobs.start, jobs.LM0)
         FT0 = _tendon_force(m, jobs.LM0)
-    # a start the lanes' test refuses is the formulation's check_start refusing it (the
-    # same formulas): its words are put together only when read
     suspect = np.flatnonzero(bad | (FT0 > m.limit))
-    started = np.ones(n, bool)
+    started = np.ones(len(jobs), bool)
     started[suspect] = False
     refused = {int(jobs.lane[j]): (float(jobs.LM0[j]), float(jobs.start[j])) for j in suspect}
-    go = np.flatnonzero(started)
-    end = None
-    lane_reason = np.full(n, -1)
-    if go.size:
-        end = integrate_lanes(m.take(go), jobs.start[go], jobs.LM0[go], jobs.end[go],
-                              breaks=jobs.breaks[go], keep_log=True, near_speed=NEAR_VMAX)
-        lane_reason[go] = end.reason
-    order = np.full(n, -1)
-    order[go] = np.arange(go.size)
-    return _Run(started, refused, end, lane_reason, order, jobs.lane[go])
+    return started, refused
 
 
 def _tendon_force(m, LM):
