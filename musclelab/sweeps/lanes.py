@@ -108,31 +108,28 @@ class _Lanes:
     """The covered lanes' inputs as arrays (one entry per lane) and their formulations."""
 
     def __init__(self, lanes):
-        n = len(lanes)
-        self.kind = np.empty(n, dtype=np.int8)
-        self.L, self.load, self.LM0 = np.zeros(n), np.zeros(n), np.zeros(n)
-        self.release = np.zeros(n)
-        self.phi0, self.phi1 = np.zeros(n), np.zeros(n)
-        self.ts, self.te = np.zeros(n), np.zeros(n)
-        self.group = np.empty(n, dtype=np.int64)
         self.formulations, keys = [], {}
-        for k, lane in enumerate(lanes):
-            e, p = lane.experiment, lane.parameters
-            key = (id(p), model_name(lane.model))
+        group, kind, L, load, release, LM0, ramps = [], [], [], [], [], [], []
+        for e, p, model in lanes:
+            key = (id(p), model_name(model))
             g = keys.get(key)
             if g is None:
                 g = keys[key] = len(self.formulations)
                 self.formulations.append(get_formulation(key[1], p))
-            self.group[k] = g
-            kind = self.kind[k] = KINDS[type(e)]
-            if kind != ISOTONIC:
-                self.L[k] = e.total_length
-            if kind != ISOMETRIC:
-                self.load[k] = e.load
-            if kind == QUICK_RELEASE:
-                self.release[k] = e.release_time
-            self.LM0[k] = e.initial_muscle_length
-            self.phi0[k], self.phi1[k], self.ts[k], self.te[k] = _ramp(e.activation)
+            group.append(g)
+            k = KINDS[type(e)]
+            kind.append(k)
+            L.append(0.0 if k == ISOTONIC else e.total_length)
+            load.append(0.0 if k == ISOMETRIC else e.load)
+            release.append(e.release_time if k == QUICK_RELEASE else 0.0)
+            LM0.append(e.initial_muscle_length)
+            ramps.append(_ramp(e.activation))
+        self.group = np.array(group, dtype=np.int64)
+        self.kind = np.array(kind, dtype=np.int8)
+        self.L, self.load, self.release, self.LM0 = (np.array(c, dtype=float)
+                                                     for c in (L, load, release, LM0))
+        self.phi0, self.phi1, self.ts, self.te = (
+            np.ascontiguousarray(c) for c in np.array(ramps, dtype=float).reshape(-1, 4).T)
         table = np.array([_formulation_row(f) for f in self.formulations])
         self.row = {name: table[self.group, col] for col, name in enumerate(ROW)}
 

@@ -101,14 +101,14 @@ def broadcast_lanes(experiments, parameters, model) -> tuple:
     if n == 0:
         raise ValueError("sweep needs at least one lane: the sequences given are empty")
 
-    def at(name, single, i):
+    def full(name, single):
         column = columns[name]
         if column is None:
-            return single
-        return column[0] if len(column) == 1 else column[i]
+            return [single] * n
+        return column * n if len(column) == 1 else column
 
-    return tuple(Lane(at("experiments", experiments, i), at("parameters", parameters, i),
-                      at("model", model, i)) for i in range(n))
+    return tuple(map(Lane, full("experiments", experiments), full("parameters", parameters),
+                     full("model", model)))
 
 
 def _as_column(value, single_types):
