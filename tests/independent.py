@@ -26,6 +26,9 @@ MAX_KINK_SEGMENTS = 100
 #: Right-hand-side evaluations DOP853 may spend on one kink-to-kink stretch before the stretch
 #: is taken as stiff and solved with Radau instead (a non-stiff 1-s run takes a few thousand).
 DOP853_BUDGET = 60_000
+#: The edges of the force-length curve, in widths from its peak (fL = exp(-8) = 3e-4 there):
+#: the solve stops at them as at a kink.
+PEAK_WIDTHS = 4.0
 FIELDS = ("max_isometric_force", "min_muscle_length", "optimal_muscle_length",
           "max_muscle_length", "resting_muscle_length", "tendon_slack_length",
           "tendon_strain_at_max_force", "tendon_shape", "pe_c1", "pe_c2", "fibre_twitch")
@@ -226,6 +229,12 @@ def tight_solve(kind, value, lm0, phi=1.0, t_end=1.0, samples=1001, length=None,
     # kink (FT is only continuous there): each piece is integrated kink to kink, as an
     # adaptive step that straddles one loses the method's order
     kinks = [lambda s, y: total_length(s, y[0]) - y[0] - P.LST, lambda s, y: y[0] - P.L0M]
+    # nor a step across the edges of the force-length curve, PEAK_WIDTHS widths from its
+    # peak: where the speed is constant on both sides of a narrow curve (an inactive muscle
+    # pulled towards it by its load), the error estimate is zero and the steps grow past it
+    mu, sigma = P.gaussian
+    kinks += [lambda s, y: y[0] - (mu - PEAK_WIDTHS * sigma),
+              lambda s, y: y[0] - (mu + PEAK_WIDTHS * sigma)]
 
     t = np.linspace(t_start, t_end, samples) if times is None else np.asarray(times, float)
     edges = [t_start, *sorted({b for b in breakpoints if t_start < b < t_end}), t_end]

@@ -167,6 +167,14 @@ FOUND_EVOLUTION = [
      ml.MuscleParameters(100.0, 0.0625, 0.125, 0.25, 0.140625, 0.484375, 0.09375, 0.5, 6.0,
                          1.0, 3.0, name="soleus (modified)"),
      2.0, 401),
+    # the same for the tight solve: a muscle pulled by its load at a constant speed towards a
+    # Gaussian 0.5 mm wide settles at A on its ascending side; DOP853's error estimate was
+    # zero and its steps crossed the curve (18.3 mm past A at the end); the reference now
+    # stops at the curve's edges, 4 widths from its peak (tests/independent.py)
+    (ml.Isotonic(14.0, 0.0625, 1.0),
+     ml.MuscleParameters(100.0, 0.0625, 0.098, 0.099609375, 0.125, 0.5, 0.125, 1.0, 1.0, 1.0,
+                         2.0, name="soleus (modified)"),
+     3.0, 401),
 ]
 #: A passive start at -vmax, where the first step of Hairer's size had an embedded error
 #: estimate 800 times too small (error 2.3e-6 m before the integrator's START_FRACTION).
@@ -252,6 +260,7 @@ SAMPLED = [
 @example(FOUND_EVOLUTION[2])
 @example(FOUND_EVOLUTION[3])
 @example(FOUND_EVOLUTION[4])
+@example(FOUND_EVOLUTION[5])
 @example(SAMPLED[0])
 @example(SAMPLED[1])
 @example(SAMPLED[2])
