@@ -8,9 +8,11 @@ samples and the events in words become one :class:`~musclelab.result.Result`.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from numbers import Integral
 from types import MappingProxyType
+from typing import NamedTuple
 
 import numpy as np
 
@@ -21,7 +23,7 @@ from .loading import phase_spans
 from .parameters import MuscleParameters, check_parameters
 from .result import COLUMNS, Event, PhaseChange, Result
 from .roots import NoBracket, brentq, golden_minimum
-from .trajectory import PiecewiseTrajectory, StopReason
+from .trajectory import DenseTrajectory, PiecewiseTrajectory, StopReason, steps_reaching
 from .validation import check_range
 
 #: |dLM/dt| below this fraction of vmax counts as "steady state reached".
@@ -30,6 +32,12 @@ STEADY_SPEED_FRACTION = 1e-3
 #: reaching the speed limit if it is within TOUCH_TOLERANCE vmax of it (the dense output's
 #: accuracy is far better than 1e-7 vmax = 0.04 mm/s).
 TOUCH_FRACTION, TOUCH_TOLERANCE = 1e-2, 1e-7
+#: Where the speed is needed only for its events (a sweep's lanes), it is computed at the
+#: samples of the steps whose dense output's slope may come within this of -vmax, in vmax
+#: (:func:`~musclelab.trajectory.steps_reaching`); the others are too far from -vmax to
+#: matter. That slope is within 0.5 % of vmax of the right-hand side on the 2.7 million
+#: samples of bench_sweep.py's slow lanes (three seeds): the window is 20 TOUCH_FRACTION.
+SPEED_WINDOW = 20.0 * TOUCH_FRACTION
 MAX_DURATION = 1e4  # s; a bound against typos (a day of muscle time is not a teaching case)
 #: Most output samples of one run (13 columns of 8 bytes: about 100 MB).
 MAX_SAMPLES = 1_000_000
@@ -110,37 +118,18 @@ def simulate(experiment: Experiment, parameters: MuscleParameters, duration: flo
     >>> res.ok, round(float(res.muscle_length[-1]), 4)
     (True, 0.0318)
     """
-    check_parameters(parameters)
-    check_experiment(experiment)
-    duration, samples = check_time_grid(duration, samples)
-    experiment.check_duration(duration)
-    formulation = get_formulation(model, parameters)
-    loading = experiment.loading(parameters)
-    LM0 = experiment.initial_muscle_length_for(parameters)
-    activation = experiment.activation_profile
-
-    t = np.linspace(0.0, duration, samples)
-    phases, refused = _solve(formulation, loading, activation, LM0, t, duration)
-    traj = PiecewiseTrajectory([phase.trajectory for phase in phases])
-    ok = traj.ok and refused is None
-    # the samples kept: all of them, those up to the stop, or those before a phase refused
-    end = traj.t_end if refused is None else phases[-1].end
-    kept = t if ok else t[t <= end] if refused is None else t[t < end]
+    run = _Run(experiment, parameters, duration, samples, model)
+    formulation, loading, activation, phases = run.formulation, run.loading, run.activation, \
+        run.phases
+    traj, ok, end, kept = run.trajectory, run.ok, run.end, run.kept
     columns = _columns(phases, kept, activation)
     events = _kink_events(traj) + _phase_events(loading, end)
     events += speed_events(kept, columns["contraction_speed"], formulation.vmax,
                            speed_at_phases(phases), ok)
-    if refused is not None:
-        message = refused
-    elif not traj.ok:
-        last = phases[-1]
-        message = last.solver.stop_message(last.loading, activation, last.trajectory)
-    else:
-        message = _summary(columns, events)
-    message += _notes(formulation, phases, LM0, activation)
+    message = run.message(lambda: _summary(columns, events))
     if not ok:
         name = "force_limit_reached" if traj.reason is StopReason.FORCE_LIMIT and \
-            refused is None else "domain_reached"
+            run.refused is None else "domain_reached"
         events.append(Event(name, end, message))
     events.sort(key=lambda e: e.time)
     return Result(**columns, t=kept, ok=ok, message=message, events=tuple(events),
@@ -149,6 +138,92 @@ def simulate(experiment: Experiment, parameters: MuscleParameters, duration: flo
                          "stiff_steps": traj.stiff_steps},
                   measures=MappingProxyType(experiment.measures(phases)),
                   phase_changes=_phase_changes(phases, activation))
+
+
+class _Run:
+    """A run of :func:`simulate` solved, not yet sampled: the inputs checked, the phases
+    solved (``phases``; ``refused``: why a phase after the first could not start, else
+    None), how it ended (``ok``, ``end``) and the samples it keeps (``kept``: all of them,
+    those up to the stop, or those before a phase refused)."""
+
+    def __init__(self, experiment, parameters, duration, samples, model):
+        check_parameters(parameters)
+        check_experiment(experiment)
+        duration, samples = check_time_grid(duration, samples)
+        experiment.check_duration(duration)
+        self.experiment = experiment
+        self.formulation = get_formulation(model, parameters)
+        self.loading = experiment.loading(parameters)
+        self.LM0 = experiment.initial_muscle_length_for(parameters)
+        self.activation = experiment.activation_profile
+        t = np.linspace(0.0, duration, samples)
+        self.phases, self.refused = _solve(self.formulation, self.loading, self.activation,
+                                           self.LM0, t, duration)
+        self.trajectory = traj = PiecewiseTrajectory([p.trajectory for p in self.phases])
+        self.ok = traj.ok and self.refused is None
+        self.end = end = traj.t_end if self.refused is None else self.phases[-1].end
+        self.kept = t if self.ok else t[t <= end] if self.refused is None else t[t < end]
+
+    def message(self, summary) -> str:
+        """The run's message: why a phase could not start, why it stopped, or ``summary()``
+        (how a run that reached its end ended), and its notes."""
+        if self.refused is not None:
+            words = self.refused
+        elif not self.trajectory.ok:
+            last = self.phases[-1]
+            words = last.solver.stop_message(last.loading, self.activation, last.trajectory)
+        else:
+            words = summary()
+        return words + _notes(self.formulation, self.phases, self.LM0, self.activation)
+
+
+class RunEnd(NamedTuple):
+    """How a run of :func:`simulate` ends (:func:`run_end`): ``ok``, ``message`` and
+    ``steady`` as its Result says, the last sample's time, muscle length and tendon force,
+    the first time the speed reaches -vmax (NaN: never) and the experiment's measures."""
+
+    ok: bool
+    message: str
+    steady: bool
+    final_time: float
+    final_muscle_length: float
+    final_tendon_force: float
+    time_at_vmax: float
+    measures: Mapping
+
+
+def run_end(experiment: Experiment, parameters: MuscleParameters, duration: float = 1.0,
+            samples: int = 1001, *, model="evolution") -> RunEnd:
+    """How :func:`simulate` of the same arguments ends, without its output columns at every
+    sample (what a sweep keeps of a lane): the outputs at the last sample, and the speed at
+    the samples whose steps may come within :data:`SPEED_WINDOW` vmax of -vmax (the speed
+    events of the others are none). Raises as :func:`simulate` does."""
+    run = _Run(experiment, parameters, duration, samples, model)
+    kept, activation, phases = run.kept, run.activation, run.phases
+    ts = float(kept[-1])
+    holder = [phase for phase in phases if phase.start <= ts][-1]
+    LM = holder.trajectory(kept[-1:])
+    last = holder.solver.outputs(kept[-1:], LM, holder.loading, activation)
+    FT, v = float(last["tendon_force"][0]), float(last["contraction_speed"][0])
+    vmax = run.formulation.vmax
+    steady = run.ok and abs(v) < STEADY_SPEED_FRACTION * vmax
+    speeds = np.full(kept.size, np.inf)
+    for k, phase in enumerate(phases):
+        where = np.flatnonzero(_inside_mask(kept, phase.start, phase.end, k + 1 == len(phases)))
+        traj = phase.trajectory
+        if where.size and isinstance(traj, DenseTrajectory) and traj.steps:
+            where = where[steps_reaching(traj.t0, traj._q_columns, kept[where],
+                                         (SPEED_WINDOW - 1.0) * vmax)]
+        if where.size:
+            times = kept[where]
+            speeds[where] = phase.solver.outputs(times, traj(times), phase.loading,
+                                                 activation)["contraction_speed"]
+    reached = [e.time for e in speed_events(kept, speeds, vmax, speed_at_phases(phases),
+                                            run.ok) if e.name == "speed_limit_reached"]
+    message = run.message(lambda: summary_message(float(LM[0]), FT, v, steady))
+    return RunEnd(run.ok, message, steady, ts, float(LM[0]), FT,
+                  reached[0] if reached else np.nan,
+                  MappingProxyType(experiment.measures(phases)))
 
 
 def check_time_grid(duration, samples) -> tuple[float, int]:
@@ -206,7 +281,13 @@ def _inside(t, start: float, end: float, last: bool):
     """The times of ``t`` in the phase ``[start, end)`` (``[start, end]`` for the last)."""
     if start == 0.0 and last:
         return t[t <= end] if t[-1] > end else t
-    return t[(t >= start) & ((t <= end) if last else (t < end))]
+    return t[_inside_mask(t, start, end, last)]
+
+
+def _inside_mask(t, start: float, end: float, last: bool):
+    """Which times of ``t`` are in the phase ``[start, end)`` (``[start, end]`` for the
+    last)."""
+    return (t >= start) & ((t <= end) if last else (t < end))
 
 
 def _columns(phases, t, activation) -> dict:

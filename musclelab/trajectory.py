@@ -128,6 +128,20 @@ def dense_samples(t0, h, y0, q, t):
     return y0.take(i) + hi * x * (q0 + x * (q1 + x * (q2 + x * q3)))
 
 
+def steps_reaching(t0, q, t, bound) -> np.ndarray:
+    """Which of the times ``t`` lie in a step (from ``t0[i]``, its coefficients ``q``, an
+    array each) whose dense output's slope ``dy/dt = q0 + x (2 q1 + x (3 q2 + 4 x q3))`` may
+    come below ``bound`` in it: ``q0 - 2 |q1| - 3 |q2| - 4 |q3| < bound``, its least value
+    over ``0 <= x <= 1`` or less."""
+    q0, q1, q2, q3 = q
+    close = q0 - 2.0 * np.abs(q1) - 3.0 * np.abs(q2) - 4.0 * np.abs(q3) < bound
+    if close.all():
+        return np.ones(np.shape(t), bool)
+    if not close.any():
+        return np.zeros(np.shape(t), bool)
+    return close[np.maximum(np.searchsorted(t0, t, side="right") - 1, 0)]
+
+
 @dataclass
 class DenseTrajectory(Trajectory):
     """Accepted steps of an integrator with their dense output: from ``t0[i]``, of length

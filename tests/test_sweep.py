@@ -19,9 +19,11 @@ from hypothesis import given, note, settings
 from hypothesis import strategies as st
 from scipy.optimize import brentq
 from strategies import experiments, parameter_sets
+from strategies import settings as student_settings
 
 import musclelab as ml
 from musclelab.curves import curves_for
+from musclelab.simulation import run_end
 from musclelab.sweeps import kernel, run
 from musclelab.sweeps.lanes import covered
 from musclelab.sweeps.outcomes import Lane
@@ -225,6 +227,35 @@ def test_lanes_at_vmax_find_the_first_time_at_it_that_simulate_finds(data):
     s = sweep_of(lanes, 1.0, 1001)
     for i, lane in enumerate(lanes):
         assert_lane_is_its_run(s, i, lane, 1.0, 1001)
+        assert_run_end_is_how_simulate_ends(lane.experiment, lane.parameters, 1.0, 1001,
+                                            lane.model)
+
+
+def assert_run_end_is_how_simulate_ends(experiment, parameters, duration, samples, model):
+    try:
+        res = ml.simulate(experiment, parameters, duration, samples, model=model)
+    except ValueError as err:
+        with pytest.raises(type(err)) as raised:
+            run_end(experiment, parameters, duration, samples, model=model)
+        assert str(raised.value) == str(err)
+        return
+    end = run_end(experiment, parameters, duration, samples, model=model)
+    assert (end.ok, end.message, end.final_time) == (res.ok, res.message, res.t[-1])
+    assert end.final_muscle_length == res.muscle_length[-1]
+    assert end.final_tendon_force == pytest.approx(res.tendon_force[-1], rel=1e-12, abs=1e-9)
+    assert end.steady == (res.ok and bool(res.event_times("steady_state")))
+    reached = res.event_times("speed_limit_reached")
+    assert end.time_at_vmax == reached[0] if reached else math.isnan(end.time_at_vmax)
+    assert {k: m.value for k, m in end.measures.items()} == \
+        {k: m.value for k, m in res.measures.items()}
+
+
+@given(student_settings(), st.sampled_from(ml.formulations.NAMES))
+def test_run_end_is_how_simulate_ends(setting, model):
+    """What a sweep keeps of a lane it runs on its own (simulation.run_end: the outputs at
+    the last sample, the speed only at the samples that may come near -vmax) is what
+    ml.simulate's Result says, on every experiment, activation and formulation."""
+    assert_run_end_is_how_simulate_ends(*setting, model)
 
 
 def test_a_bad_lane_is_refused_in_words_and_the_others_run():

@@ -27,6 +27,7 @@ from ..formulations import ElasticHill, EvolutionLaw, get_formulation
 from ..loading import phase_spans
 from ..profiles import ConstantActivation, RampActivation
 from ..simulation import (
+    SPEED_WINDOW,
     STEADY_SPEED_FRACTION,
     TOUCH_FRACTION,
     SolvedPhase,
@@ -34,7 +35,7 @@ from ..simulation import (
     speed_events,
     summary_message,
 )
-from ..trajectory import DenseTrajectory, StopReason, dense_samples
+from ..trajectory import DenseTrajectory, StopReason, dense_samples, steps_reaching
 from .kernel import COMPLETED, REFUSED, TAIL, LaneEnd, integrate_lanes
 from .model import LaneModel
 from .outcomes import Deferred
@@ -51,11 +52,6 @@ STOP_REASONS = (StopReason.ZERO_MUSCLE_LENGTH, StopReason.FORCE_LIMIT)
 #: A lane's speed events are looked for on its samples where a stage of one of its steps
 #: comes this close to -vmax, in vmax (the samples' own test is TOUCH_FRACTION).
 NEAR_VMAX = 2.0 * TOUCH_FRACTION
-#: Such a lane's speed is computed at the samples of the steps whose dense output's slope
-#: may come this close to -vmax, in vmax; the others are too far to matter. That slope is
-#: within 0.5 % of vmax of the right-hand side on the 2.7 million samples of
-#: bench_sweep.py's slow lanes (three seeds), so the window is 20 times TOUCH_FRACTION.
-SPEED_WINDOW = 20.0 * TOUCH_FRACTION
 #: The columns of a formulation's row of constants (:func:`_formulation_row`).
 ROW = ("slack", "ft_scale", "ft_rate", "L0M", "inv_L0M", "k_pe", "c2", "mu", "inv_two_var",
        "a", "b", "A", "least", "F0M", "scaled", "stretched", "limit", "vmax", "max_L",
@@ -526,14 +522,10 @@ def _write_from_trajectory(out, i, lane, k, x, jobs1, run1, jobs2, run2, t, dura
 
 def _sample_speeds(phases, kept, vmax: float) -> np.ndarray:
     """The contraction speed at the samples ``kept`` that may come within
-    :data:`SPEED_WINDOW` vmax of -vmax, from the dense output and right-hand side of the
-    phase that holds each; inf at the others. Simulate looks for a speed event only where the
-    speed comes within TOUCH_FRACTION vmax of -vmax (a sign change, or a minimum that close):
-    on these samples it finds the events it finds on the speed at every sample.
-
-    A sample is left out where the step holding it keeps its dense output's slope
-    ``q0 + x (2 q1 + x (3 q2 + 4 x q3))`` farther than the window from -vmax over the whole
-    step: ``q0 - 2 |q1| - 3 |q2| - 4 |q3| + vmax >= SPEED_WINDOW vmax``."""
+    :data:`~musclelab.simulation.SPEED_WINDOW` vmax of -vmax, from the dense output and
+    right-hand side of the phase that holds each; inf at the others (as
+    :func:`~musclelab.simulation.run_end` takes them: the speed events are those of the
+    speed at every sample)."""
     v = np.full(kept.size, np.inf)
     for n, (_, jobs, run, j, p) in enumerate(phases):
         inside = kept >= jobs.start[j]
@@ -544,19 +536,14 @@ def _sample_speeds(phases, kept, vmax: float) -> np.ndarray:
         t0, h, y0, q = _steps(run, p)
         if where.size == 0:
             continue
-        times = kept[where]
         if t0.size == 0:
+            times = kept[where]
             LM = np.full(times.size, jobs.LM0[j])
         else:
-            q0, q1, q2, q3 = q
-            lowest = q0 - 2.0 * np.abs(q1) - 3.0 * np.abs(q2) - 4.0 * np.abs(q3)
-            close = lowest + vmax < SPEED_WINDOW * vmax
-            if not close.any():
+            where = where[steps_reaching(t0, q, kept[where], (SPEED_WINDOW - 1.0) * vmax)]
+            if where.size == 0:
                 continue
-            if not close.all():  # the samples in the steps that may come close
-                step = np.maximum(np.searchsorted(t0, times, side="right") - 1, 0)
-                near = close[step]
-                where, times = where[near], times[near]
+            times = kept[where]
             LM = dense_samples(t0, h, y0, q, times)
         with np.errstate(all="ignore"):
             # the lane's constants (arrays of one) broadcast against its samples

@@ -19,7 +19,7 @@ from ..domain import ModelDomainError
 from ..experiments import Experiment, check_experiment
 from ..formulations import formulation_class
 from ..parameters import MuscleParameters, check_parameters
-from ..simulation import check_time_grid, simulate
+from ..simulation import check_time_grid, run_end
 from .outcomes import Lane, Sweep
 
 #: Most lanes one call takes in one process (a cluster takes more, chunk by chunk).
@@ -188,27 +188,22 @@ def _refuse(out: dict, i: int, why: str) -> None:
 
 def run_one(out: dict, i: int, lane: Lane, duration: float, samples: int,
             first: int = 0) -> None:
-    """Lane ``i`` run by :func:`musclelab.simulate`, its outcomes written into ``out`` (a
+    """Lane ``i`` run as :func:`musclelab.simulate` runs it (:func:`~musclelab.simulation.
+    run_end`: how it ends, without its samples), its outcomes written into ``out`` (a
     refusal names it ``first + i``)."""
     try:
-        res = simulate(lane.experiment, lane.parameters, duration, samples, model=lane.model)
+        end = run_end(lane.experiment, lane.parameters, duration, samples, model=lane.model)
     except (ModelDomainError, ValueError) as err:
         _refuse(out, i, f"Lane {first + i} refused: {err}")
         return
-    write_result(out, i, res)
-
-
-def write_result(out: dict, i: int, res) -> None:
-    """The outcomes of lane ``i`` from its :class:`~musclelab.result.Result`."""
-    out["ok"][i] = res.ok
-    out["message"][i] = res.message
-    out["steady"][i] = res.ok and bool(res.event_times("steady_state"))
-    out["final_time"][i] = res.t[-1]
-    out["final_muscle_length"][i] = res.muscle_length[-1]
-    out["final_tendon_force"][i] = res.tendon_force[-1]
-    reached = res.event_times("speed_limit_reached")
-    out["time_at_vmax"][i] = reached[0] if len(reached) else np.nan
-    for name, measure in res.measures.items():
+    out["ok"][i] = end.ok
+    out["message"][i] = end.message
+    out["steady"][i] = end.steady
+    out["final_time"][i] = end.final_time
+    out["final_muscle_length"][i] = end.final_muscle_length
+    out["final_tendon_force"][i] = end.final_tendon_force
+    out["time_at_vmax"][i] = end.time_at_vmax
+    for name, measure in end.measures.items():
         write_measure(out, name, measure.unit, i, measure.value)
 
 
