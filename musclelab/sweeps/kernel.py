@@ -651,8 +651,9 @@ def _after(z, m, idx, good, attempt):
     s_new = np.sign(gk).astype(np.int8)
     s_old = _rows(z.signs, lanes)
     unknown = (s_old == 0) & (s_new != 0)
-    s_old = np.where(unknown, s_new, s_old)
-    _set_rows(z.signs, lanes, s_old)
+    if unknown.any():  # a kink's sign taken once a step leaves it (rare: a start on one)
+        s_old = np.where(unknown, s_new, s_old)
+        _set_rows(z.signs, lanes, s_old)
     changed = (s_new != 0) & (s_new != s_old)
     sc0, sc1 = _rows(z.sc0, lanes), _rows(z.sc1, lanes)
     g_new = sc0 + sc1 * yn[:, None]
