@@ -129,6 +129,21 @@ def test_kernel_lanes_are_the_runs_of_simulate(batch, level):
             assert s.outcome[i] == (nearest or "moving")
 
 
+@settings(max_examples=40)
+@given(batches(max_lanes=8, names=("isometric", "isotonic", "quick_release"),
+               models=("evolution", "elastic_hill")),
+       st.integers(1, 8))
+def test_the_lanes_the_kernel_leaves_are_run_on_to_the_runs_of_simulate(batch, tail):
+    """The kernel leaves its last few lanes (kernel.TAIL_LANES) to their formulation's own
+    solver, from where it left them (one still before its switch: to simulate): each is
+    still the run simulate makes."""
+    lanes, duration, samples = batch
+    kernel.TAIL_LANES = tail  # the fixture puts it back
+    s = sweep_of(lanes, duration, samples)
+    for i, lane in enumerate(lanes):
+        assert_lane_is_its_run(s, i, lane, duration, samples)
+
+
 @settings(max_examples=30)
 @given(st.data())
 def test_lanes_of_one_parameter_set_are_labelled_as_equilibria_labels_them(data):
@@ -202,7 +217,9 @@ def test_lanes_at_vmax_find_the_first_time_at_it_that_simulate_finds(data):
     optimum, model.md §5), or one held at rest well past its resting length and released to
     a light load (the parallel element pulls it faster than vmax). The sweep reads their speed
     only at the samples of the steps whose dense output may come near -vmax
-    (lanes.SPEED_WINDOW); each lane finds the events its ml.simulate finds."""
+    (simulation.SPEED_WINDOW); each lane finds the events its ml.simulate finds, run by the
+    kernel or left by it to its formulation's solver (kernel.TAIL_LANES)."""
+    kernel.TAIL_LANES = data.draw(st.sampled_from([0, 8]))  # the fixture puts it back
     lanes = []
     for _ in range(data.draw(st.integers(2, 6))):
         p = data.draw(parameter_sets())

@@ -24,6 +24,7 @@ from ..curves import MAX_EXPONENT, curves_for
 from ..domain import MIN_ACTIVE_FRACTION, ModelDomainError, force_limit, input_limits
 from ..experiments import Isometric, Isotonic, QuickRelease
 from ..formulations import ElasticHill, EvolutionLaw, get_formulation
+from ..integrator.driver import DOMAIN_ERRORS
 from ..loading import phase_spans
 from ..profiles import ConstantActivation, RampActivation
 from ..simulation import (
@@ -36,7 +37,7 @@ from ..simulation import (
     summary_message,
 )
 from ..trajectory import DenseTrajectory, StopReason, dense_samples, steps_reaching
-from .kernel import COMPLETED, REFUSED, TAIL, LaneEnd, integrate_lanes
+from .kernel import COMPLETED, DOMAIN, MAX, REFUSED, STOPPED, TAIL, LaneEnd, integrate_lanes
 from .model import LaneModel
 from .outcomes import Deferred
 from .run import run_one, write_measure
@@ -159,7 +160,7 @@ def run_kernel(out: dict, indices, lanes, duration: float, samples: int,
     ready = np.flatnonzero(valid)
     jobs1 = _Jobs(x, ready, held_first[ready], np.zeros(ready.size), end_first[ready],
                   x.LM0[ready], phase=0)
-    run1, jobs2, run2 = _run_phases(x, jobs1, two, duration)
+    run1, jobs2, run2 = _run_phases(x, jobs1, two, lanes, duration)
     for k, (LM0, start) in run1.refused.items():
         i = int(indices[k])
         out["refused"][i] = True
@@ -239,7 +240,7 @@ class _Run:
             [int(k) for k in lanes_started[end.reason == TAIL]]
 
 
-def _run_phases(x, jobs1, two, duration):
+def _run_phases(x, jobs1, two, lanes, duration):
     """Check the first phase's starts (those the lanes' test flags, by the formulation
     itself) and integrate the others together, a quick release's load switched on at its
     release in the same run (:func:`.kernel.integrate_lanes`, ``switch``). Returns the
@@ -263,6 +264,7 @@ def _run_phases(x, jobs1, two, duration):
                           np.full(go.size, duration), breaks=jobs1.breaks[go], switch=switch,
                           switched=_lane_model(x, lanes_go, np.zeros(go.size, bool)),
                           keep_log=True, near_speed=NEAR_VMAX)
+    _finish_tail(end, lanes_go, switch, x, lanes, duration)
     # the log's lane, start, length, start state and four coefficients of each step
     lane, *columns = end.log if end.log else (none, *([np.zeros(0)] * 7))
     later = columns[0] >= switch[lane]  # the steps after the switch
@@ -302,6 +304,46 @@ def _run_phases(x, jobs1, two, duration):
                        (position[lane[later]], *(c[later] for c in columns)))
         lane_reason2[started2] = end2.reason
     return run1, jobs2, _Run(started2, refused2, end2, lane_reason2, order2, second[started2])
+
+
+def _finish_tail(end, lanes_go, switch, x, lanes, duration) -> None:
+    """The lanes the kernel left (its last few, reason TAIL) run on from where it left them
+    by their formulation's own solver, to the end of their phase: ``end`` (its log too) then
+    holds their ends as the kernel's. A lane still before its switch keeps the reason TAIL
+    (simulate runs it again)."""
+    rows = []
+    for g in np.flatnonzero(end.reason == TAIL).tolist():
+        if np.isfinite(switch[g]) and not end.switched[g]:
+            continue
+        k = int(lanes_go[g])
+        formulation = x.formulations[x.group[k]]
+        _, loading, activation = _objects(lanes[k], int(end.switched[g]), duration,
+                                          formulation)
+        t, y = float(end.t[g]), float(end.y[g])
+        traj = formulation.for_loading(loading).solve(loading, activation, y, t, duration)
+        code = _CODES.get(traj.reason)
+        if code is None:
+            continue
+        end.reason[g], end.stop[g] = code
+        end.t[g], end.y[g] = traj.t_end, traj.y_end
+        try:
+            end.f[g] = formulation.rhs(loading, activation)(traj.t_end, traj.y_end)
+        except DOMAIN_ERRORS:  # its end at the domain's edge: no speed (nor message) needs it
+            end.f[g] = np.nan
+        q = traj._q_columns
+        vmax = formulation.vmax
+        end.near[g] |= bool(steps_reaching(traj.t0, q, traj.t0, (NEAR_VMAX - 1.0) * vmax).any())
+        rows.append((np.full(traj.t0.size, g), traj.t0, traj.h, traj.y0, *q))
+    if rows:
+        logged = [end.log] if end.log else []  # none where the kernel took no step
+        end.log = tuple(np.concatenate(parts) for parts in zip(*logged, *rows))
+
+
+#: The kernel's codes of a solver's :class:`~musclelab.trajectory.StopReason`: ``(reason,
+#: stop)`` (the stop's column of the lanes' model).
+_CODES = {StopReason.COMPLETED: (COMPLETED, -1), StopReason.DOMAIN: (DOMAIN, -1),
+          StopReason.MAX_STEPS: (MAX, -1),
+          **{reason: (STOPPED, i) for i, reason in enumerate(STOP_REASONS)}}
 
 
 def _starts(jobs):
