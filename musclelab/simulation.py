@@ -23,7 +23,7 @@ from .loading import phase_spans
 from .parameters import MuscleParameters, check_parameters
 from .result import COLUMNS, Event, PhaseChange, Result
 from .roots import NoBracket, brentq, golden_minimum
-from .trajectory import DenseTrajectory, PiecewiseTrajectory, StopReason, steps_reaching
+from .trajectory import DenseTrajectory, PiecewiseTrajectory, StopReason
 from .validation import check_range
 
 #: |dLM/dt| below this fraction of vmax counts as "steady state reached".
@@ -151,7 +151,6 @@ class _Run:
         check_experiment(experiment)
         duration, samples = check_time_grid(duration, samples)
         experiment.check_duration(duration)
-        self.experiment = experiment
         self.formulation = get_formulation(model, parameters)
         self.loading = experiment.loading(parameters)
         self.LM0 = experiment.initial_muscle_length_for(parameters)
@@ -212,8 +211,7 @@ def run_end(experiment: Experiment, parameters: MuscleParameters, duration: floa
         where = np.flatnonzero(_inside_mask(kept, phase.start, phase.end, k + 1 == len(phases)))
         traj = phase.trajectory
         if where.size and isinstance(traj, DenseTrajectory) and traj.steps:
-            where = where[steps_reaching(traj.t0, traj._q_columns, kept[where],
-                                         (SPEED_WINDOW - 1.0) * vmax)]
+            where = where[traj.steps_reaching(kept[where], (SPEED_WINDOW - 1.0) * vmax)]
         if where.size:
             times = kept[where]
             speeds[where] = phase.solver.outputs(times, traj(times), phase.loading,

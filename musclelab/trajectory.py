@@ -175,6 +175,11 @@ class DenseTrajectory(Trajectory):
         return dense_samples(self.t0, self.h, self.y0, self._q_columns,
                              np.asarray(t, dtype=float))
 
+    def steps_reaching(self, t, bound) -> np.ndarray:
+        """Which of the times ``t`` lie in a step whose dense output's slope may come below
+        ``bound`` (:func:`steps_reaching`)."""
+        return steps_reaching(self.t0, self._q_columns, t, bound)
+
     def scalar(self, t: float) -> float:
         """LM at one time, in pure Python (root finding on the dense output)."""
         i = min(max(bisect.bisect_right(self._t0_list, t) - 1, 0), len(self._t0_list) - 1)

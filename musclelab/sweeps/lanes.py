@@ -310,7 +310,7 @@ def _finish_tail(end, lanes_go, switch, x, lanes, duration) -> None:
     """The lanes the kernel left (its last few, reason TAIL) run on from where it left them
     by their formulation's own solver, to the end of their phase: ``end`` (its log too) then
     holds their ends as the kernel's. A lane still before its switch keeps the reason TAIL
-    (simulate runs it again)."""
+    (it is run again from the start: run.run_one)."""
     rows = []
     for g in np.flatnonzero(end.reason == TAIL).tolist():
         if np.isfinite(switch[g]) and not end.switched[g]:
@@ -330,10 +330,9 @@ def _finish_tail(end, lanes_go, switch, x, lanes, duration) -> None:
             end.f[g] = formulation.rhs(loading, activation)(traj.t_end, traj.y_end)
         except DOMAIN_ERRORS:  # its end at the domain's edge: no speed (nor message) needs it
             end.f[g] = np.nan
-        q = traj._q_columns
-        vmax = formulation.vmax
-        end.near[g] |= bool(steps_reaching(traj.t0, q, traj.t0, (NEAR_VMAX - 1.0) * vmax).any())
-        rows.append((np.full(traj.t0.size, g), traj.t0, traj.h, traj.y0, *q))
+        bound = (NEAR_VMAX - 1.0) * formulation.vmax
+        end.near[g] |= bool(traj.steps_reaching(traj.t0, bound).any())
+        rows.append((np.full(traj.t0.size, g), traj.t0, traj.h, traj.y0, *traj.q.T))
     if rows:
         logged = [end.log] if end.log else []  # none where the kernel took no step
         end.log = tuple(np.concatenate(parts) for parts in zip(*logged, *rows))
