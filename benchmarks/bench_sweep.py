@@ -13,7 +13,8 @@ samples. These are the lanes the vectorised kernel integrates. It prints, in one
    of tests/independent.py on a sample.
 2. ``ml.sweep`` of 100 of them (the size of a live figure): median CPU time.
 3. A fully mixed batch (the generic experiment, sampled activations and the rigid-tendon model
-   too): the lanes the kernel does not cover run through ``ml.simulate``.
+   too): the lanes the kernel does not cover run one by one (``simulation.run_end``: how
+   ``ml.simulate`` ends, without its samples).
 
 Before the figures, the time of one ``ml.simulate`` of the thesis's isometric case (0.32-0.36
 ms on a quiet machine) tells how busy the machine is. Run: ``.venv/bin/python

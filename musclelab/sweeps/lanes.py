@@ -235,7 +235,8 @@ class _Run:
         self.started, self.refused, self.end = started, refused, end
         self.lane_reason, self.order = lane_reason, order
         self.sorted_log = None
-        #: the lanes the kernel left to simulate (its last few: TAIL)
+        #: the lanes the kernel left, to be run again from the start (TAIL: its last few,
+        #: before their switch)
         self.tail = [] if end is None else \
             [int(k) for k in lanes_started[end.reason == TAIL]]
 

@@ -4,8 +4,9 @@ The inputs are broadcast to lanes (a single experiment, parameter set or model s
 Each lane is checked on its own: a bad entry refuses that lane, in words that name it, and
 the others run. The lanes the vectorised kernel covers (:mod:`.lanes`: the ODE formulations on
 the built-in experiments) are integrated together; any other lane (a formulation class of
-one's own, a total length given as an arbitrary function) runs through
-:func:`musclelab.simulate`. With a Dask ``client`` the lanes are split into chunks run on
+one's own, a total length given as an arbitrary function) runs on its own as
+:func:`musclelab.simulate` runs it (:func:`~musclelab.simulation.run_end`: how it ends,
+without its samples). With a Dask ``client`` the lanes are split into chunks run on
 the cluster (:mod:`.cluster`).
 """
 
@@ -25,7 +26,8 @@ from .outcomes import Lane, Sweep
 #: Most lanes one call takes in one process (a cluster takes more, chunk by chunk).
 MAX_LANES = 10_000_000
 #: Fewer lanes of the kernel's than this run one by one: a pass of the kernel has a fixed
-#: cost, and below about 250 lanes simulate's loop is faster (benchmarks/bench_sweep.py).
+#: cost, and below about 250 lanes running them one by one is faster
+#: (benchmarks/bench_sweep.py).
 KERNEL_LANES = 250
 
 
@@ -137,7 +139,7 @@ def check_lane(i: int, lane: Lane) -> str | None:
 
 def run_lanes(lanes, duration: float, samples: int, first: int = 0) -> Sweep:
     """The :class:`Sweep` of ``lanes`` in this process: the kernel's lanes together, the
-    others through :func:`musclelab.simulate`; a refusal names the lane ``first + i`` (the
+    others one by one (:func:`run_one`); a refusal names the lane ``first + i`` (the
     lanes may be a part of a sweep that starts at its lane ``first``)."""
     from .lanes import covered, run_kernel
 
