@@ -467,19 +467,15 @@ class _State:
         self.reason = np.full(n, COMPLETED, dtype=np.int8)
         self.stop_of = np.full(n, -1, dtype=np.int64)
         self.steps = np.zeros(n, dtype=np.int64)
-        self.n_rhs = np.ones(n, dtype=np.int64)
-        self.k1, bad = model.rhs(t, y)
-        self.reason[bad] = DOMAIN
-        self.near = ~bad & (self.k1 + model.vmax < near_speed * model.vmax)
-        # the kinks' signs at the start (0: unknown until a step leaves zero)
-        self.signs = np.sign(self.kc0 + self.kc1 * y[:, None]).astype(np.int8)
+        self.n_rhs = np.zeros(n, dtype=np.int64)
+        self.k1, self.h = np.zeros(n), np.zeros(n)
+        self.near = np.zeros(n, bool)
+        self.signs = np.zeros(self.kc0.shape, dtype=np.int8)
         self.radau = _Radau(n, rtol, atol)
-        self.h = _initial_step(model, t, y, self.k1, np.minimum(switch, t_stop) - t, rtol,
-                               atol)
-        self.n_rhs += 1
         self.stiff = np.zeros(n, bool)
         self.count = np.zeros(n, dtype=np.int64)
         self.calm = np.zeros(n, dtype=np.int64)
+        self.active = t < t_stop
         # a step being redone onto a kink or a stop (driver._redo_short, one pass a redo):
         # the kink (NO_REDO: none; -1: a stop, ``redo_stop``), the passes so far, and the
         # fraction and length of the step that crossed it
@@ -489,11 +485,34 @@ class _State:
         self.redo_x = np.zeros(n)
         self.redo_h = np.zeros(n)
         self.log = [] if keep_log else None
-        self.active = (~bad) & (t < t_stop)
         # the end of the run before the switch, of the lanes that reached it
         self.is_switched = np.zeros(n, bool)
         self.first = None
         self.retake = False  # the passes' model is stale: a lane has switched
+        _start(self, np.arange(n), model, DOMAIN, np.minimum(switch, t_stop) - t)
+
+
+def _start(z, lanes, m, refused, span):
+    """A run of ``lanes`` (their model ``m``) started from their state: the right-hand side
+    there (where it is not defined, the lane ends with the reason ``refused``), whether it
+    is near -vmax, the kinks' signs (0: unknown until a step leaves zero), Radau IIA and the
+    stiffness switch afresh, the first step over ``span`` and the counts of a new run."""
+    t, y = z.t[lanes], z.y[lanes]
+    f, bad = m.rhs(t, y)
+    z.k1[lanes] = f
+    z.steps[lanes] = 0
+    z.n_rhs[lanes] = 2  # here and the first step's estimate
+    z.near[lanes] = ~bad & (f + m.vmax < z.near_speed * m.vmax)
+    z.reason[lanes[bad]] = refused
+    z.active[lanes[bad]] = False
+    _set_rows(z.signs, lanes, np.sign(_rows(z.kc0, lanes) + _rows(z.kc1, lanes)
+                                      * y[:, None]).astype(np.int8))
+    z.radau.restart(lanes)
+    z.radau.j0_t[lanes] = np.nan
+    z.stiff[lanes] = False
+    z.count[lanes] = 0
+    z.calm[lanes] = 0
+    z.h[lanes] = _initial_step(m, t, y, f, span, z.rtol, z.atol)
 
 
 #: ``redo_kink`` of a lane not redoing a step.
@@ -841,9 +860,8 @@ def _next_segment(z, lanes):
 
 def _switch(z, lanes):
     """Lanes at their switch: the end of the run so far kept (``z.first``), their loading
-    after it taken from ``z.switched``, and a new run started there as :class:`_State`
-    starts one (the right-hand side there, the kinks' signs, Radau IIA and the stiffness
-    switch afresh, a new first step; its own step and evaluation counts)."""
+    after it taken from ``z.switched``, and a new run started there (:func:`_start`, as
+    :class:`_State` starts one)."""
     if z.first is None:
         n = len(z.t)
         z.first = LaneEnd(np.full(n, np.nan), np.full(n, np.nan), np.full(n, np.nan),
@@ -865,22 +883,7 @@ def _switch(z, lanes):
     z.retake = True
     m = model.take(lanes)
     m.clamp = z.clamp[lanes]
-    t, y = z.t[lanes], z.y[lanes]
-    f, bad = m.rhs(t, y)
-    z.k1[lanes] = f
-    z.steps[lanes] = 0
-    z.n_rhs[lanes] = 2
-    z.near[lanes] = ~bad & (f + m.vmax < z.near_speed * m.vmax)
-    z.reason[lanes[bad]] = REFUSED
-    z.active[lanes[bad]] = False
-    _set_rows(z.signs, lanes, np.sign(_rows(z.kc0, lanes) + _rows(z.kc1, lanes)
-                                      * y[:, None]).astype(np.int8))
-    z.radau.restart(lanes)
-    z.radau.j0_t[lanes] = np.nan
-    z.stiff[lanes] = False
-    z.count[lanes] = 0
-    z.calm[lanes] = 0
-    z.h[lanes] = _initial_step(m, t, y, f, z.t_stop[lanes] - t, z.rtol, z.atol)
+    _start(z, lanes, m, REFUSED, z.t_stop[lanes] - z.t[lanes])
 
 
 def _attempt(m, radau, idx, st, t, y, h, k1, rtol, atol):
