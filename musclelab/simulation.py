@@ -38,6 +38,13 @@ TOUCH_FRACTION, TOUCH_TOLERANCE = 1e-2, 1e-7
 #: matter. That slope is within 0.5 % of vmax of the right-hand side on the 2.7 million
 #: samples of bench_sweep.py's slow lanes (three seeds): the window is 20 TOUCH_FRACTION.
 SPEED_WINDOW = 20.0 * TOUCH_FRACTION
+
+
+def slope_near_vmax(vmax: float, window: float = SPEED_WINDOW) -> float:
+    """The speed ``window`` vmax from -vmax: a step whose dense output's slope may come
+    below it may come that near (the ``bound`` of
+    :func:`~musclelab.trajectory.steps_reaching`)."""
+    return (window - 1.0) * vmax
 MAX_DURATION = 1e4  # s; a bound against typos (a day of muscle time is not a teaching case)
 #: Most output samples of one run (13 columns of 8 bytes: about 100 MB).
 MAX_SAMPLES = 1_000_000
@@ -211,7 +218,7 @@ def run_end(experiment: Experiment, parameters: MuscleParameters, duration: floa
         where = np.flatnonzero(_inside_mask(kept, phase.start, phase.end, k + 1 == len(phases)))
         traj = phase.trajectory
         if where.size and isinstance(traj, DenseTrajectory) and traj.steps:
-            where = where[traj.steps_reaching(kept[where], (SPEED_WINDOW - 1.0) * vmax)]
+            where = where[traj.steps_reaching(kept[where], slope_near_vmax(vmax))]
         if where.size:
             times = kept[where]
             speeds[where] = phase.solver.outputs(times, traj(times), phase.loading,

@@ -28,10 +28,10 @@ from ..integrator.driver import DOMAIN_ERRORS
 from ..loading import phase_spans
 from ..profiles import ConstantActivation, RampActivation
 from ..simulation import (
-    SPEED_WINDOW,
     STEADY_SPEED_FRACTION,
     TOUCH_FRACTION,
     SolvedPhase,
+    slope_near_vmax,
     speed_at_phases,
     speed_events,
     summary_message,
@@ -331,7 +331,7 @@ def _finish_tail(end, lanes_go, switch, x, lanes, duration) -> None:
             end.f[g] = formulation.rhs(loading, activation)(traj.t_end, traj.y_end)
         except DOMAIN_ERRORS:  # its end at the domain's edge: no speed (nor message) needs it
             end.f[g] = np.nan
-        bound = (NEAR_VMAX - 1.0) * formulation.vmax
+        bound = slope_near_vmax(formulation.vmax, NEAR_VMAX)
         end.near[g] |= bool(traj.steps_reaching(traj.t0, bound).any())
         rows.append((np.full(traj.t0.size, g), traj.t0, traj.h, traj.y0, *traj.q.T))
     if rows:
@@ -582,7 +582,7 @@ def _sample_speeds(phases, kept, vmax: float) -> np.ndarray:
             times = kept[where]
             LM = np.full(times.size, jobs.LM0[j])
         else:
-            where = where[steps_reaching(t0, q, kept[where], (SPEED_WINDOW - 1.0) * vmax)]
+            where = where[steps_reaching(t0, q, kept[where], slope_near_vmax(vmax))]
             if where.size == 0:
                 continue
             times = kept[where]
