@@ -288,10 +288,7 @@ def _run_phases(x, jobs1, two, lanes, duration):
     second = lanes_go[reached]
     jobs2 = _Jobs(x, second, np.zeros(second.size, bool), x.release[second],
                   np.full(second.size, duration), first.y[reached], phase=1)
-    started2 = end.reason[reached] != REFUSED
-    started2 &= ~(_tendon_force(jobs2.model, jobs2.LM0) > jobs2.model.limit)
-    refused2 = {int(jobs2.lane[j]): (float(jobs2.LM0[j]), float(jobs2.start[j]))
-                for j in np.flatnonzero(~started2)}
+    started2, refused2 = _starts(jobs2, refuse=end.reason[reached] == REFUSED)
     g = reached[started2]  # their positions in the run
     position = np.full(go.size, -1)
     position[g] = np.arange(g.size)
@@ -346,15 +343,16 @@ _CODES = {StopReason.COMPLETED: (COMPLETED, -1), StopReason.DOMAIN: (DOMAIN, -1)
           **{reason: (STOPPED, i) for i, reason in enumerate(STOP_REASONS)}}
 
 
-def _starts(jobs):
+def _starts(jobs, refuse=False):
     """Which jobs can start (a start the lanes' test flags is the formulation's
-    check_start refusing it: the same formulas), and the refused ones: lane -> its
-    ``(LM0, start)`` (their words are put together only when read)."""
+    check_start refusing it: the same formulas; ``refuse``: those refused already), and the
+    refused ones: lane -> its ``(LM0, start)`` (their words are put together only when
+    read)."""
     m = jobs.model
     with np.errstate(all="ignore"):
         _, bad = m.rhs(jobs.start, jobs.LM0)
         FT0 = _tendon_force(m, jobs.LM0)
-    suspect = np.flatnonzero(bad | (FT0 > m.limit))
+    suspect = np.flatnonzero(bad | (FT0 > m.limit) | refuse)
     started = np.ones(len(jobs), bool)
     started[suspect] = False
     refused = {int(jobs.lane[j]): (float(jobs.LM0[j]), float(jobs.start[j])) for j in suspect}
